@@ -1,0 +1,3 @@
+"""Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
+
+COMMAND_MODULES = []

@@ -1,0 +1,60 @@
+"""Argument types shared by the sub-commands: each rejects bad input with one clear line."""
+from __future__ import annotations
+
+import argparse
+import os
+
+
+def size(text: str) -> tuple[int, int]:
+    """``WxH`` with both sides in 1..8192."""
+    parts = text.lower().split("x")
+    try:
+        width, height = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must look like 800x600, got {text!r}") from None
+    if not (0 < width <= 8192 and 0 < height <= 8192):
+        raise argparse.ArgumentTypeError(f"size sides must be in 1..8192, got {text!r}")
+    return width, height
+
+
+def vector3(text: str) -> tuple[float, float, float]:
+    """``X,Y,Z`` of three finite numbers."""
+    try:
+        values = tuple(float(p) for p in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected three numbers like 1,2.5,-3, got {text!r}") from None
+    if len(values) != 3 or not all(abs(v) < float("inf") for v in values):
+        raise argparse.ArgumentTypeError(f"expected three finite numbers like 1,2.5,-3, got {text!r}")
+    return values
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {value}")
+    return value
+
+
+def finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not abs(value) < float("inf"):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def writable_file(text: str) -> str:
+    """A path whose folder exists and can be written to (checked before long work starts)."""
+    folder = os.path.dirname(os.path.abspath(text)) or "."
+    if os.path.isdir(text):
+        raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    if not os.path.isdir(folder):
+        raise argparse.ArgumentTypeError(f"cannot write {text}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK):
+        raise argparse.ArgumentTypeError(f"cannot write {text}: folder {folder} is not writable")
+    return text

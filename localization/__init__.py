@@ -1,0 +1,1 @@
+"""Localisation lab: GIST, bag of words, Chow-Liu tree, FAB-MAP and FAB-MAP*."""

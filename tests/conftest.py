@@ -1,0 +1,31 @@
+"""Shared fixtures: one GL context for the whole run, checked for GL errors around each test."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+@pytest.fixture(scope="session")
+def gl_context():
+    from renderer.context import shared_context
+
+    return shared_context()
+
+
+@pytest.fixture
+def ctx(gl_context):
+    """The shared context, asserted free of GL errors before and after the test."""
+    assert gl_context.error == "GL_NO_ERROR", "a previous test left a GL error"
+    yield gl_context
+    assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture
+def shared_data() -> Path:
+    """The real image sequences beside the checkout; tests that need them skip when absent."""
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"reference data not present at {SHARED_DATA}")
+    return SHARED_DATA

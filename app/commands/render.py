@@ -1,0 +1,78 @@
+"""``visilab render``: one frame of the rendering lab, headless, to a PNG (and a dump)."""
+from __future__ import annotations
+
+import argparse
+
+from app.commands import arguments
+from renderer.passes import TECHNIQUES
+from renderer.camera import PRESETS
+from renderer.shadow_renderer import OVERLAYS
+
+
+def overlay_list(text: str) -> frozenset:
+    names = frozenset(part.strip() for part in text.split(",") if part.strip())
+    unknown = names - set(OVERLAYS)
+    if unknown:
+        raise argparse.ArgumentTypeError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
+    return names
+
+
+def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options that choose what is rendered (shared with the benchmark and the window)."""
+    parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="how shadows are counted (default zfail)")
+    parser.add_argument("--no-caps", dest="caps", action="store_false", help="leave the volumes open (z-fail then fails)")
+    parser.add_argument("--depth-clamp", action="store_true", help="clamp the volumes' far ends instead of an infinite far plane")
+    parser.add_argument("--time", type=arguments.finite_float, default=0.0, metavar="T", help="animation time in seconds")
+    parser.add_argument("--preset", choices=PRESETS, default="overview", help="camera preset (default overview)")
+    parser.add_argument("--camera", type=arguments.vector3, metavar="X,Y,Z", help="eye position (overrides the preset)")
+    parser.add_argument("--target", type=arguments.vector3, metavar="X,Y,Z", help="point looked at")
+    parser.add_argument("--light", type=arguments.vector3, metavar="X,Y,Z", help="light position (default 0,3.2,0)")
+    parser.add_argument("--precision", type=arguments.positive_int, default=24, metavar="N",
+                        help="torus tessellation: 2*N*N triangles a torus (default 24)")
+    parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
+                        help=f"comma-separated: {', '.join(OVERLAYS)}")
+
+
+def register(commands) -> None:
+    parser = commands.add_parser("render", help="render one frame of the rendering lab headless",
+                                 description=__doc__)
+    add_scene_arguments(parser)
+    parser.add_argument("--size", type=arguments.size, default=(800, 600), metavar="WxH", help="image size (default 800x600)")
+    parser.add_argument("--out", type=arguments.writable_file, required=True, help="PNG to write")
+    parser.add_argument("--dump", type=arguments.writable_file, help="also write the frame's buffers and matrices (.npz)")
+    parser.add_argument("--no-info", dest="info", action="store_false", help="leave out the on-image text")
+    parser.set_defaults(run=run)
+
+
+def scene_and_camera(args):
+    """The scene state and camera the shared scene options describe."""
+    from renderer.camera import Camera, preset_camera
+    from renderer.scene import Scene
+
+    if args.precision < 3:
+        raise ValueError(f"--precision must be at least 3, got {args.precision}")
+    scene = Scene(args.precision)
+    state = scene.at(args.time, args.light)
+    camera = preset_camera(args.preset, scene, state)
+    if args.camera is not None or args.target is not None:
+        camera = Camera(eye=args.camera or camera.eye, target=args.target or camera.target)
+    return scene, state, camera
+
+
+def run(args) -> int:
+    from renderer.annotate import compose
+    from renderer.context import shared_context
+    from renderer.dump import write_dump
+    from renderer.files import write_png
+    from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+
+    _, state, camera = scene_and_camera(args)
+    options = RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp)
+    renderer = ShadowRenderer(shared_context(), args.size)
+    frame = renderer.render(state, camera, options)
+    image = compose(frame, args.overlay, info=args.info)
+    write_png(args.out, image)
+    if args.dump:
+        write_dump(args.dump, frame, color=image)
+    renderer.release()
+    return 0

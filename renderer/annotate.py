@@ -1,0 +1,94 @@
+"""What is drawn on the read-back image: the stencil heat map, its legend, the info text.
+
+These run on the CPU after the frame (the stencil is read back anyway), with OpenCV's
+drawing functions; they never change the GL buffers the frame was judged by.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+# Stencil counts wrap: 255 is -1, 254 is -2 (z-pass with the eye inside a volume).
+HEAT_LEVELS = ((-2, "<=-2"), (-1, "-1"), (1, "1"), (2, "2"), (3, "3"), (4, "4+"))
+_HEAT_RGB = {-2: (120, 0, 160), -1: (200, 60, 255), 1: (40, 120, 255), 2: (40, 220, 120),
+             3: (255, 210, 40), 4: (255, 60, 40)}
+
+
+def signed_counts(stencil: np.ndarray) -> np.ndarray:
+    """Stencil bytes as the signed counts they stand for (INCR_WRAP/DECR_WRAP arithmetic)."""
+    return stencil.astype(np.int16) - 256 * (stencil >= 128)
+
+
+def heat_colors(stencil: np.ndarray) -> np.ndarray:
+    """(H, W, 3) uint8 colour per stencil count; count 0 is black."""
+    table = np.zeros((256, 3), np.uint8)
+    for byte in range(1, 256):
+        count = byte - 256 if byte >= 128 else byte
+        table[byte] = _HEAT_RGB[max(-2, min(4, count))]
+    return table[stencil]
+
+
+def overlay_stencil(color: np.ndarray, stencil: np.ndarray, opacity: float = 0.6) -> np.ndarray:
+    """Blend the heat map over ``color`` where the count is not 0, and add a legend."""
+    out = color.copy()
+    counted = stencil != 0
+    heat = heat_colors(stencil)
+    out[counted] = (opacity * heat[counted] + (1 - opacity) * color[counted]).astype(np.uint8)
+    _draw_legend(out)
+    return out
+
+
+def _draw_legend(image: np.ndarray) -> None:
+    height, width = image.shape[:2]
+    scale = max(0.35, min(width, height) / 1400)
+    box = int(18 * scale / 0.5)
+    title_width = cv2.getTextSize("stencil count", cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0]
+    x0 = width - max(4 * box, title_width) - 10
+    y = height - 8 - (len(HEAT_LEVELS) + 1) * (box + 4)
+    _shade(image, (x0 - 6, y - 4), (width - 2, height - 2))
+    _text(image, "stencil count", (x0, y + box - 4), scale)
+    for count, label in HEAT_LEVELS:
+        y += box + 4
+        cv2.rectangle(image, (x0, y), (x0 + box, y + box), _HEAT_RGB[count], -1)
+        _text(image, label, (x0 + box + 6, y + box - 3), scale)
+
+
+def draw_info(image: np.ndarray, lines: list[str]) -> np.ndarray:
+    """Small text in the top-left corner on a dark panel, one entry per line."""
+    out = image.copy()
+    scale = max(0.35, min(out.shape[:2]) / 1400)
+    step = int(24 * scale / 0.5)
+    width = max(cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0] for line in lines)
+    _shade(out, (4, 4), (16 + width, 10 + step * len(lines)))
+    for row, line in enumerate(lines):
+        _text(out, line, (10, 4 + step * (row + 1) - 4), scale)
+    return out
+
+
+def _shade(image: np.ndarray, corner: tuple[int, int], far_corner: tuple[int, int]) -> None:
+    """Darken a rectangle so white text reads on bright walls and dark shadows alike."""
+    (x0, y0), (x1, y1) = corner, far_corner
+    region = image[y0:y1, x0:x1]
+    region[:] = (region * 0.35).astype(np.uint8)
+
+
+def _text(image: np.ndarray, text: str, origin: tuple[int, int], scale: float) -> None:
+    cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
+
+
+def compose(frame, overlays, info: bool = True) -> np.ndarray:
+    """The picture the user sees: the frame, the stencil heat map if asked, the info text."""
+    image = frame.color
+    if "stencil" in overlays and frame.stencil is not None:
+        image = overlay_stencil(image, frame.stencil)
+    if info:
+        stats = frame.stats
+        technique = frame.technique
+        if technique == "auto":
+            zfail = sum(m == "zfail" for m in stats.methods.values())
+            technique = f"auto ({len(stats.methods) - zfail} z-pass, {zfail} z-fail)"
+        lines = [f"technique: {technique}   caps: {'on' if frame.caps else 'off'}",
+                 f"triangles: {stats.triangles}   silhouette edges: {stats.silhouette_edges}",
+                 f"frame: {stats.frame_ms:.1f} ms   volumes built in {stats.build_ms:.1f} ms"]
+        image = draw_info(image, lines)
+    return image

@@ -1,0 +1,111 @@
+"""The stencil buffer, through raw OpenGL: the one module that imports PyOpenGL.
+
+ModernGL 5.x has no stencil API (moderngl issue 676), so this module makes the
+``DEPTH24_STENCIL8`` framebuffer, applies a pass's stencil state, clears the
+stencil and reads it back. Everything ModernGL can do (masks, depth test, culling,
+blending) stays with ModernGL, so its cached state never goes stale.
+"""
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+from OpenGL import GL
+
+from renderer.passes import Pass
+
+_FUNCS = {"always": GL.GL_ALWAYS, "equal": GL.GL_EQUAL, "notequal": GL.GL_NOTEQUAL, "less": GL.GL_LESS,
+          "lequal": GL.GL_LEQUAL, "greater": GL.GL_GREATER}
+_OPS = {"keep": GL.GL_KEEP, "zero": GL.GL_ZERO, "replace": GL.GL_REPLACE, "incr": GL.GL_INCR,
+        "decr": GL.GL_DECR, "incr_wrap": GL.GL_INCR_WRAP, "decr_wrap": GL.GL_DECR_WRAP, "invert": GL.GL_INVERT}
+_DEPTH_FUNCS = {"less": "<", "lequal": "<=", "equal": "==", "always": "1"}
+_CULL = {"back": "back", "front": "front"}
+DEPTH_CLAMP = GL.GL_DEPTH_CLAMP
+
+
+class StencilFramebuffer:
+    """An offscreen RGBA8 + DEPTH24_STENCIL8 framebuffer, wrapped as a ModernGL framebuffer."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]):
+        self.ctx = ctx
+        self.size = size
+        self.color = ctx.renderbuffer(size, 4)
+        self._depth_stencil = GL.glGenRenderbuffers(1)
+        GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self._depth_stencil)
+        GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, *size)
+        self._glo = GL.glGenFramebuffers(1)
+        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._glo)
+        GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, self.color.glo)
+        GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, self._depth_stencil)
+        status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
+        if status != GL.GL_FRAMEBUFFER_COMPLETE:
+            raise RuntimeError(f"the depth-stencil framebuffer is incomplete (status 0x{status:x})")
+        self.fbo = ctx.detect_framebuffer(self._glo)
+
+    def clear(self, color=(0.0, 0.0, 0.0, 1.0)) -> None:
+        """Clear colour, depth and stencil (``fbo.clear`` leaves the stencil alone)."""
+        self.fbo.color_mask = (True, True, True, True)
+        self.fbo.depth_mask = True
+        self.fbo.use()
+        self.fbo.clear(*color, depth=1.0)
+        GL.glStencilMask(0xFF)
+        GL.glClearStencil(0)
+        GL.glClear(GL.GL_STENCIL_BUFFER_BIT)
+
+    def read_color(self) -> np.ndarray:
+        """(H, W, 3) uint8, bottom row first (as GL stores it)."""
+        data = self.fbo.read(components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)
+
+    def read_depth(self) -> np.ndarray:
+        """(H, W) float32 window depth in [0, 1], bottom row first."""
+        data = self.fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
+        return np.frombuffer(data, np.float32).reshape(self.size[1], self.size[0])
+
+    def read_stencil(self) -> np.ndarray:
+        """(H, W) uint8 stencil values, bottom row first."""
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._glo)
+        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+        data = GL.glReadPixels(0, 0, self.size[0], self.size[1], GL.GL_STENCIL_INDEX, GL.GL_UNSIGNED_BYTE)
+        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0])
+
+    def release(self) -> None:
+        self.fbo.release()
+        GL.glDeleteFramebuffers(1, [self._glo])
+        GL.glDeleteRenderbuffers(1, [self._depth_stencil])
+        self.color.release()
+
+
+def apply(ctx: moderngl.Context, fbo: moderngl.Framebuffer, state: Pass) -> None:
+    """Put the GL into the state ``state`` describes (before drawing its geometry)."""
+    fbo.color_mask = (state.color_write,) * 4
+    fbo.depth_mask = state.depth_write
+    fbo.use()  # ModernGL applies the masks here, not when they are set
+
+    flags = moderngl.DEPTH_TEST
+    if state.cull in _CULL:
+        flags |= moderngl.CULL_FACE
+        ctx.cull_face = _CULL[state.cull]
+    if state.blend:
+        flags |= moderngl.BLEND
+        ctx.blend_func = moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA
+    ctx.enable_only(flags)
+    ctx.depth_func = _DEPTH_FUNCS[state.depth_func]
+
+    (GL.glEnable if state.depth_clamp else GL.glDisable)(DEPTH_CLAMP)
+    if state.stencil_func is None:
+        GL.glDisable(GL.GL_STENCIL_TEST)
+        return
+    GL.glEnable(GL.GL_STENCIL_TEST)
+    GL.glStencilMask(0xFF)
+    GL.glStencilFuncSeparate(GL.GL_FRONT_AND_BACK, _FUNCS[state.stencil_func], state.stencil_ref, 0xFF)
+    for face, ops in ((GL.GL_FRONT, state.front), (GL.GL_BACK, state.back)):
+        GL.glStencilOpSeparate(face, _OPS[ops.stencil_fail], _OPS[ops.depth_fail], _OPS[ops.depth_pass])
+
+
+def reset(ctx: moderngl.Context) -> None:
+    """Leave the GL as others expect it: stencil test and depth clamp off, default masks."""
+    GL.glDisable(GL.GL_STENCIL_TEST)
+    GL.glDisable(DEPTH_CLAMP)
+    GL.glStencilMask(0xFF)
+    ctx.enable_only(moderngl.NOTHING)
+    ctx.depth_func = "<"

@@ -1,0 +1,100 @@
+"""The passes of a shadow-volume frame as plain data.
+
+Each pass is a frozen value: what it draws, which writes are on, the depth test,
+culling and the stencil test and operations per face. A frame is a list of passes.
+The GL module applies them; the GUI shows them as "what is the GPU doing now"; the
+tests check them without a GL context.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+TECHNIQUES = ("zpass", "zfail", "auto", "none")
+
+
+@dataclass(frozen=True)
+class StencilOps:
+    """``glStencilOp(fail, zfail, zpass)`` for one face orientation."""
+
+    stencil_fail: str = "keep"
+    depth_fail: str = "keep"
+    depth_pass: str = "keep"
+
+    def __str__(self) -> str:
+        return f"sfail={self.stencil_fail} zfail={self.depth_fail} zpass={self.depth_pass}"
+
+
+KEEP = StencilOps()
+
+
+@dataclass(frozen=True)
+class Pass:
+    name: str
+    draws: str  # "scene", "volumes:zpass", "volumes:zfail", "silhouettes", "volume_overlay", "light"
+    purpose: str
+    color_write: bool = True
+    depth_write: bool = True
+    depth_func: str = "less"  # less, lequal, equal, always
+    cull: str = "back"  # back, front, none
+    stencil_func: str | None = None  # None: stencil test off; else always, equal, notequal
+    stencil_ref: int = 0
+    front: StencilOps = KEEP
+    back: StencilOps = KEEP
+    blend: bool = False
+    depth_clamp: bool = False
+    shading: str = "lit"  # lit, ambient, flat
+
+    def stencil_summary(self) -> str:
+        if self.stencil_func is None:
+            return "off"
+        test = f"{self.stencil_func} {self.stencil_ref}"
+        if self.front == self.back == KEEP:
+            return f"test {test}"
+        return f"test {test}; front: {self.front}; back: {self.back}"
+
+
+ZPASS_OPS = (StencilOps(depth_pass="incr_wrap"), StencilOps(depth_pass="decr_wrap"))
+ZFAIL_OPS = (StencilOps(depth_fail="decr_wrap"), StencilOps(depth_fail="incr_wrap"))
+
+
+def volume_pass(method: str, depth_clamp: bool) -> Pass:
+    """Count volume crossings into the stencil, both faces in one draw (two-sided stencil)."""
+    front, back = ZPASS_OPS if method == "zpass" else ZFAIL_OPS
+    purpose = (
+        "z-pass: count the volume faces in front of each pixel: +1 entering (front), -1 leaving (back)"
+        if method == "zpass"
+        else "z-fail (Carmack's reverse): count the faces behind each pixel, from infinity: +1 back, -1 front"
+    )
+    return Pass(
+        name=f"volumes ({method})", draws=f"volumes:{method}", purpose=purpose,
+        color_write=False, depth_write=False, depth_func="less", cull="none",
+        stencil_func="always", front=front, back=back, depth_clamp=depth_clamp, shading="flat",
+    )
+
+
+def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str] = frozenset(),
+                 depth_clamp: bool = False) -> list[Pass]:
+    """The passes of one frame.
+
+    ``methods_used`` is the set of counting methods some occluder uses this frame
+    (``{"zpass"}``, ``{"zfail"}`` or both for ``auto``).
+    """
+    if technique not in TECHNIQUES:
+        raise ValueError(f"unknown technique {technique!r}: use {', '.join(TECHNIQUES)}")
+    if technique == "none":
+        passes = [Pass("lit scene", "scene", "draw the scene fully lit, no shadows")]
+    else:
+        passes = [Pass("ambient", "scene", "lay down depth and the ambient colour everywhere", shading="ambient")]
+        passes += [volume_pass(method, depth_clamp) for method in ("zpass", "zfail") if method in methods_used]
+        passes.append(Pass(
+            "lit", "scene", "add diffuse and specular light where the stencil count is 0 (outside every volume)",
+            depth_write=False, depth_func="equal", stencil_func="equal", stencil_ref=0,
+        ))
+    if "volumes" in overlays and technique != "none":
+        passes.append(Pass("volume overlay", "volume_overlay", "show the volumes translucent: front faces warm, back faces cool",
+                           depth_write=False, cull="none", blend=True, shading="flat"))
+    if "silhouettes" in overlays:
+        passes.append(Pass("silhouettes", "silhouettes", "draw the silhouette edges the volumes are extruded from",
+                           depth_write=False, depth_func="lequal", shading="flat"))
+    passes.append(Pass("light", "light", "mark the point light", shading="flat"))
+    return passes

@@ -1,0 +1,249 @@
+"""Draws the rendering lab's frame on the shared context: the GL side of the lab.
+
+The frame is the thesis' one: an ambient pass that lays down depth, the shadow
+volumes counted into the stencil with colour and depth writes off, then the lit
+pass where the stencil is 0. Which passes run is decided by ``renderer.passes``;
+this module only builds GPU buffers and executes the list.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import moderngl
+import numpy as np
+
+import assets
+from renderer import gl_stencil
+from renderer.camera import Camera
+from renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
+from renderer.mesh import uv_sphere
+from renderer.passes import Pass, frame_passes
+from renderer.scene import SceneState
+from renderer.shadow_volume import ShadowVolume, build_shadow_volume
+
+OVERLAYS = ("silhouettes", "volumes", "stencil")
+BACKGROUND = (0.02, 0.02, 0.03, 1.0)
+ROOM_COLOR = (0.78, 0.76, 0.72, 1.0)  # alpha 1: the room shows the checker
+VOLUME_FRONT = (1.0, 0.75, 0.2, 0.16)
+VOLUME_BACK = (0.25, 0.55, 1.0, 0.16)
+SILHOUETTE_COLOR = (1.0, 1.0, 0.3, 1.0)
+LIGHT_COLOR = (1.0, 0.95, 0.7, 1.0)
+
+
+@dataclass(frozen=True)
+class RenderOptions:
+    technique: str = "zfail"
+    caps: bool = True
+    overlays: frozenset = frozenset()
+    depth_clamp: bool = False
+
+    def __post_init__(self):
+        unknown = set(self.overlays) - set(OVERLAYS)
+        if unknown:
+            raise ValueError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
+
+
+@dataclass
+class FrameStats:
+    triangles: int
+    silhouette_edges: int
+    volume_triangles: int
+    methods: dict  # occluder name -> "zpass" / "zfail"
+    build_ms: float  # silhouettes and volumes on the CPU
+    frame_ms: float  # the whole frame, GPU work finished
+
+
+@dataclass
+class Frame:
+    """One rendered frame; every image array top row first."""
+
+    color: np.ndarray  # (H, W, 3) uint8
+    depth: np.ndarray | None  # (H, W) float32 window depth
+    stencil: np.ndarray | None  # (H, W) uint8, as left by the volume pass
+    view: np.ndarray  # (4, 4)
+    proj: np.ndarray  # (4, 4)
+    light: np.ndarray  # (3,)
+    occluders: np.ndarray  # (M, 3, 3) world-space caster triangles
+    technique: str
+    caps: bool
+    passes: list[Pass]
+    stats: FrameStats
+    volumes: list[ShadowVolume] = field(repr=False, default_factory=list)
+
+    @property
+    def shadow(self) -> np.ndarray:
+        """(H, W) bool: geometry pixels the lit pass refused (stencil count not 0)."""
+        return (self.depth < 1.0) & (self.stencil != 0)
+
+
+def choose_methods(technique: str, state: SceneState, camera: Camera, aspect: float) -> dict:
+    """Counting method per occluder: fixed for zpass/zfail, per occluder for auto."""
+    if technique in ("zpass", "zfail"):
+        return {o.name: technique for o in state.occluders}
+    if technique == "none":
+        return {}
+    corners = near_plane_corners(camera.view(), camera.fov_y, aspect, camera.near)
+    planes = near_clip_volume_planes(corners, state.light)
+    return {o.name: "zfail" if needs_zfail(o.centre, o.bounding_radius, planes) else "zpass" for o in state.occluders}
+
+
+class ShadowRenderer:
+    """Offscreen renderer of the lab's frame at a fixed size."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]):
+        self.ctx = ctx
+        self.size = size
+        self.target = gl_stencil.StencilFramebuffer(ctx, size)
+        self.scene_program = ctx.program(vertex_shader=assets.read_text("shaders/scene.vert.glsl"),
+                                         fragment_shader=assets.read_text("shaders/scene.frag.glsl"))
+        self.flat_program = ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
+                                        fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self._buffers: dict[str, moderngl.Buffer] = {}
+        self._arrays: dict[str, moderngl.VertexArray] = {}
+        marker = uv_sphere(0.12, 8)
+        self._marker = np.column_stack([marker.positions, np.ones(len(marker.positions))])[marker.triangles.reshape(-1)]
+
+    # -- buffers -------------------------------------------------------------------------
+    def _upload(self, name: str, data: np.ndarray, program, layout: str, attributes: tuple, index: np.ndarray | None = None):
+        """Write ``data`` to a reusable buffer, growing it (and its vertex array) when needed."""
+        data = np.ascontiguousarray(data, dtype=np.float32)
+        buffer = self._buffers.get(name)
+        index_name = name + "/index"
+        grow = buffer is None or buffer.size < data.nbytes
+        if index is not None:
+            index = np.ascontiguousarray(index, dtype=np.uint32)
+            index_buffer = self._buffers.get(index_name)
+            grow = grow or index_buffer is None or index_buffer.size < index.nbytes
+        if grow:
+            for key in (name, index_name):
+                if key in self._buffers:
+                    self._buffers.pop(key).release()
+            if name in self._arrays:
+                self._arrays.pop(name).release()
+            buffer = self._buffers[name] = self.ctx.buffer(reserve=max(data.nbytes, 16) * 2, dynamic=True)
+            index_buffer = None
+            if index is not None:
+                index_buffer = self._buffers[index_name] = self.ctx.buffer(reserve=max(index.nbytes, 16) * 2, dynamic=True)
+            self._arrays[name] = self.ctx.vertex_array(program, [(buffer, layout, *attributes)], index_buffer=index_buffer,
+                                                       index_element_size=4)
+        buffer.write(data)
+        if index is not None:
+            self._buffers[index_name].write(index)
+        return self._arrays[name]
+
+    def _upload_scene(self, state: SceneState) -> tuple[moderngl.VertexArray, int]:
+        parts, indices, base = [], [], 0
+        for mesh, rgba in [(state.room, ROOM_COLOR)] + [(o.mesh, (*o.color, 0.0)) for o in state.occluders]:
+            colors = np.broadcast_to(np.asarray(rgba, np.float64), (len(mesh.positions), 4))
+            parts.append(np.column_stack([mesh.positions, mesh.normals, colors]))
+            indices.append(mesh.triangles + base)
+            base += len(mesh.positions)
+        index = np.concatenate(indices).reshape(-1)
+        vao = self._upload("scene", np.concatenate(parts), self.scene_program, "3f 3f 4f",
+                           ("in_position", "in_normal", "in_color"), index)
+        return vao, len(index)
+
+    def _upload_volumes(self, volumes: list[ShadowVolume]):
+        vertices, indices, ranges, base, first = [], [], [], 0, 0
+        for volume in volumes:
+            vertices.append(volume.vertices)
+            indices.append(volume.triangles.reshape(-1) + base)
+            ranges.append((first, 3 * volume.side_triangles, 3 * len(volume.triangles)))
+            base += len(volume.vertices)
+            first += 3 * len(volume.triangles)
+        vao = self._upload("volumes", np.concatenate(vertices), self.flat_program, "4f", ("in_position",),
+                           np.concatenate(indices))
+        return vao, ranges
+
+    # -- the frame -----------------------------------------------------------------------
+    def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
+               read_buffers: bool = True) -> Frame:
+        """Render one frame; ``read_buffers`` also reads depth and stencil back."""
+        started = time.perf_counter()
+        width, height = self.size
+        aspect = width / height
+        view, proj = camera.view(), camera.projection(aspect, options.depth_clamp)
+        view_proj = (proj @ view).astype(np.float32)
+
+        methods = choose_methods(options.technique, state, camera, aspect)
+        volumes = []
+        if methods:
+            for occluder in state.occluders:
+                capped = options.caps and methods[occluder.name] == "zfail"  # z-pass needs no caps
+                volumes.append(build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles,
+                                                   occluder.connectivity, state.light, caps=capped))
+        build_ms = (time.perf_counter() - started) * 1e3
+
+        passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp)
+        scene_vao, scene_count = self._upload_scene(state)
+        volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
+
+        self.target.clear(BACKGROUND)
+        self.scene_program["u_view_proj"].write(view_proj.T.copy())
+        self.scene_program["u_light"].value = tuple(state.light)
+        self.scene_program["u_eye"].value = tuple(camera.eye)
+        self.flat_program["u_view_proj"].write(view_proj.T.copy())
+        for state_pass in passes:
+            gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
+            if state_pass.draws == "scene":
+                self.scene_program["u_ambient_only"].value = int(state_pass.shading == "ambient")
+                scene_vao.render(moderngl.TRIANGLES, vertices=scene_count)
+            elif state_pass.draws.startswith("volumes:"):
+                wanted = state_pass.draws.split(":")[1]
+                self._set_flat(0.0, (0, 0, 0, 0))
+                for (first, sides, total), occluder in zip(volume_ranges, state.occluders):
+                    if methods[occluder.name] == wanted:
+                        volume_vao.render(moderngl.TRIANGLES, vertices=total if wanted == "zfail" else sides, first=first)
+            elif state_pass.draws == "volume_overlay":
+                self._set_flat(0.0, VOLUME_FRONT, VOLUME_BACK)
+                volume_vao.render(moderngl.TRIANGLES, vertices=volume_ranges[-1][0] + volume_ranges[-1][2])
+            elif state_pass.draws == "silhouettes":
+                self._draw_silhouettes(state, volumes)
+            elif state_pass.draws == "light":
+                self._set_flat(0.0, LIGHT_COLOR)
+                vao = self._upload("light", self._marker + np.r_[state.light, 0.0], self.flat_program, "4f", ("in_position",))
+                vao.render(moderngl.TRIANGLES, vertices=len(self._marker))
+        gl_stencil.reset(self.ctx)
+
+        # No pass after the volumes writes depth or stencil, so both read back as the
+        # volume pass left them. The one flip to top-row-first happens here.
+        color = np.flipud(self.target.read_color())
+        depth = np.flipud(self.target.read_depth()) if read_buffers else None
+        stencil = np.flipud(self.target.read_stencil()) if read_buffers else None
+        frame_ms = (time.perf_counter() - started) * 1e3
+        stats = FrameStats(
+            triangles=state.triangle_count,
+            silhouette_edges=sum(len(v.silhouette) for v in volumes),
+            volume_triangles=sum(len(v.triangles) for v in volumes),
+            methods=methods, build_ms=build_ms, frame_ms=frame_ms,
+        )
+        return Frame(color, depth, stencil, view, proj, state.light.copy(), state.occluder_triangles(),
+                     options.technique, any(v.near_cap_triangles for v in volumes), passes, stats, volumes)
+
+    def _set_flat(self, depth_bias: float, front, back=None) -> None:
+        self.flat_program["u_depth_bias"].value = depth_bias
+        self.flat_program["u_front_color"].value = front
+        self.flat_program["u_back_color"].value = back or front
+
+    def _draw_silhouettes(self, state: SceneState, volumes: list[ShadowVolume]) -> None:
+        segments = []
+        for occluder, volume in zip(state.occluders, volumes or [None] * len(state.occluders)):
+            if volume is None:  # technique "none": show the silhouettes all the same
+                volume = build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles, occluder.connectivity,
+                                             state.light, caps=False)
+            segments.append(occluder.mesh.positions[volume.silhouette.reshape(-1)])
+        points = np.concatenate(segments)
+        self._set_flat(2e-4, SILHOUETTE_COLOR)
+        vao = self._upload("silhouettes", np.column_stack([points, np.ones(len(points))]), self.flat_program, "4f",
+                           ("in_position",))
+        vao.render(moderngl.LINES, vertices=len(points))
+
+    def release(self) -> None:
+        for vao in self._arrays.values():
+            vao.release()
+        for buffer in self._buffers.values():
+            buffer.release()
+        self.scene_program.release()
+        self.flat_program.release()
+        self.target.release()

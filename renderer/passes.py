@@ -96,5 +96,5 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
     if "silhouettes" in overlays:
         passes.append(Pass("silhouettes", "silhouettes", "draw the silhouette edges the volumes are extruded from",
                            depth_write=False, depth_func="lequal", shading="flat"))
-    passes.append(Pass("light", "light", "mark the point light", shading="flat"))
+    passes.append(Pass("light", "light", "mark the point light", depth_write=False, shading="flat"))
     return passes

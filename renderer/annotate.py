@@ -40,8 +40,8 @@ def overlay_stencil(color: np.ndarray, stencil: np.ndarray, opacity: float = 0.6
 
 def _draw_legend(image: np.ndarray) -> None:
     height, width = image.shape[:2]
-    scale = max(0.35, min(width, height) / 1400)
-    box = int(18 * scale / 0.5)
+    scale = max(0.28, min(width, height) / 1400)
+    box = max(6, round(height / 32))
     title_width = cv2.getTextSize("stencil count", cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0]
     x0 = width - max(4 * box, title_width) - 10
     y = height - 8 - (len(HEAT_LEVELS) + 1) * (box + 4)
@@ -56,8 +56,8 @@ def _draw_legend(image: np.ndarray) -> None:
 def draw_info(image: np.ndarray, lines: list[str]) -> np.ndarray:
     """Small text in the top-left corner on a dark panel, one entry per line."""
     out = image.copy()
-    scale = max(0.35, min(out.shape[:2]) / 1400)
-    step = int(24 * scale / 0.5)
+    scale = max(0.28, min(out.shape[:2]) / 1400)
+    step = round(24 * scale / 0.5)
     width = max(cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0] for line in lines)
     _shade(out, (4, 4), (16 + width, 10 + step * len(lines)))
     for row, line in enumerate(lines):

@@ -6,6 +6,7 @@ the edges that meet are adjacent in the sorted order: O(n log n).
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,17 +77,28 @@ def build_connectivity(triangles: np.ndarray) -> Connectivity:
     )
 
 
-def build_connectivity_pairwise(triangles: np.ndarray) -> np.ndarray:
-    """The thesis' method, kept for the benchmark: compare each triangle with all others.
+class PairwiseTimeout(Exception):
+    """The pairwise method ran past its deadline; ``done`` is the share of edges it did."""
+
+    def __init__(self, done: float):
+        super().__init__(f"stopped after {done:.1%} of the edges")
+        self.done = done
+
+
+def build_connectivity_pairwise(triangles: np.ndarray, deadline: float | None = None) -> np.ndarray:
+    """The thesis' method, kept for the benchmark: compare each edge with all others.
 
     Returns the same ``twin`` array as :func:`build_connectivity` for a manifold mesh.
-    Each triangle's three edges are tested against every half-edge at once (numpy), so
-    this is the O(n^2) algorithm without Python's per-pair overhead.
+    Each half-edge is tested against every half-edge at once (numpy), so this is the
+    O(n^2) algorithm without Python's per-pair overhead. Past ``deadline`` (a
+    ``time.perf_counter()`` value) it raises :class:`PairwiseTimeout`.
     """
     triangles = np.asarray(triangles, dtype=np.int64)
     start, end = half_edges(triangles)
     twin = np.full(len(start), -1, dtype=np.int64)
     for h in range(len(start)):
+        if deadline is not None and h % 64 == 0 and time.perf_counter() > deadline:
+            raise PairwiseTimeout(h / len(start))
         if twin[h] >= 0:
             continue
         match = np.flatnonzero((start == end[h]) & (end == start[h]))

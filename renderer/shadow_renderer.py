@@ -158,8 +158,9 @@ class ShadowRenderer:
 
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
-               read_buffers: bool = True) -> Frame:
-        """Render one frame; ``read_buffers`` also reads depth and stencil back."""
+               read: str = "all") -> Frame:
+        """Render one frame and read back ``all`` buffers, the ``color`` only, or ``none``
+        (the benchmark: the GPU work is finished but nothing is copied back)."""
         started = time.perf_counter()
         width, height = self.size
         aspect = width / height
@@ -208,9 +209,14 @@ class ShadowRenderer:
 
         # No pass after the volumes writes depth or stencil, so both read back as the
         # volume pass left them. The one flip to top-row-first happens here.
-        color = np.flipud(self.target.read_color())
-        depth = np.flipud(self.target.read_depth()) if read_buffers else None
-        stencil = np.flipud(self.target.read_stencil()) if read_buffers else None
+        color = depth = stencil = None
+        if read == "none":
+            self.ctx.finish()
+        else:
+            color = np.flipud(self.target.read_color())
+        if read == "all":
+            depth = np.flipud(self.target.read_depth())
+            stencil = np.flipud(self.target.read_stencil())
         frame_ms = (time.perf_counter() - started) * 1e3
         stats = FrameStats(
             triangles=state.triangle_count,

@@ -1,4 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
-from app.commands import render
+from app.commands import bench, render
 
-COMMAND_MODULES = [render]
+COMMAND_MODULES = [render, bench]

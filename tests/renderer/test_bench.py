@@ -1,0 +1,31 @@
+"""The benchmark's report has what the README and later checks read from it."""
+from renderer import bench
+from renderer.passes import TECHNIQUES
+
+
+def test_frame_times_cover_every_technique(gl_context):
+    results = bench.frame_times(gl_context, size=(64, 48), frames=2, warmup=1, precision=6)
+    assert set(results["frame_ms"]) == set(TECHNIQUES)
+    assert set(results["build_ms"]) == set(TECHNIQUES) - {"none"}
+    assert all(ms > 0 for ms in results["frame_ms"].values())
+
+
+def test_pairwise_connectivity_stops_at_its_limit_and_is_estimated():
+    results = bench.connectivity_times(precisions=(4, 40, 60), pairwise_limit_s=0.0)
+    assert list(results["connectivity_s"]) == ["32", "3200", "7200"]
+    assert results["connectivity_pairwise_s"] == {"32": None, "3200": None, "7200": None}
+    assert results["connectivity_pairwise_estimate_s"] == {}  # stopped before any edge: nothing to extrapolate
+
+
+def test_table_reports_the_targets():
+    results = {"size": [800, 600], "frames": 3, "renderer": "test",
+               "frame_ms": {"none": 2.0, "zpass": 5.0, "zfail": 6.0, "auto": 7.0},
+               "build_ms": {"zpass": 1.0, "zfail": 1.0, "auto": 1.0},
+               "connectivity_s": {"1058": 0.001, "1002528": 2.5},
+               "connectivity_pairwise_s": {"1058": 0.01, "1002528": None},
+               "connectivity_pairwise_estimate_s": {}}
+    results["ratios"] = {t: results["frame_ms"][t] / 2.0 for t in TECHNIQUES}
+    text = bench.table(results)
+    assert "zfail <= 4x none: 3.00x ok" in text
+    assert "auto <= zfail: 3.50x vs 3.00x MISSED" in text
+    assert "1,002,528 triangles <= 2 s: 2.500 s MISSED" in text

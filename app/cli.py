@@ -10,13 +10,10 @@ import os
 import sys
 
 from app.commands import COMMAND_MODULES
+from app.errors import CliError
 from renderer.context import ContextError
 
 USAGE_ERROR = 2
-
-
-class CliError(Exception):
-    """A problem with what the user asked for; printed as one line."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -36,10 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
-    if args.command is None:
-        parser.print_help()
-        return USAGE_ERROR
+    argv = sys.argv[1:] if argv is None else argv
+    # No command opens the study app, as a desktop user expects.
+    args = parser.parse_args(argv or ["gui"])
     try:
         return args.run(args) or 0
     except (CliError, ValueError, OSError, ContextError) as exc:

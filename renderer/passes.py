@@ -21,7 +21,9 @@ class StencilOps:
     depth_pass: str = "keep"
 
     def __str__(self) -> str:
-        return f"sfail={self.stencil_fail} zfail={self.depth_fail} zpass={self.depth_pass}"
+        changes = [f"{when} {op}" for when, op in (("stencil fail", self.stencil_fail), ("depth fail", self.depth_fail),
+                                                   ("depth pass", self.depth_pass)) if op != "keep"]
+        return ", ".join(changes) or "keep"
 
 
 KEEP = StencilOps()
@@ -47,7 +49,7 @@ class Pass:
     def stencil_summary(self) -> str:
         if self.stencil_func is None:
             return "off"
-        test = f"{self.stencil_func} {self.stencil_ref}"
+        test = "always" if self.stencil_func == "always" else f"{self.stencil_func} {self.stencil_ref}"
         if self.front == self.back == KEEP:
             return f"test {test}"
         return f"test {test}; front: {self.front}; back: {self.back}"

@@ -1,4 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
-from app.commands import bench, render
+from app.commands import bench, gui, render
 
-COMMAND_MODULES = [render, bench]
+COMMAND_MODULES = [render, bench, gui]

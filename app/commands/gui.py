@@ -1,0 +1,29 @@
+"""``visilab gui``: the study app (``visilab`` with no arguments opens it too)."""
+from __future__ import annotations
+
+from app.commands import arguments
+
+LABS = ("render", "localize")
+
+
+def add_gui_arguments(parser) -> None:
+    parser.add_argument("--lab", choices=LABS, help="open one lab full-window (for a projector)")
+    parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
+    parser.add_argument("--font-scale", type=arguments.finite_float, default=1.0, help="larger text for a projector")
+    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",
+                        help="run --frames frames, save what the window shows (and a .json of its state) and exit")
+    parser.add_argument("--frames", type=arguments.positive_int, default=30, help="frames before the screenshot")
+
+
+def register(commands) -> None:
+    parser = commands.add_parser("gui", help="open the study app", description=__doc__)
+    add_gui_arguments(parser)
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from app.gui import GuiOptions, run as run_gui
+
+    labs = (args.lab,) if args.lab else LABS
+    return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
+                              font_scale=args.font_scale))

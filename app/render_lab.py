@@ -1,0 +1,158 @@
+"""The rendering lab's live state, without any window: what the panel and the GLFW
+window drive, and what the tests check.
+
+Time advances by the caller's ``dt`` (or a fixed step in screenshot runs), so a
+frame is reproducible from the state alone.
+"""
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from renderer.annotate import compose
+from renderer.camera import Camera, preset_camera
+from renderer.passes import TECHNIQUES, Pass
+from renderer.scene import DEFAULT_LIGHT, Scene
+from renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+
+FRAME_HISTORY = 240
+
+
+@dataclass
+class Orbit:
+    """A camera orbiting a target: the drag turns it, the wheel moves it closer."""
+
+    target: np.ndarray
+    distance: float
+    yaw: float  # radians about +y
+    pitch: float  # radians above the horizon
+
+    @classmethod
+    def from_camera(cls, camera: Camera) -> "Orbit":
+        offset = np.asarray(camera.eye, float) - np.asarray(camera.target, float)
+        distance = float(np.linalg.norm(offset))
+        return cls(np.asarray(camera.target, float), distance, float(np.arctan2(offset[0], offset[2])),
+                   float(np.arcsin(np.clip(offset[1] / distance, -1, 1))))
+
+    def camera(self) -> Camera:
+        direction = np.array([np.cos(self.pitch) * np.sin(self.yaw), np.sin(self.pitch),
+                              np.cos(self.pitch) * np.cos(self.yaw)])
+        return Camera(eye=tuple(self.target + self.distance * direction), target=tuple(self.target))
+
+
+@dataclass
+class RenderLab:
+    """Everything the rendering-lab panel shows and changes."""
+
+    size: tuple[int, int] = (640, 480)
+    technique: str = "zfail"
+    caps: bool = True
+    overlays: set = field(default_factory=set)
+    precision: int = 24
+    time: float = 0.0
+    speed: float = 1.0
+    paused: bool = False
+    light: np.ndarray = field(default_factory=lambda: DEFAULT_LIGHT.copy())
+    preset: str | None = "overview"  # None once the user has moved the camera
+    orbit: Orbit | None = None
+    frame_ms: deque = field(default_factory=lambda: deque(maxlen=FRAME_HISTORY))
+
+    def __post_init__(self):
+        self._scene = Scene(self.precision)
+        self._renderer: ShadowRenderer | None = None
+        self.last_frame: Frame | None = None
+
+    # -- what the controls do ------------------------------------------------------------
+    def advance(self, dt: float) -> None:
+        if not self.paused:
+            self.time += dt * self.speed
+
+    def step(self, dt: float = 1 / 30) -> None:
+        """One frame forward, also while paused."""
+        self.time += dt * max(self.speed, 0.05)
+
+    def set_technique(self, technique: str) -> None:
+        if technique not in TECHNIQUES:
+            raise ValueError(f"unknown technique {technique!r}")
+        self.technique = technique
+
+    def toggle_overlay(self, name: str, on: bool) -> None:
+        (self.overlays.add if on else self.overlays.discard)(name)
+
+    def set_precision(self, precision: int) -> None:
+        if precision != self.precision:
+            self.precision = precision
+            self._scene = Scene(precision)
+
+    def set_preset(self, name: str) -> None:
+        preset_camera(name, self._scene, self._scene.at(self.time, self.light))  # refuse an unknown name now
+        self.preset, self.orbit = name, None
+
+    def move_light(self, dy: float = 0.0, position=None) -> None:
+        light = np.asarray(position, float) if position is not None else self.light + [0.0, dy, 0.0]
+        self.light = np.clip(light, [-8.5, 0.3, -8.5], [8.5, 8.7, 8.5])
+
+    def drag(self, dx_pixels: float, dy_pixels: float) -> None:
+        """Orbit the camera: a full drag across the image turns it half a circle."""
+        orbit = self._free_orbit()
+        orbit.yaw -= np.pi * dx_pixels / self.size[0]
+        orbit.pitch = float(np.clip(orbit.pitch + np.pi / 2 * dy_pixels / self.size[1], -1.45, 1.45))
+
+    def zoom(self, steps: float) -> None:
+        orbit = self._free_orbit()
+        orbit.distance = float(np.clip(orbit.distance * 0.9 ** steps, 0.5, 30.0))
+
+    def _free_orbit(self) -> Orbit:
+        if self.orbit is None:
+            self.orbit = Orbit.from_camera(self.camera())
+            self.preset = None
+        return self.orbit
+
+    # -- what is shown -------------------------------------------------------------------
+    def camera(self) -> Camera:
+        if self.orbit is not None:
+            return self.orbit.camera()
+        return preset_camera(self.preset, self._scene, self._scene.at(self.time, self.light))
+
+    def options(self) -> RenderOptions:
+        return RenderOptions(self.technique, self.caps, frozenset(self.overlays))
+
+    def render(self, ctx) -> np.ndarray:
+        """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""
+        if self._renderer is None or self._renderer.size != self.size:
+            if self._renderer is not None:
+                self._renderer.release()
+            self._renderer = ShadowRenderer(ctx, self.size)
+        state = self._scene.at(self.time, self.light)
+        needs_stencil = "stencil" in self.overlays
+        frame = self._renderer.render(state, self.camera(), self.options(), read="all" if needs_stencil else "color")
+        self.last_frame = frame
+        self.frame_ms.append(frame.stats.frame_ms)
+        return compose(frame, self.overlays, info=False)
+
+    def passes_table(self) -> list[tuple[str, str, str, str, str]]:
+        """(pass, draws, writes, depth test, stencil) rows for the last frame."""
+        if self.last_frame is None:
+            return []
+        return [pass_row(p) for p in self.last_frame.passes]
+
+    def release(self) -> None:
+        if self._renderer is not None:
+            self._renderer.release()
+            self._renderer = None
+
+
+def pass_row(state: Pass) -> tuple[str, str, str, str, str]:
+    writes = ", ".join(w for w, on in (("colour", state.color_write), ("depth", state.depth_write)) if on) or "none"
+    cull = {"none": "both faces", "back": "front faces", "front": "back faces"}[state.cull]
+    depth = f"{state.depth_func}, {cull}"
+    return state.name, state.draws.replace("volumes:", "volumes, "), writes, depth, state.stencil_summary()
+
+
+def copy_state(lab: RenderLab, **changes) -> RenderLab:
+    """A lab with the same view of the scene (for rendering the same state offscreen)."""
+    twin = replace(lab, overlays=set(lab.overlays), frame_ms=deque(maxlen=FRAME_HISTORY), **changes)
+    twin.orbit = lab.orbit
+    return twin

@@ -1,0 +1,133 @@
+"""The rendering lab's Dear PyGui panel: the live frame and the controls around it."""
+from __future__ import annotations
+
+import dearpygui.dearpygui as dpg
+import numpy as np
+
+from app.help_text import RENDER_HELP
+from app.render_lab import RenderLab
+from renderer.passes import TECHNIQUES
+
+TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none"}
+CONTROLS_WIDTH = 230
+
+
+def with_help(item, key: str):
+    with dpg.tooltip(item):
+        dpg.add_text(RENDER_HELP[key])
+    return item
+
+
+def rgba_float(image: np.ndarray) -> np.ndarray:
+    """(H, W, 3) uint8 to the flat float RGBA Dear PyGui's raw textures take."""
+    rgba = np.empty(image.shape[:2] + (4,), np.float32)
+    rgba[..., :3] = image
+    rgba[..., :3] *= 1 / 255
+    rgba[..., 3] = 1.0
+    return rgba.reshape(-1)
+
+
+class RenderPanel:
+    def __init__(self, lab: RenderLab, parent, texture_registry):
+        self.lab = lab
+        self._registry = texture_registry
+        self._passes_shown = None
+        self._last_mouse = None
+        width, height = lab.size
+        self.texture = dpg.add_raw_texture(width, height, np.zeros(width * height * 4, np.float32),
+                                           format=dpg.mvFormat_Float_rgba, parent=texture_registry)
+        with dpg.group(horizontal=True, parent=parent):
+            with dpg.group():
+                self.image = with_help(dpg.add_image(self.texture), "image")
+                self.counts = dpg.add_text("")
+                with dpg.group() as plot_group:  # plots take no tooltips; their group does
+                    with dpg.plot(height=110, width=width, no_menus=True, no_box_select=True):
+                        self.x_axis = dpg.add_plot_axis(dpg.mvXAxis, no_tick_labels=True)
+                        with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
+                            self.series = dpg.add_line_series([], [])
+                with_help(plot_group, "frame_time")
+            with dpg.group(width=CONTROLS_WIDTH - 20):
+                self._controls()
+        with dpg.group(parent=parent) as table_group:
+            dpg.add_text("Passes of this frame")
+            with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True, resizable=True) as self.table:
+                for column in ("pass", "draws", "writes", "depth test", "stencil"):
+                    dpg.add_table_column(label=column)
+        with_help(table_group, "passes")
+        with dpg.handler_registry():
+            dpg.add_mouse_wheel_handler(callback=self._on_wheel)
+
+    def _controls(self) -> None:
+        lab = self.lab
+        dpg.add_text("Technique")
+        with_help(dpg.add_radio_button([TECHNIQUE_LABELS[t] for t in TECHNIQUES], default_value=TECHNIQUE_LABELS[lab.technique],
+                                       callback=lambda s, v: lab.set_technique(_technique_from_label(v))), "technique")
+        with_help(dpg.add_checkbox(label="caps", default_value=lab.caps, callback=lambda s, v: setattr(lab, "caps", v)), "caps")
+        dpg.add_separator()
+        dpg.add_text("Show")
+        for name in ("silhouettes", "volumes", "stencil"):
+            label = {"stencil": "stencil counts"}.get(name, name)
+            with_help(dpg.add_checkbox(label=label, default_value=name in lab.overlays,
+                                       callback=lambda s, v, n=name: lab.toggle_overlay(n, v)), name)
+        dpg.add_separator()
+        with dpg.group(horizontal=True):
+            self.pause_button = with_help(dpg.add_button(label="pause", callback=self._toggle_pause), "pause")
+            with_help(dpg.add_button(label="step", callback=lambda: lab.step()), "step")
+        with_help(dpg.add_slider_float(label="speed", default_value=lab.speed, min_value=0.0, max_value=3.0,
+                                       callback=lambda s, v: setattr(lab, "speed", v)), "speed")
+        with_help(dpg.add_slider_float(label="light y", default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
+                                       callback=lambda s, v: lab.move_light(position=[lab.light[0], v, lab.light[2]])), "light")
+        with_help(dpg.add_slider_int(label="precision", default_value=lab.precision, min_value=3, max_value=96,
+                                     callback=lambda s, v: lab.set_precision(v)), "precision")
+        dpg.add_separator()
+        dpg.add_text("Camera")
+        with dpg.group(horizontal=True):
+            with_help(dpg.add_button(label="overview", callback=lambda: lab.set_preset("overview")), "overview")
+            with_help(dpg.add_button(label="eye inside", callback=lambda: lab.set_preset("inside")), "inside")
+
+    def _toggle_pause(self) -> None:
+        self.lab.paused = not self.lab.paused
+        dpg.configure_item(self.pause_button, label="play" if self.lab.paused else "pause")
+
+    def _on_wheel(self, sender, delta) -> None:
+        if dpg.is_item_hovered(self.image):
+            self.lab.zoom(delta)
+
+    def _poll_drag(self) -> None:
+        mouse = dpg.get_mouse_pos(local=False)
+        dragging = dpg.is_mouse_button_down(dpg.mvMouseButton_Left)
+        if dragging and self._last_mouse is not None:
+            self.lab.drag(mouse[0] - self._last_mouse[0], mouse[1] - self._last_mouse[1])
+        self._last_mouse = mouse if dragging and (self._last_mouse is not None or dpg.is_item_hovered(self.image)) else None
+
+    def update(self, ctx, dt: float) -> None:
+        """Advance, render, and show the new frame and its numbers."""
+        self._poll_drag()
+        self.lab.advance(dt)
+        dpg.set_value(self.texture, rgba_float(self.lab.render(ctx)))
+        stats = self.lab.last_frame.stats
+        dpg.set_value(self.counts, f"t = {self.lab.time:6.2f} s   triangles {stats.triangles}   "
+                                   f"silhouette edges {stats.silhouette_edges}   frame {stats.frame_ms:5.1f} ms")
+        history = list(self.lab.frame_ms)
+        dpg.set_value(self.series, [list(range(len(history))), history])
+        dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)
+        dpg.set_axis_limits(self.y_axis, 0, max(10.0, 1.2 * max(history)))
+        rows = self.lab.passes_table()
+        if rows != self._passes_shown:
+            dpg.delete_item(self.table, children_only=True, slot=1)
+            for row, state in zip(rows, self.lab.last_frame.passes):
+                with dpg.table_row(parent=self.table):
+                    with dpg.tooltip(dpg.add_text(row[0])):  # the pass' name explains its purpose
+                        dpg.add_text(state.purpose)
+                    for cell in row[1:]:
+                        dpg.add_text(cell)
+            self._passes_shown = rows
+
+    def image_rect(self) -> list[int]:
+        """Where the lab's picture is in the viewport: x, y, width, height."""
+        x, y = dpg.get_item_rect_min(self.image)
+        return [int(x), int(y), *self.lab.size]
+
+
+def _technique_from_label(label: str) -> str:
+    return {v: k for k, v in TECHNIQUE_LABELS.items()}[label]

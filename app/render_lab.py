@@ -7,7 +7,7 @@ frame is reproducible from the state alone.
 from __future__ import annotations
 
 from collections import deque
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -121,16 +121,23 @@ class RenderLab:
 
     def render(self, ctx) -> np.ndarray:
         """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""
+        frame = self.render_frame(ctx, read="all" if "stencil" in self.overlays else "color")
+        return compose(frame, self.overlays, info=False)
+
+    def render_frame(self, ctx, read: str) -> Frame:
+        """Render the current state into the lab's framebuffer (see ``show_on``)."""
         if self._renderer is None or self._renderer.size != self.size:
             if self._renderer is not None:
                 self._renderer.release()
             self._renderer = ShadowRenderer(ctx, self.size)
-        state = self._scene.at(self.time, self.light)
-        needs_stencil = "stencil" in self.overlays
-        frame = self._renderer.render(state, self.camera(), self.options(), read="all" if needs_stencil else "color")
+        frame = self._renderer.render(self._scene.at(self.time, self.light), self.camera(), self.options(), read=read)
         self.last_frame = frame
         self.frame_ms.append(frame.stats.frame_ms)
-        return compose(frame, self.overlays, info=False)
+        return frame
+
+    def show_on(self, screen) -> None:
+        """Copy the last frame to ``screen`` on the GPU."""
+        self._renderer.target.blit_color(screen)
 
     def passes_table(self) -> list[tuple[str, str, str, str, str]]:
         """(pass, draws, writes, depth test, stencil) rows for the last frame."""
@@ -149,10 +156,3 @@ def pass_row(state: Pass) -> tuple[str, str, str, str, str]:
     cull = {"none": "both faces", "back": "front faces", "front": "back faces"}[state.cull]
     depth = f"{state.depth_func}, {cull}"
     return state.name, state.draws.replace("volumes:", "volumes, "), writes, depth, state.stencil_summary()
-
-
-def copy_state(lab: RenderLab, **changes) -> RenderLab:
-    """A lab with the same view of the scene (for rendering the same state offscreen)."""
-    twin = replace(lab, overlays=set(lab.overlays), frame_ms=deque(maxlen=FRAME_HISTORY), **changes)
-    twin.orbit = lab.orbit
-    return twin

@@ -53,11 +53,15 @@ def _draw_legend(image: np.ndarray) -> None:
         _text(image, label, (x0 + box + 6, y + box - 3), scale)
 
 
-def draw_info(image: np.ndarray, lines: list[str]) -> np.ndarray:
+def line_height(scale: float) -> int:
+    return round(24 * scale / 0.5)
+
+
+def draw_info(image: np.ndarray, lines: list[str], scale: float | None = None) -> np.ndarray:
     """Small text in the top-left corner on a dark panel, one entry per line."""
     out = image.copy()
-    scale = max(0.28, min(out.shape[:2]) / 1400)
-    step = round(24 * scale / 0.5)
+    scale = scale or max(0.28, min(out.shape[:2]) / 1400)
+    step = line_height(scale)
     width = max(cv2.getTextSize(line, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)[0][0] for line in lines)
     _shade(out, (4, 4), (16 + width, 10 + step * len(lines)))
     for row, line in enumerate(lines):

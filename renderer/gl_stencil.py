@@ -68,11 +68,29 @@ class StencilFramebuffer:
         data = GL.glReadPixels(0, 0, self.size[0], self.size[1], GL.GL_STENCIL_INDEX, GL.GL_UNSIGNED_BYTE)
         return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0])
 
+    def blit_color(self, screen: moderngl.Framebuffer) -> None:
+        """Copy the colour to ``screen`` (same size) on the GPU. ModernGL's copy_framebuffer
+        also copies depth, which fails between different depth formats."""
+        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._glo)
+        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, screen.glo)
+        width, height = self.size
+        GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
+
     def release(self) -> None:
         self.fbo.release()
         GL.glDeleteFramebuffers(1, [self._glo])
         GL.glDeleteRenderbuffers(1, [self._depth_stencil])
         self.color.release()
+
+
+def read_screen(size: tuple[int, int]) -> np.ndarray:
+    """The window's back buffer as (H, W, 3) uint8, bottom row first. ModernGL's
+    ``ctx.screen.read`` selects a colour attachment, which the default framebuffer lacks."""
+    GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+    GL.glReadBuffer(GL.GL_BACK)
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+    data = GL.glReadPixels(0, 0, size[0], size[1], GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
+    return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 3)
 
 
 def apply(ctx: moderngl.Context, fbo: moderngl.Framebuffer, state: Pass) -> None:

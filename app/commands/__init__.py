@@ -1,4 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
-from app.commands import bench, gui, render
+from app.commands import bench, gui, render, window
 
-COMMAND_MODULES = [render, bench, gui]
+COMMAND_MODULES = [render, bench, gui, window]

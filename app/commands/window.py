@@ -1,0 +1,28 @@
+"""``visilab window``: the rendering lab alone, full frame rate, keyboard-driven."""
+from __future__ import annotations
+
+from app.commands import arguments
+
+
+def register(commands) -> None:
+    parser = commands.add_parser("window", help="the rendering lab in a window of its own (keys on screen)",
+                                 description=__doc__)
+    parser.add_argument("--size", type=arguments.size, default=(1280, 720), metavar="WxH")
+    parser.add_argument("--frames", type=arguments.positive_int, help="close after this many frames")
+    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",
+                        help="save the last frame (with --frames; animation steps 1/30 s a frame)")
+    parser.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from app.errors import CliError
+    from app.window import Window
+
+    if args.screenshot and not args.frames:
+        raise CliError("--screenshot needs --frames N")
+    window = Window(args.size)
+    try:
+        window.run(frames=args.frames, screenshot=args.screenshot, step=1 / 30 if args.screenshot else None)
+    finally:
+        window.close()
+    return 0

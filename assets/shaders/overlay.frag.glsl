@@ -1,0 +1,8 @@
+#version 330
+uniform sampler2D u_image;  // rows uploaded top row first
+in vec2 v_uv;
+out vec4 f_color;
+
+void main() {
+    f_color = texture(u_image, v_uv);
+}

@@ -1,0 +1,81 @@
+"""The rendering lab's controls, without a window."""
+import numpy as np
+import pytest
+
+from app.render_lab import RenderLab, pass_row
+from app.window import KEYS, handle_key, hud_lines
+from renderer.camera import preset_camera
+from renderer.passes import TECHNIQUES, frame_passes
+
+
+def test_time_advances_unless_paused_and_step_always_moves():
+    lab = RenderLab(precision=4)
+    lab.advance(0.5)
+    assert lab.time == pytest.approx(0.5)
+    lab.paused = True
+    lab.advance(0.5)
+    assert lab.time == pytest.approx(0.5)
+    lab.step()
+    assert lab.time == pytest.approx(0.5 + 1 / 30)
+
+
+def test_dragging_orbits_around_the_target_keeping_the_distance():
+    lab = RenderLab(precision=4)
+    before = lab.camera()
+    lab.drag(lab.size[0] / 2, 0)  # half the image across: a quarter turn
+    after = lab.camera()
+    assert lab.preset is None
+    assert np.allclose(after.target, before.target)
+    offset_before = np.subtract(before.eye, before.target)
+    offset_after = np.subtract(after.eye, after.target)
+    assert np.linalg.norm(offset_after) == pytest.approx(np.linalg.norm(offset_before))
+    horizontal = offset_before[[0, 2]] @ offset_after[[0, 2]]
+    assert horizontal == pytest.approx(0, abs=1e-6)
+
+
+def test_zoom_moves_closer_and_presets_take_the_camera_back():
+    lab = RenderLab(precision=4)
+    start = np.linalg.norm(np.subtract(lab.camera().eye, lab.camera().target))
+    lab.zoom(2)
+    closer = np.linalg.norm(np.subtract(lab.camera().eye, lab.camera().target))
+    assert closer == pytest.approx(start * 0.81)
+    lab.set_preset("overview")
+    assert lab.camera() == preset_camera("overview", lab._scene, lab._scene.at(lab.time))
+    with pytest.raises(ValueError, match="unknown camera preset"):
+        lab.set_preset("sideways")
+
+
+def test_keys_cycle_the_technique_and_toggle_what_they_name():
+    lab = RenderLab(precision=4)
+    seen = [lab.technique]
+    for _ in TECHNIQUES:
+        assert handle_key(lab, "t")
+        seen.append(lab.technique)
+    assert set(seen) == set(TECHNIQUES) and seen[-1] == seen[0]
+    handle_key(lab, "c")
+    handle_key(lab, "h")
+    handle_key(lab, "space")
+    handle_key(lab, "up")
+    assert (lab.caps, lab.overlays, lab.paused) == (False, {"stencil"}, True)
+    assert lab.light[1] == pytest.approx(3.45)
+    handle_key(lab, "2")
+    assert lab.preset == "inside"
+    assert handle_key(lab, "escape") is False
+    assert all(key in " ".join(hud_lines(lab, 30.0)) for key, _ in KEYS)
+
+
+def test_passes_table_names_the_stencil_operations():
+    rows = [pass_row(p) for p in frame_passes("zfail", {"zfail"})]
+    volume = next(r for r in rows if r[0] == "volumes (zfail)")
+    assert volume[2] == "none"  # no colour or depth writes
+    assert "front: depth fail decr_wrap" in volume[4] and "back: depth fail incr_wrap" in volume[4]
+    lit = next(r for r in rows if r[0] == "lit")
+    assert lit[4] == "test equal 0"
+
+
+def test_lab_renders_what_it_says(gl_context):
+    lab = RenderLab(size=(64, 48), precision=6, overlays={"stencil"})
+    image = lab.render(gl_context)
+    assert image.shape == (48, 64, 3)
+    assert lab.last_frame.stencil is not None and lab.passes_table()[0][0] == "ambient"
+    lab.release()

@@ -12,9 +12,12 @@ TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none"
 CONTROLS_WIDTH = 230
 
 
-def with_help(item, key: str):
-    with dpg.tooltip(item):
-        dpg.add_text(RENDER_HELP[key])
+TOOLTIP_DELAY = {"seconds": 0.3}  # screenshot runs set it out of reach: no help popping up in pictures
+
+
+def with_help(item, key: str, texts: dict = RENDER_HELP):
+    with dpg.tooltip(item, delay=TOOLTIP_DELAY["seconds"]):
+        dpg.add_text(texts[key])
     return item
 
 
@@ -41,7 +44,7 @@ class RenderPanel:
                 self.image = with_help(dpg.add_image(self.texture), "image")
                 self.counts = dpg.add_text("")
                 with dpg.group() as plot_group:  # plots take no tooltips; their group does
-                    with dpg.plot(height=110, width=width, no_menus=True, no_box_select=True):
+                    with dpg.plot(height=110, width=width, no_menus=True, no_box_select=True) as self.plot:
                         self.x_axis = dpg.add_plot_axis(dpg.mvXAxis, no_tick_labels=True)
                         with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
                             self.series = dpg.add_line_series([], [])
@@ -85,6 +88,18 @@ class RenderPanel:
             with_help(dpg.add_button(label="overview", callback=lambda: lab.set_preset("overview")), "overview")
             with_help(dpg.add_button(label="eye inside", callback=lambda: lab.set_preset("inside")), "inside")
 
+    def resize(self, size: tuple[int, int]) -> None:
+        """Give the picture a new size (the window was resized)."""
+        if tuple(size) == tuple(self.lab.size):
+            return
+        self.lab.size = tuple(size)
+        old = self.texture
+        self.texture = dpg.add_raw_texture(size[0], size[1], np.zeros(size[0] * size[1] * 4, np.float32),
+                                           format=dpg.mvFormat_Float_rgba, parent=self._registry)
+        dpg.configure_item(self.image, texture_tag=self.texture, width=size[0], height=size[1])
+        dpg.configure_item(self.plot, width=size[0])
+        dpg.delete_item(old)
+
     def _toggle_pause(self) -> None:
         self.lab.paused = not self.lab.paused
         dpg.configure_item(self.pause_button, label="play" if self.lab.paused else "pause")
@@ -117,7 +132,7 @@ class RenderPanel:
             dpg.delete_item(self.table, children_only=True, slot=1)
             for row, state in zip(rows, self.lab.last_frame.passes):
                 with dpg.table_row(parent=self.table):
-                    with dpg.tooltip(dpg.add_text(row[0])):  # the pass' name explains its purpose
+                    with dpg.tooltip(dpg.add_text(row[0]), delay=TOOLTIP_DELAY["seconds"]):  # the name explains the purpose
                         dpg.add_text(state.purpose)
                     for cell in row[1:]:
                         dpg.add_text(cell)

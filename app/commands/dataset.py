@@ -1,0 +1,75 @@
+"""``visilab dataset synth``: render the synthetic library (map and query traversals)."""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from app.commands.arguments import positive_int, size
+
+
+def register(subparsers) -> None:
+    dataset = subparsers.add_parser("dataset", help="make datasets for the localisation lab",
+                                    description="Make datasets for the localisation lab.")
+    actions = dataset.add_subparsers(dest="action", metavar="ACTION", parser_class=type(dataset))
+    dataset.set_defaults(run=lambda args: _missing_action(dataset))
+    synth = actions.add_parser(
+        "synth", help="render the synthetic indoor library",
+        description="Render two traversals (map, query) of a robot route through a synthetic library: "
+                    "DIR/map/ and DIR/query/ with NNNNNN.png, poses.csv, metadata.json, and DIR/metadata.json.")
+    synth.add_argument("--out", required=True, metavar="DIR", help="folder to create (must not exist, or be empty)")
+    synth.add_argument("--frames", type=frames, default=500, metavar="N", help="frames per traversal (default 500)")
+    synth.add_argument("--size", type=size, default=(320, 240), metavar="WxH", help="image size (default 320x240)")
+    synth.add_argument("--seed", type=seed, default=0, metavar="S", help="random seed (default 0)")
+    synth.add_argument("--set", dest="overrides", action="append", default=[], type=knob, metavar="KNOB=VALUE",
+                       help="set a data knob, e.g. library.aisles=6, library.repetition=0.9, "
+                            "query.lateral_offset=0.3, query_lighting.lights_off=0.5 (repeatable)")
+    synth.add_argument("--force", action="store_true", help="replace DIR if it exists")
+    synth.set_defaults(run=run_synth)
+
+
+def run_synth(args) -> int:
+    from tqdm import tqdm
+
+    from localization.synthetic import SynthConfig, with_overrides, write_dataset
+
+    config = with_overrides(SynthConfig(seed=args.seed, frames=args.frames, size=args.size), dict(args.overrides))
+    start = time.perf_counter()
+    with tqdm(total=2 * config.frames, desc="rendering", unit="frame", file=sys.stderr, dynamic_ncols=True) as bar:
+        def progress(done, total):
+            bar.update(done - bar.n)
+
+        out = write_dataset(args.out, config, progress, overwrite=args.force)
+    print(f"wrote {out} (2 x {config.frames} frames at {config.size[0]}x{config.size[1]}, seed {config.seed}) "
+          f"in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    return 0
+
+
+def frames(text: str) -> int:
+    value = positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"a traversal needs at least 2 frames, got {value}")
+    return value
+
+
+def seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if not 0 <= value < 2**63:
+        raise argparse.ArgumentTypeError(f"seed must be in 0..2^63-1, got {value}")
+    return value
+
+
+def knob(text: str) -> tuple[str, str]:
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip() or not value.strip():
+        raise argparse.ArgumentTypeError(f"expected KNOB=VALUE like library.aisles=6, got {text!r}")
+    return name.strip(), value.strip()
+
+
+def _missing_action(parser) -> int:
+    parser.print_usage(sys.stderr)
+    print(f"{parser.prog}: error: choose an action: synth", file=sys.stderr)
+    return 2

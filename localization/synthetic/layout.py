@@ -1,0 +1,364 @@
+"""The library floor as plain data: shelf rows, aisles, corridors, lights, landmarks and props.
+
+No GL here. Every random choice comes from the ``numpy.random.Generator`` passed in,
+so a seed fixes the whole floor.
+
+World frame: metres, ``x`` across the aisles (east), ``y`` along them (north),
+``z`` up; the floor is ``z = 0``. Shelf rows run along ``y``; aisle ``a`` lies
+between row ``a`` and row ``a + 1``; a south and a north corridor cross all
+aisles at their ends.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields, replace
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class LibraryParams:
+    """The knobs of the floor plan (all lengths in metres).
+
+    Parameters
+    ----------
+    aisles : int
+        Number of aisles (an even number makes the route's loop revisit aisle 0
+        in the direction it was first driven).
+    bays_per_row : int
+        Shelf bays along each row; the aisle length is ``bays_per_row * bay_width``.
+    repetition : float in [0, 1]
+        Probability that a shelf bay shows one of a small pool of bay textures that
+        recur at the same place in every aisle (perceptual aliasing); otherwise the
+        bay gets its own books.
+    pool_size : int
+        Number of bay textures in that shared pool.
+    landmark_density : float in [0, 1]
+        Probability that each landmark slot (a spot on the end walls, a corridor spot)
+        holds a poster, window, clock, plant, cart...; the aisle signs are always there.
+    aisle_signs : bool
+        Hang a sign with the aisle number over both ends of each aisle.
+    """
+
+    aisles: int = 4
+    bays_per_row: int = 5
+    bay_width: float = 1.0
+    aisle_width: float = 1.5
+    shelf_depth: float = 0.6
+    shelf_height: float = 2.0
+    shelf_levels: int = 5
+    corridor_width: float = 2.4
+    ceiling_height: float = 3.0
+    repetition: float = 0.75
+    pool_size: int = 4
+    landmark_density: float = 0.6
+    aisle_signs: bool = True
+
+    def __post_init__(self):
+        _check(self.aisles >= 1, f"aisles must be at least 1, got {self.aisles}")
+        _check(self.bays_per_row >= 1, f"bays_per_row must be at least 1, got {self.bays_per_row}")
+        _check(self.shelf_levels >= 1, f"shelf_levels must be at least 1, got {self.shelf_levels}")
+        _check(self.pool_size >= 1, f"pool_size must be at least 1, got {self.pool_size}")
+        for name in ("bay_width", "aisle_width", "shelf_depth", "shelf_height", "corridor_width"):
+            _check(getattr(self, name) > 0, f"{name} must be positive, got {getattr(self, name)}")
+        _check(self.aisle_width >= 0.8, f"aisle_width must be at least 0.8 m for the robot, got {self.aisle_width}")
+        _check(self.corridor_width >= 1.8, f"corridor_width must be at least 1.8 m, got {self.corridor_width}")
+        _check(self.ceiling_height > self.shelf_height + 0.4,
+               f"ceiling_height must clear the shelves by 0.4 m, got {self.ceiling_height}")
+        for name in ("repetition", "landmark_density"):
+            _check(0.0 <= getattr(self, name) <= 1.0, f"{name} must be in [0, 1], got {getattr(self, name)}")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "LibraryParams":
+        return cls(**_known(cls, data))
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An axis-aligned rectangle of floor, ``x0 <= x <= x1`` and ``y0 <= y <= y1``."""
+
+    x0: float
+    x1: float
+    y0: float
+    y1: float
+
+    def contains(self, x, y, margin: float = 0.0):
+        x, y = np.asarray(x), np.asarray(y)
+        return (x >= self.x0 + margin) & (x <= self.x1 - margin) & (y >= self.y0 + margin) & (y <= self.y1 - margin)
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        return (self.x0 + self.x1) / 2, (self.y0 + self.y1) / 2
+
+
+@dataclass(frozen=True)
+class Bay:
+    """One shelf bay face: ``facing`` is +1 (faces east, +x) or -1 (faces west).
+
+    ``texture`` names its books: ``"pool-K"`` (shared between aisles) or ``"bay-N"`` (its own).
+    """
+
+    row: int
+    facing: int
+    index: int
+    x: float
+    y0: float
+    y1: float
+    texture: str
+
+
+@dataclass(frozen=True)
+class Landmark:
+    """A flat textured panel: a sign, poster, window, clock, end-cap label.
+
+    ``centre`` is its middle in metres, ``normal`` the horizontal direction it faces
+    (a unit vector along x or y), ``width`` and ``height`` its size; ``double_sided``
+    panels (hanging signs) show the same texture from both sides.
+    """
+
+    kind: str
+    name: str
+    centre: tuple[float, float, float]
+    normal: tuple[float, float]
+    width: float
+    height: float
+    texture: str
+    double_sided: bool = False
+    emissive: float = 0.0
+
+
+@dataclass(frozen=True)
+class Prop:
+    """A movable box-shaped object standing on the floor (desk, plant, cart, bench, chair)."""
+
+    kind: str
+    name: str
+    x: float
+    y: float
+    width: float  # along x
+    depth: float  # along y
+    height: float
+    colour: tuple[float, float, float]
+    texture: str = ""
+
+    @property
+    def footprint(self) -> Rect:
+        return Rect(self.x - self.width / 2, self.x + self.width / 2, self.y - self.depth / 2, self.y + self.depth / 2)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A whole library floor. Build it with :func:`build_layout`."""
+
+    params: LibraryParams
+    room: Rect
+    shelves: tuple[Rect, ...]
+    aisles: tuple[Rect, ...]
+    corridors: tuple[Rect, ...]  # (south, north)
+    bays: tuple[Bay, ...]
+    lights: np.ndarray = field(compare=False)  # (L, 3) ceiling light centres
+    landmarks: tuple[Landmark, ...] = ()
+    props: tuple[Prop, ...] = ()
+
+    @property
+    def walkable(self) -> tuple[Rect, ...]:
+        """The floor the robot may drive on: the aisles and the two corridors."""
+        return self.aisles + self.corridors
+
+    def is_free(self, x, y, margin: float = 0.0):
+        """True where ``(x, y)`` lies in an aisle or corridor, at least ``margin`` from
+        every shelf, prop and wall. Works on arrays."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        inside = np.zeros(np.broadcast(x, y).shape, dtype=bool)
+        for rect in self.walkable:
+            inside |= rect.contains(x, y)
+        inside &= self.room.contains(x, y, margin)
+        for obstacle in self.shelves + tuple(p.footprint for p in self.props):
+            grown = Rect(obstacle.x0 - margin, obstacle.x1 + margin, obstacle.y0 - margin, obstacle.y1 + margin)
+            inside &= ~grown.contains(x, y)
+        return inside
+
+    def aisle_centre_x(self, aisle: int) -> float:
+        return (self.aisles[aisle].x0 + self.aisles[aisle].x1) / 2
+
+
+def build_layout(params: LibraryParams, rng: np.random.Generator) -> Layout:
+    """Lay out a library floor from ``params``, drawing every random choice from ``rng``."""
+    p = params
+    corridor, length = p.corridor_width, p.bays_per_row * p.bay_width
+    shelf_y0, shelf_y1 = corridor, corridor + length
+    room_y1 = shelf_y1 + corridor
+
+    # Rows: the two outer ones stand against the side walls and are single-sided (half depth).
+    half = p.shelf_depth / 2
+    shelves, x = [], 0.0
+    for row in range(p.aisles + 1):
+        depth = half if row in (0, p.aisles) else p.shelf_depth
+        shelves.append(Rect(x, x + depth, shelf_y0, shelf_y1))
+        x += depth + (p.aisle_width if row < p.aisles else 0.0)
+    room = Rect(0.0, x, 0.0, room_y1)
+    aisles = tuple(Rect(shelves[a].x1, shelves[a + 1].x0, shelf_y0, shelf_y1) for a in range(p.aisles))
+    corridors = (Rect(0.0, room.x1, 0.0, shelf_y0), Rect(0.0, room.x1, shelf_y1, room_y1))
+
+    # Bays: pool textures recur at the same (side, index) in every aisle, so walking down
+    # aisle 1 looks much like walking down aisle 2.
+    bays, unique = [], 0
+    pool_of = rng.integers(0, p.pool_size, size=(2, p.bays_per_row))
+    for a, aisle in enumerate(aisles):
+        for facing, row, face_x in ((+1, a, aisle.x0), (-1, a + 1, aisle.x1)):
+            side = 0 if facing > 0 else 1
+            for j in range(p.bays_per_row):
+                if rng.random() < p.repetition:
+                    texture = f"pool-{pool_of[side, j]}"
+                else:
+                    texture, unique = f"bay-{unique}", unique + 1
+                y0 = shelf_y0 + j * p.bay_width
+                bays.append(Bay(row, facing, j, face_x, y0, y0 + p.bay_width, texture))
+
+    # Ceiling lights: a line over each aisle and over each corridor, about every 2 m.
+    lights = []
+    z = p.ceiling_height - 0.02
+    for a in range(p.aisles):
+        cx = (aisles[a].x0 + aisles[a].x1) / 2
+        count = max(1, int(round(length / 2.0)))
+        for k in range(count):
+            lights.append((cx, shelf_y0 + (k + 0.5) * length / count, z))
+    for c in corridors:
+        count = max(1, int(round(room.x1 / 2.5)))
+        for k in range(count):
+            lights.append(((k + 0.5) * room.x1 / count, (c.y0 + c.y1) / 2, z))
+
+    landmarks = list(_signs(p, aisles, shelves, shelf_y0, shelf_y1)) if p.aisle_signs else []
+    landmarks += _wall_landmarks(p, rng, room, aisles, shelves)
+    props = _props(p, rng, room, aisles, shelves, corridors)
+    return Layout(p, room, tuple(shelves), aisles, corridors, tuple(bays), np.array(lights, dtype=float),
+                  tuple(landmarks), tuple(props))
+
+
+def move_props(layout: Layout, count: int, rng: np.random.Generator) -> tuple[Layout, list[str]]:
+    """A copy of ``layout`` with ``count`` props slid along their wall (or removed when
+    there is no room), as between two visits to a real library. Returns the new layout
+    and the names of the props that changed."""
+    if count < 0:
+        raise ValueError(f"moved objects must be zero or more, got {count}")
+    movable = [i for i, p in enumerate(layout.props) if p.kind != "desk"]
+    chosen = sorted(rng.choice(movable, size=min(count, len(movable)), replace=False).tolist()) if movable else []
+    props = list(layout.props)
+    for i in chosen:
+        prop = props[i]
+        for _ in range(20):
+            shift = float(rng.choice([-1, 1]) * rng.uniform(0.6, 1.6))
+            moved = replace(prop, x=round(prop.x + shift, 3))
+            others = [q.footprint for k, q in enumerate(props) if k != i]
+            fp = moved.footprint
+            if fp.x0 > layout.room.x0 + 0.05 and fp.x1 < layout.room.x1 - 0.05 and not any(_overlap(fp, o) for o in others):
+                props[i] = moved
+                break
+        else:
+            props[i] = None
+    names = [layout.props[i].name for i in chosen]
+    return replace(layout, props=tuple(p for p in props if p is not None)), names
+
+
+# ---------------------------------------------------------------------------------------
+def _signs(p, aisles, shelves, y0, y1):
+    """A hanging double-sided sign over both ends of each aisle, and a label on every row end."""
+    for a, aisle in enumerate(aisles):
+        cx = (aisle.x0 + aisle.x1) / 2
+        for end, y, ny in (("south", y0, -1.0), ("north", y1, 1.0)):
+            yield Landmark("sign", f"sign-{a}-{end}", (cx, y, p.shelf_height + 0.45), (0.0, ny),
+                           min(1.0, aisle.x1 - aisle.x0 - 0.2), 0.4, f"sign-{a}", double_sided=True)
+    for r, row in enumerate(shelves):
+        cx, w = (row.x0 + row.x1) / 2, row.x1 - row.x0
+        for end, y, ny in (("south", y0, -1.0), ("north", y1, 1.0)):
+            yield Landmark("endcap", f"endcap-{r}-{end}", (cx, y + ny * 0.002, 1.15), (0.0, ny),
+                           w * 0.8, 0.5, f"endcap-{r}-{end}")
+
+
+def _wall_landmarks(p, rng, room, aisles, shelves):
+    """Posters, windows and clocks on the north and south walls, one slot per aisle end
+    (what the camera sees ahead at the end of an aisle) and one per row end."""
+    out, poster, window = [], 0, 0
+    slots = []
+    for wall_y, normal in ((0.0, 1.0), (room.y1, -1.0)):
+        wall = "south" if normal > 0 else "north"
+        for a, aisle in enumerate(aisles):
+            slots.append((wall, wall_y, normal, (aisle.x0 + aisle.x1) / 2, f"a{a}"))
+        for r, row in enumerate(shelves):
+            slots.append((wall, wall_y, normal, (row.x0 + row.x1) / 2, f"r{r}"))
+    for wall, wall_y, normal, x, slot in slots:
+        if rng.random() >= p.landmark_density:
+            continue
+        kind = rng.choice(["poster", "window", "clock"], p=[0.5, 0.35, 0.15])
+        y = wall_y + normal * 0.003
+        if kind == "poster":
+            w = float(rng.uniform(0.5, 0.8))
+            out.append(Landmark("poster", f"poster-{wall}-{slot}", (x, y, 1.55), (0.0, normal), w,
+                                round(w * 1.4, 3), f"poster-{poster}"))
+            poster += 1
+        elif kind == "window":
+            out.append(Landmark("window", f"window-{wall}-{slot}", (x, y, 1.75), (0.0, normal), 1.1, 1.6,
+                                f"window-{window}", emissive=1.0))
+            window += 1
+        else:
+            out.append(Landmark("clock", f"clock-{wall}-{slot}", (x, y, 2.3), (0.0, normal), 0.4, 0.4, "clock"))
+    # High windows on the side walls, seen over the shelves.
+    for wall_x, normal in ((0.0, 1.0), (room.x1, -1.0)):
+        for k in range(p.bays_per_row):
+            if rng.random() < p.landmark_density:
+                y = aisles[0].y0 + (k + 0.5) * p.bay_width
+                out.append(Landmark("window", f"window-side-{'w' if normal > 0 else 'e'}{k}",
+                                    (wall_x + normal * 0.003, y, 2.55), (normal, 0.0), 0.8, 0.6,
+                                    f"window-{window}", emissive=1.0))
+                window += 1
+    return out
+
+
+def _props(p, rng, room, aisles, shelves, corridors):
+    """The circulation desk, plants, book carts, benches and chairs along the end walls."""
+    props = []
+    south, north = corridors
+    # The desk: in the south corridor against the wall, on a seeded side.
+    desk_x = float(rng.uniform(room.x1 * 0.55, room.x1 - 1.4))
+    props.append(Prop("desk", "desk", round(desk_x, 3), 0.4, 2.0, 0.7, 0.95, (0.45, 0.3, 0.2)))
+    for wall, y_wall, sign in (("south", south.y0, 1.0), ("north", north.y1, -1.0)):
+        x = 0.5
+        while x < room.x1 - 0.5:
+            if rng.random() < p.landmark_density * 0.8:
+                kind = str(rng.choice(["plant", "cart", "bench", "chair"], p=[0.35, 0.3, 0.15, 0.2]))
+                w, d, h, colour = {
+                    "plant": (0.45, 0.45, 1.3, (0.15, 0.45, 0.15)),
+                    "cart": (0.9, 0.45, 1.0, (0.35, 0.35, 0.4)),
+                    "bench": (1.2, 0.4, 0.45, (0.55, 0.35, 0.2)),
+                    "chair": (0.5, 0.5, 0.9, tuple(float(c) for c in rng.uniform(0.15, 0.7, 3))),
+                }[kind]
+                fp = Rect(x, x + w, y_wall + sign * 0.05, y_wall + sign * (0.05 + d))
+                fp = Rect(fp.x0, fp.x1, min(fp.y0, fp.y1), max(fp.y0, fp.y1))
+                if not any(_overlap(fp, q.footprint, 0.1) for q in props):
+                    cx, cy = (fp.x0 + fp.x1) / 2, (fp.y0 + fp.y1) / 2
+                    texture = "cart" if kind == "cart" else ""
+                    props.append(Prop(kind, f"{kind}-{wall}-{len(props)}", round(cx, 3), round(cy, 3), w, d, h,
+                                      tuple(round(float(c), 3) for c in colour), texture))
+                x += w + float(rng.uniform(0.3, 1.5))
+            else:
+                x += float(rng.uniform(0.6, 1.6))
+    return props
+
+
+def _overlap(a: Rect, b: Rect, gap: float = 0.0) -> bool:
+    return a.x0 < b.x1 + gap and b.x0 < a.x1 + gap and a.y0 < b.y1 + gap and b.y0 < a.y1 + gap
+
+
+def _check(condition: bool, message: str) -> None:
+    if not condition:
+        raise ValueError(message)
+
+
+def _known(cls, data: dict) -> dict:
+    names = {f.name for f in fields(cls)}
+    unknown = set(data) - names
+    if unknown:
+        raise ValueError(f"unknown {cls.__name__} fields: {', '.join(sorted(unknown))}")
+    return dict(data)

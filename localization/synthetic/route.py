@@ -1,0 +1,144 @@
+"""The robot's route through the library, and the two traversals sampled along it.
+
+The route is a serpentine up and down every aisle, linked through the corridors,
+then back along the corridor to aisle 0 and up it again: a loop that revisits the
+first places. Corners are rounded so the heading turns smoothly. Poses are rows
+``(x, y, z, heading)``: metres, heading in degrees counter-clockwise from +x.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .layout import Layout, _check, _known
+
+POSE_DECIMALS = (4, 4, 4, 3)  # what poses.csv stores; poses are rounded to it before rendering
+
+
+@dataclass(frozen=True)
+class CameraParams:
+    """The robot's camera: ``height`` above the floor (m), horizontal field of view (degrees)."""
+
+    height: float = 1.2
+    hfov_deg: float = 60.0
+
+    def __post_init__(self):
+        _check(0.2 <= self.height <= 1.9, f"camera height must be in 0.2..1.9 m, got {self.height}")
+        _check(10.0 <= self.hfov_deg <= 120.0, f"camera field of view must be in 10..120 degrees, got {self.hfov_deg}")
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "CameraParams":
+        return cls(**_known(cls, data))
+
+
+def route_polyline(layout: Layout, corner_radius: float = 0.6) -> np.ndarray:
+    """The route's centre line as a dense polyline of shape (M, 2), corners rounded.
+
+    The route keeps ``corridor_width / 3`` away from the shelf ends in the corridors.
+    """
+    p = layout.params
+    south_y = layout.corridors[0].y1 - p.corridor_width / 3
+    north_y = layout.corridors[1].y0 + p.corridor_width / 3
+    xs = [layout.aisle_centre_x(a) for a in range(p.aisles)]
+    points = [(xs[0], south_y)]
+    at_north = False
+    for a, x in enumerate(xs):
+        if a > 0:
+            points.append((x, north_y if at_north else south_y))
+        at_north = not at_north
+        points.append((x, north_y if at_north else south_y))
+    # Back along the corridor where we are to aisle 0, and drive it again (the loop).
+    end_y = north_y if at_north else south_y
+    points.append((xs[0], end_y))
+    points.append((xs[0], south_y if at_north else north_y))
+    return _round_corners(np.array(points, dtype=float), corner_radius)
+
+
+def sample_route(polyline: np.ndarray, frames: int, phase: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
+    """Sample ``frames`` points evenly along ``polyline``.
+
+    ``phase`` in [0, 1) shifts every sample by that fraction of the step, so a second
+    traversal falls between the first one's frames. Returns the points (N, 2), unit
+    tangents (N, 2) and the step in metres.
+    """
+    if frames < 2:
+        raise ValueError(f"a traversal needs at least 2 frames, got {frames}")
+    seg = np.diff(polyline, axis=0)
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    keep = seg_len > 1e-9
+    seg, seg_len = seg[keep], seg_len[keep]
+    start = polyline[:-1][keep]
+    cum = np.concatenate([[0.0], np.cumsum(seg_len)])
+    total = cum[-1]
+    step = total / (frames - 1 + phase) if phase else total / (frames - 1)
+    s = (np.arange(frames) + phase) * step
+    s = np.clip(s, 0.0, total)
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
+    t = ((s - cum[k]) / seg_len[k])[:, None]
+    points = start[k] + t * seg[k]
+    tangents = seg[k] / seg_len[k][:, None]
+    return points, tangents, float(step)
+
+
+def traversal_poses(layout: Layout, frames: int, camera: CameraParams, *, lateral_offset: float = 0.0,
+                    heading_offset_deg: float = 0.0, heading_period_m: float = 6.0, phase: float = 0.0) -> np.ndarray:
+    """Poses of one traversal, shape (frames, 4): ``x, y, z, heading`` rounded to what poses.csv stores.
+
+    ``lateral_offset`` moves the camera that far to the left of the route (negative:
+    right); the heading is the route's tangent plus
+    ``heading_offset_deg * sin(2 pi s / heading_period_m)`` at arc length ``s``, so the
+    query camera looks a few degrees to either side of the map camera in turn.
+    """
+    points, tangents, step = sample_route(route_polyline(layout), frames, phase)
+    normals = np.stack([-tangents[:, 1], tangents[:, 0]], axis=1)
+    xy = points + lateral_offset * normals
+    s = (np.arange(frames) + phase) * step
+    heading = np.degrees(np.arctan2(tangents[:, 1], tangents[:, 0]))
+    heading = heading + heading_offset_deg * np.sin(2 * np.pi * s / heading_period_m)
+    heading = (heading + 180.0) % 360.0 - 180.0
+    poses = np.column_stack([xy, np.full(frames, camera.height), heading])
+    return quantise_poses(poses)
+
+
+def quantise_poses(poses: np.ndarray) -> np.ndarray:
+    """Round poses to the decimals poses.csv keeps, so a stored pose re-renders the stored image."""
+    out = np.array(poses, dtype=float)
+    for c, d in enumerate(POSE_DECIMALS):
+        out[:, c] = [float(f"{v:.{d}f}") for v in out[:, c]]
+    return out
+
+
+def route_length(layout: Layout) -> float:
+    line = route_polyline(layout)
+    return float(np.hypot(*np.diff(line, axis=0).T).sum())
+
+
+def _round_corners(points: np.ndarray, radius: float, per_arc: int = 16) -> np.ndarray:
+    """Replace each interior corner of a polyline by a circular arc of ``radius``
+    (smaller where the legs are short)."""
+    out = [points[0]]
+    for i in range(1, len(points) - 1):
+        a, b, c = points[i - 1], points[i], points[i + 1]
+        u, v = b - a, c - b
+        lu, lv = np.hypot(*u), np.hypot(*v)
+        if lu < 1e-9 or lv < 1e-9:
+            continue
+        u, v = u / lu, v / lv
+        turn = np.arctan2(u[0] * v[1] - u[1] * v[0], u @ v)
+        if abs(turn) < 1e-6:
+            out.append(b)
+            continue
+        r = min(radius, 0.45 * min(lu, lv) / max(np.tan(abs(turn) / 2), 1e-9))
+        cut = r * np.tan(abs(turn) / 2)
+        p0 = b - u * cut
+        left = np.array([-u[1], u[0]]) * np.sign(turn)
+        centre = p0 + left * r
+        start = np.arctan2(*(p0 - centre)[::-1])
+        angles = start + np.linspace(0.0, turn, per_arc)
+        out.extend(centre + r * np.stack([np.cos(angles), np.sin(angles)], axis=1))
+    out.append(points[-1])
+    return np.array(out)

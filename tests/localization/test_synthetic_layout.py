@@ -1,0 +1,123 @@
+"""The synthetic library's floor plan and route, without GL."""
+import numpy as np
+import pytest
+
+from localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
+from localization.synthetic.layout import move_props
+from localization.synthetic.route import CameraParams, sample_route, traversal_poses
+
+
+def layout_for(seed=0, **params):
+    return build_layout(LibraryParams(**params), np.random.default_rng(seed))
+
+
+def test_same_seed_same_layout_and_other_seed_another():
+    a, b, c = layout_for(1), layout_for(1), layout_for(2)
+    assert a.bays == b.bays and a.landmarks == b.landmarks and a.props == b.props
+    assert (a.bays, a.landmarks, a.props) != (c.bays, c.landmarks, c.props)
+
+
+def test_aisles_lie_between_shelf_rows_and_every_aisle_has_a_sign():
+    layout = layout_for(0, aisles=5)
+    assert len(layout.shelves) == 6 and len(layout.aisles) == 5
+    for a, aisle in enumerate(layout.aisles):
+        assert aisle.x0 == layout.shelves[a].x1 and aisle.x1 == layout.shelves[a + 1].x0
+        signs = [m for m in layout.landmarks if m.kind == "sign" and m.texture == f"sign-{a}"]
+        assert len(signs) == 2
+
+
+def test_repetition_controls_how_many_bays_share_the_pool():
+    all_pool = layout_for(0, repetition=1.0)
+    none_pool = layout_for(0, repetition=0.0)
+    assert all(b.texture.startswith("pool-") for b in all_pool.bays)
+    assert all(b.texture.startswith("bay-") for b in none_pool.bays)
+    # With full repetition every aisle shows the same bay sequence: perceptual aliasing.
+    by_aisle = {}
+    for b in all_pool.bays:
+        aisle = b.row if b.facing > 0 else b.row - 1
+        by_aisle.setdefault(aisle, []).append((b.facing, b.index, b.texture))
+    sequences = list(by_aisle.values())
+    assert all(seq == sequences[0] for seq in sequences)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (dict(aisles=0), "aisles must be at least 1"),
+    (dict(repetition=1.5), r"repetition must be in \[0, 1\]"),
+    (dict(aisle_width=0.5), "aisle_width must be at least 0.8"),
+    (dict(ceiling_height=2.1), "ceiling_height must clear"),
+])
+def test_bad_library_knobs_are_a_clear_value_error(bad, message):
+    with pytest.raises(ValueError, match=message):
+        LibraryParams(**bad)
+
+
+@pytest.mark.parametrize("seed", [0, 7])
+def test_poses_of_both_runs_lie_inside_the_aisles_and_corridors(seed):
+    config = SynthConfig(seed=seed, frames=400)
+    scenes = build_scenes(config)  # no GL: scenes are numpy
+    for scene in scenes.values():
+        x, y = scene.poses[:, 0], scene.poses[:, 1]
+        # Clear of every shelf, prop and wall by 0.3 m, on the walkable floor the layout defines.
+        assert scene.layout.is_free(x, y, margin=0.3).all()
+        assert np.allclose(scene.poses[:, 2], config.camera.height)
+        in_an_aisle = np.zeros(len(x), bool)
+        for aisle in scene.layout.aisles:
+            in_an_aisle |= aisle.contains(x, y)
+        assert in_an_aisle.mean() > 0.5  # most of the route runs down the aisles
+
+
+def test_is_free_rejects_shelves_walls_and_props():
+    layout = layout_for(0)
+    shelf = layout.shelves[1]
+    assert not layout.is_free(*shelf.centre)
+    assert not layout.is_free(-0.1, 1.0)
+    assert layout.is_free(layout.aisle_centre_x(0), layout.aisles[0].centre[1], margin=0.5)
+    prop = layout.props[0]
+    assert not layout.is_free(prop.x, prop.y)
+
+
+def test_route_visits_every_aisle_and_loops_back_to_aisle_0():
+    layout = layout_for(0)
+    points, tangents, step = sample_route(route_polyline(layout), 800)
+    for a in range(layout.params.aisles):
+        assert (np.abs(points[:, 0] - layout.aisle_centre_x(a)) < 0.01).sum() > 50
+    # The last stretch drives aisle 0 again in the same direction as the first.
+    # (Up to where the first pass turned into the corridor: the loop ends straight on.)
+    first, last = points[:200], points[-60:-15]
+    nearest = np.hypot(*(last[:, None, :] - first[None, :, :]).transpose(2, 0, 1)).argmin(axis=1)
+    assert np.hypot(*(last - first[nearest]).T).max() < step
+    assert np.allclose(tangents[-60:-15], tangents[nearest])
+    assert 0.02 < step < 0.1  # frames a few centimetres apart
+
+
+def test_map_frames_are_a_few_centimetres_apart_and_headings_turn_smoothly():
+    layout = layout_for(0)
+    poses = traversal_poses(layout, 500, CameraParams())
+    steps = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+    assert steps.max() < 0.12 and steps.min() > 0.04
+    turn = np.abs((np.diff(poses[:, 3]) + 180) % 360 - 180)
+    assert turn.max() < 15.0
+
+
+def test_query_run_is_offset_sideways_and_in_heading():
+    config = SynthConfig(frames=300)
+    scenes = build_scenes(config)
+    m, q = scenes["map"].poses, scenes["query"].poses
+    d = np.hypot(*(q[:, None, :2] - m[None, :, :2]).transpose(2, 0, 1)).min(axis=1)
+    assert np.median(d) == pytest.approx(config.query.lateral_offset, abs=0.03)
+    dh = np.abs((q[:, 3] - m[:, 3] + 180) % 360 - 180)
+    assert dh.max() > config.query.heading_offset_deg * 0.8
+    # Outside the corners (where half a step already turns the heading) it stays within the amplitude.
+    assert np.percentile(dh, 90) < config.query.heading_offset_deg + 0.5
+
+
+def test_moving_props_changes_a_few_and_keeps_them_in_the_room():
+    layout = layout_for(3)
+    moved, names = move_props(layout, 3, np.random.default_rng(0))
+    assert len(names) == 3
+    before = {p.name: p for p in layout.props}
+    after = {p.name: p for p in moved.props}
+    assert all(before[n] != after.get(n) for n in names)
+    assert all(before[n] == after[n] for n in before if n not in names)
+    for p in moved.props:
+        assert layout.room.contains(p.x, p.y)

@@ -32,8 +32,10 @@ def run_synth(args) -> int:
     from tqdm import tqdm
 
     from localization.synthetic import SynthConfig, with_overrides, write_dataset
+    from localization.synthetic.traversal import check_output
 
     config = with_overrides(SynthConfig(seed=args.seed, frames=args.frames, size=args.size), dict(args.overrides))
+    check_output(args.out, args.force, hint="remove it, or pass --force to replace it")
     start = time.perf_counter()
     with tqdm(total=2 * config.frames, desc="rendering", unit="frame", file=sys.stderr, dynamic_ncols=True) as bar:
         def progress(done, total):

@@ -251,7 +251,7 @@ def move_props(layout: Layout, count: int, rng: np.random.Generator) -> tuple[La
         for _ in range(20):
             shift = float(rng.choice([-1, 1]) * rng.uniform(0.6, 1.6))
             moved = replace(prop, x=round(prop.x + shift, 3))
-            others = [q.footprint for k, q in enumerate(props) if k != i]
+            others = [q.footprint for k, q in enumerate(props) if k != i and q is not None]
             fp = moved.footprint
             if fp.x0 > layout.room.x0 + 0.05 and fp.x1 < layout.room.x1 - 0.05 and not any(_overlap(fp, o) for o in others):
                 props[i] = moved

@@ -47,16 +47,8 @@ def write_dataset(out, config: SynthConfig, progress: Progress | None = None, *,
     Raises ``ValueError`` when ``out`` exists (unless ``overwrite``) or is a file, and
     ``OSError`` when its parent folder is missing or not writable.
     """
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"{out} exists and is not a folder")
-    if out.exists() and not overwrite and any(out.iterdir()):
-        raise ValueError(f"{out} already exists and is not empty (remove it, or pass overwrite)")
+    out = check_output(out, overwrite)
     parent = out.absolute().parent
-    if not parent.is_dir():
-        raise OSError(f"cannot write {out}: folder {parent} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise OSError(f"cannot write {out}: folder {parent} is not writable")
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
     try:
         write_dataset_into(tmp, config, progress)
@@ -68,6 +60,21 @@ def write_dataset(out, config: SynthConfig, progress: Progress | None = None, *,
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    return out
+
+
+def check_output(out, overwrite: bool = False, hint: str = "remove it, or overwrite") -> Path:
+    """Check, before any work, that a dataset can be written to ``out``."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"{out} exists and is not a folder")
+    if out.exists() and not overwrite and any(out.iterdir()):
+        raise ValueError(f"{out} already exists and is not empty ({hint})")
+    parent = out.absolute().parent
+    if not parent.is_dir():
+        raise OSError(f"cannot write {out}: folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise OSError(f"cannot write {out}: folder {parent} is not writable")
     return out
 
 

@@ -50,7 +50,7 @@ class LibraryParams:
     ceiling_height: float = 3.0
     repetition: float = 0.75
     pool_size: int = 4
-    landmark_density: float = 0.6
+    landmark_density: float = 0.7
     aisle_signs: bool = True
 
     def __post_init__(self):
@@ -127,6 +127,10 @@ class Landmark:
     texture: str
     double_sided: bool = False
     emissive: float = 0.0
+
+
+FIXED_PROPS = ("desk", "lowshelf")  # never moved between traversals
+LOWSHELF_TEXTURES = 3
 
 
 @dataclass(frozen=True)
@@ -243,7 +247,7 @@ def move_props(layout: Layout, count: int, rng: np.random.Generator) -> tuple[La
     and the names of the props that changed."""
     if count < 0:
         raise ValueError(f"moved objects must be zero or more, got {count}")
-    movable = [i for i, p in enumerate(layout.props) if p.kind != "desk"]
+    movable = [i for i, p in enumerate(layout.props) if p.kind not in FIXED_PROPS]
     chosen = sorted(rng.choice(movable, size=min(count, len(movable)), replace=False).tolist()) if movable else []
     props = list(layout.props)
     for i in chosen:
@@ -280,7 +284,7 @@ def _signs(p, aisles, shelves, y0, y1):
 def _wall_landmarks(p, rng, room, aisles, shelves):
     """Posters, windows and clocks on the north and south walls, one slot per aisle end
     (what the camera sees ahead at the end of an aisle) and one per row end."""
-    out, poster, window = [], 0, 0
+    out, poster, window, board = [], 0, 0, 0
     slots = []
     for wall_y, normal in ((0.0, 1.0), (room.y1, -1.0)):
         wall = "south" if normal > 0 else "north"
@@ -291,7 +295,7 @@ def _wall_landmarks(p, rng, room, aisles, shelves):
     for wall, wall_y, normal, x, slot in slots:
         if rng.random() >= p.landmark_density:
             continue
-        kind = rng.choice(["poster", "window", "clock"], p=[0.5, 0.35, 0.15])
+        kind = rng.choice(["poster", "window", "clock", "board"], p=[0.4, 0.3, 0.1, 0.2])
         y = wall_y + normal * 0.003
         if kind == "poster":
             w = float(rng.uniform(0.5, 0.8))
@@ -302,6 +306,10 @@ def _wall_landmarks(p, rng, room, aisles, shelves):
             out.append(Landmark("window", f"window-{wall}-{slot}", (x, y, 1.75), (0.0, normal), 1.1, 1.6,
                                 f"window-{window}", emissive=1.0))
             window += 1
+        elif kind == "board":
+            out.append(Landmark("board", f"board-{wall}-{slot}", (x, y, 1.6), (0.0, normal), 1.2, 0.8,
+                                f"board-{board}"))
+            board += 1
         else:
             out.append(Landmark("clock", f"clock-{wall}-{slot}", (x, y, 2.3), (0.0, normal), 0.4, 0.4, "clock"))
     # High windows on the side walls, seen over the shelves.
@@ -327,18 +335,20 @@ def _props(p, rng, room, aisles, shelves, corridors):
         x = 0.5
         while x < room.x1 - 0.5:
             if rng.random() < p.landmark_density * 0.8:
-                kind = str(rng.choice(["plant", "cart", "bench", "chair"], p=[0.35, 0.3, 0.15, 0.2]))
+                kind = str(rng.choice(["plant", "cart", "bench", "chair", "lowshelf"],
+                                      p=[0.25, 0.2, 0.1, 0.15, 0.3]))
                 w, d, h, colour = {
                     "plant": (0.45, 0.45, 1.3, (0.15, 0.45, 0.15)),
                     "cart": (0.9, 0.45, 1.0, (0.35, 0.35, 0.4)),
                     "bench": (1.2, 0.4, 0.45, (0.55, 0.35, 0.2)),
                     "chair": (0.5, 0.5, 0.9, tuple(float(c) for c in rng.uniform(0.15, 0.7, 3))),
+                    "lowshelf": (float(rng.choice([1.0, 1.5, 2.0])), 0.35, 1.05, (0.59, 0.42, 0.27)),
                 }[kind]
                 fp = Rect(x, x + w, y_wall + sign * 0.05, y_wall + sign * (0.05 + d))
                 fp = Rect(fp.x0, fp.x1, min(fp.y0, fp.y1), max(fp.y0, fp.y1))
                 if not any(_overlap(fp, q.footprint, 0.1) for q in props):
                     cx, cy = (fp.x0 + fp.x1) / 2, (fp.y0 + fp.y1) / 2
-                    texture = "cart" if kind == "cart" else ""
+                    texture = {"cart": "cart", "lowshelf": f"low-{int(rng.integers(LOWSHELF_TEXTURES))}"}.get(kind, "")
                     props.append(Prop(kind, f"{kind}-{wall}-{len(props)}", round(cx, 3), round(cy, 3), w, d, h,
                                       tuple(round(float(c), 3) for c in colour), texture))
                 x += w + float(rng.uniform(0.3, 1.5))

@@ -68,8 +68,8 @@ class Lighting:
 
 
 DAY = Lighting()
-EVENING = Lighting(name="evening", intensity=1.7, colour=(1.0, 0.86, 0.68), lights_off=0.3, ambient=0.2,
-                   daylight=0.35, daylight_colour=(0.55, 0.62, 0.9), exposure=1.08)
+EVENING = Lighting(name="evening", intensity=1.6, colour=(1.0, 0.84, 0.64), lights_off=0.3, ambient=0.17,
+                   daylight=0.3, daylight_colour=(0.5, 0.58, 0.9), exposure=1.0)
 
 
 def lights_switched_off(layout: Layout, lighting: Lighting, rng: np.random.Generator) -> list[int]:

@@ -161,7 +161,7 @@ def library_mesh(layout: Layout, layers: dict[str, int]) -> Mesh:
             _frame(m, mark)
 
     for prop in layout.props:
-        _prop(m, prop, layers)
+        _prop(m, prop, layers, south=prop.y < room.y1 / 2)
     return m.build()
 
 
@@ -178,7 +178,8 @@ def _frame(m: MeshBuilder, mark) -> None:
         m.box(lo, hi, (0.9, 0.9, 0.88))
 
 
-def _prop(m: MeshBuilder, prop, layers) -> None:
+def _prop(m: MeshBuilder, prop, layers, south: bool) -> None:
+    """``south``: the prop stands against the south wall (its front faces +y)."""
     fp = prop.footprint
     c = prop.colour
     if prop.kind == "desk":
@@ -205,11 +206,20 @@ def _prop(m: MeshBuilder, prop, layers) -> None:
         m.box((fp.x0, fp.y0, 0.12), (fp.x1, fp.y1, prop.height), c, layer_sides=layers["cart"])
         for wx in (fp.x0 + 0.05, fp.x1 - 0.1):
             m.box((wx, fp.y0 + 0.05, 0), (wx + 0.05, fp.y1 - 0.05, 0.12), (0.1, 0.1, 0.1))
+    elif prop.kind == "lowshelf":
+        front = "+y" if south else "-y"  # the side facing away from its wall
+        m.box((fp.x0, fp.y0, 0), (fp.x1, fp.y1, prop.height), c, skip=(front,))
+        if front == "+y":
+            m.quad((fp.x1, fp.y1, 0), (-prop.width, 0, 0), (0, 0, prop.height), layer=layers[prop.texture],
+                   uv=(0, 0, 1, 1))
+        else:
+            m.quad((fp.x0, fp.y0, 0), (prop.width, 0, 0), (0, 0, prop.height), layer=layers[prop.texture],
+                   uv=(0, 0, 1, 1))
     elif prop.kind == "chair":
         m.box((fp.x0, fp.y0, 0.42), (fp.x1, fp.y1, 0.48), c, bottom=True)
         for lx, ly in ((fp.x0, fp.y0), (fp.x1 - 0.04, fp.y0), (fp.x0, fp.y1 - 0.04), (fp.x1 - 0.04, fp.y1 - 0.04)):
             m.box((lx, ly, 0), (lx + 0.04, ly + 0.04, 0.42), (0.2, 0.2, 0.2))
-        wall_side = fp.y0 if prop.y < 2.0 else fp.y1 - 0.05
+        wall_side = fp.y0 if south else fp.y1 - 0.05
         m.box((fp.x0, wall_side, 0.48), (fp.x1, wall_side + 0.05, prop.height), c)
     else:  # bench
         m.box((fp.x0, fp.y0, 0.38), (fp.x1, fp.y1, prop.height), c, bottom=True)

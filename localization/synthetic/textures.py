@@ -9,7 +9,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from .layout import Layout
+from .layout import LOWSHELF_TEXTURES, Layout
 
 LAYER_SIZE = (256, 512)  # width, height of every texture layer
 
@@ -236,6 +236,30 @@ def cart_texture(rng: np.random.Generator) -> np.ndarray:
     return img
 
 
+def board_texture(rng: np.random.Generator) -> np.ndarray:
+    """A cork notice board with pinned sheets, cards and a header strip."""
+    h, w = 320, 480
+    img = np.empty((h, w, 3), np.float32)
+    img[:] = (165, 120, 75)
+    img += rng.normal(0.0, 10.0, (h, w, 1)).astype(np.float32)
+    img = _u8(img)
+    for _ in range(int(rng.integers(6, 12))):
+        pw, ph = int(rng.integers(50, 120)), int(rng.integers(40, 140))
+        x, y = int(rng.integers(15, w - pw - 15)), int(rng.integers(15, h - ph - 15))
+        paper = tuple(int(c) for c in (rng.choice([245, 250, 235]), rng.integers(200, 256), rng.integers(160, 256)))
+        cv2.rectangle(img, (x, y), (x + pw, y + ph), paper, -1)
+        for ly in range(y + 10, y + ph - 6, 9):
+            cv2.line(img, (x + 6, ly), (x + 6 + int(rng.integers(pw // 3, pw - 10)), ly), (60, 60, 70), 2)
+        cv2.circle(img, (x + pw // 2, y + 5), 4, tuple(int(c) for c in rng.integers(0, 255, 3)), -1)
+    cv2.rectangle(img, (0, 0), (w - 1, h - 1), (110, 75, 45), 14)
+    return img
+
+
+def lowshelf_texture(rng: np.random.Generator) -> np.ndarray:
+    """The front of a low bookcase against a wall: three levels of books."""
+    return bay_texture(rng, 3, 256, 256)
+
+
 def texture_set(layout: Layout, rng: np.random.Generator) -> dict[str, np.ndarray]:
     """Every texture the layout names, by name, drawn from ``rng`` in a fixed order."""
     p = layout.params
@@ -248,6 +272,8 @@ def texture_set(layout: Layout, rng: np.random.Generator) -> dict[str, np.ndarra
     for name in sorted({b.texture for b in layout.bays if b.texture.startswith("bay-")}, key=_natural):
         out[name] = bay_texture(rng, p.shelf_levels)
     out["cart"] = cart_texture(rng)
+    for k in range(LOWSHELF_TEXTURES):
+        out[f"low-{k}"] = lowshelf_texture(rng)
     for mark in sorted(layout.landmarks, key=lambda m: _natural(m.texture)):
         if mark.texture in out:
             continue
@@ -261,6 +287,8 @@ def texture_set(layout: Layout, rng: np.random.Generator) -> dict[str, np.ndarra
             out[mark.texture] = poster_texture(rng)
         elif kind == "window":
             out[mark.texture] = window_texture(rng)
+        elif kind == "board":
+            out[mark.texture] = board_texture(rng)
         elif kind == "clock":
             out[mark.texture] = clock_texture()
         else:

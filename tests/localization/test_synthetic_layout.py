@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
-from localization.synthetic.layout import move_props
+from localization.synthetic.layout import FIXED_PROPS, move_props
 from localization.synthetic.route import CameraParams, sample_route, traversal_poses
 
 
@@ -112,9 +112,11 @@ def test_query_run_is_offset_sideways_and_in_heading():
 
 
 def test_moving_props_changes_a_few_and_keeps_them_in_the_room():
-    layout = layout_for(3)
+    layout = layout_for(3, landmark_density=1.0)
+    movable = [p for p in layout.props if p.kind not in FIXED_PROPS]
+    assert len(movable) > 3
     moved, names = move_props(layout, 3, np.random.default_rng(0))
-    assert len(names) == 3
+    assert len(names) == 3 and not {n for n in names} & {p.name for p in layout.props if p.kind in FIXED_PROPS}
     before = {p.name: p for p in layout.props}
     after = {p.name: p for p in moved.props}
     assert all(before[n] != after.get(n) for n in names)

@@ -22,8 +22,8 @@ class LibraryParams:
     Parameters
     ----------
     aisles : int
-        Number of aisles (an even number makes the route's loop revisit aisle 0
-        in the direction it was first driven).
+        Number of aisles, at least 2 (an even number makes the route's loop revisit
+        aisle 0 in the direction it was first driven; an odd one, against it).
     bays_per_row : int
         Shelf bays along each row; the aisle length is ``bays_per_row * bay_width``.
     repetition : float in [0, 1]
@@ -54,7 +54,7 @@ class LibraryParams:
     aisle_signs: bool = True
 
     def __post_init__(self):
-        _check(self.aisles >= 1, f"aisles must be at least 1, got {self.aisles}")
+        _check(self.aisles >= 2, f"aisles must be at least 2 (the route loops through two), got {self.aisles}")
         _check(self.bays_per_row >= 1, f"bays_per_row must be at least 1, got {self.bays_per_row}")
         _check(self.shelf_levels >= 1, f"shelf_levels must be at least 1, got {self.shelf_levels}")
         _check(self.pool_size >= 1, f"pool_size must be at least 1, got {self.pool_size}")
@@ -329,8 +329,10 @@ def _props(p, rng, room, aisles, shelves, corridors):
     props = []
     south, north = corridors
     # The desk: in the south corridor against the wall, on a seeded side.
-    desk_x = float(rng.uniform(room.x1 * 0.55, room.x1 - 1.4))
-    props.append(Prop("desk", "desk", round(desk_x, 3), 0.4, 2.0, 0.7, 0.95, (0.45, 0.3, 0.2)))
+    lo, hi = max(1.1, room.x1 * 0.55), room.x1 - 1.1
+    desk_x = float(rng.uniform(lo, max(lo, hi)))
+    if hi >= lo:  # a floor too narrow for it has no desk
+        props.append(Prop("desk", "desk", round(desk_x, 3), 0.4, 2.0, 0.7, 0.95, (0.45, 0.3, 0.2)))
     for wall, y_wall, sign in (("south", south.y0, 1.0), ("north", north.y1, -1.0)):
         x = 0.5
         while x < room.x1 - 0.5:
@@ -346,7 +348,7 @@ def _props(p, rng, room, aisles, shelves, corridors):
                 }[kind]
                 fp = Rect(x, x + w, y_wall + sign * 0.05, y_wall + sign * (0.05 + d))
                 fp = Rect(fp.x0, fp.x1, min(fp.y0, fp.y1), max(fp.y0, fp.y1))
-                if not any(_overlap(fp, q.footprint, 0.1) for q in props):
+                if fp.x1 < room.x1 - 0.05 and not any(_overlap(fp, q.footprint, 0.1) for q in props):
                     cx, cy = (fp.x0 + fp.x1) / 2, (fp.y0 + fp.y1) / 2
                     texture = {"cart": "cart", "lowshelf": f"low-{int(rng.integers(LOWSHELF_TEXTURES))}"}.get(kind, "")
                     props.append(Prop(kind, f"{kind}-{wall}-{len(props)}", round(cx, 3), round(cy, 3), w, d, h,

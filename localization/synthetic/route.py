@@ -55,7 +55,9 @@ def route_polyline(layout: Layout, corner_radius: float = 0.6) -> np.ndarray:
     end_y = north_y if at_north else south_y
     points.append((xs[0], end_y))
     points.append((xs[0], south_y if at_north else north_y))
-    return _round_corners(np.array(points, dtype=float), corner_radius)
+    points = np.array(points, dtype=float)
+    keep = np.concatenate([[True], np.hypot(*np.diff(points, axis=0).T) > 1e-9])
+    return _round_corners(points[keep], corner_radius)
 
 
 def sample_route(polyline: np.ndarray, frames: int, phase: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:

@@ -20,7 +20,7 @@ def test_config_round_trips_through_json():
     ({"library.shelves": "3"}, "unknown knob 'library.shelves'"),
     ({"nope.aisles": "3"}, "'nope' is not a section"),
     ({"library.aisles": "many"}, "wants a value like 4"),
-    ({"library.aisles": "0"}, "aisles must be at least 1"),
+    ({"library.aisles": "0"}, "aisles must be at least 2"),
     ({"query.lateral_offset": "nan"}, "wants a value like"),
     ({"library.aisle_signs": "maybe"}, "wants a value like True"),
 ])

@@ -41,7 +41,7 @@ def test_repetition_controls_how_many_bays_share_the_pool():
 
 
 @pytest.mark.parametrize("bad, message", [
-    (dict(aisles=0), "aisles must be at least 1"),
+    (dict(aisles=1), "aisles must be at least 2"),
     (dict(repetition=1.5), r"repetition must be in \[0, 1\]"),
     (dict(aisle_width=0.5), "aisle_width must be at least 0.8"),
     (dict(ceiling_height=2.1), "ceiling_height must clear"),

@@ -128,3 +128,16 @@ def test_writing_over_a_non_empty_folder_is_refused(tmp_path):
     with pytest.raises(ValueError, match=re.escape("already exists and is not empty")):
         write_dataset(tmp_path / "lib", TINY)
     assert (tmp_path / "lib" / "keep.txt").read_text() == "mine"
+
+
+def test_same_seed_writes_byte_identical_datasets(tmp_path, dataset, ctx):
+    again = write_dataset(tmp_path / "again", TINY)
+    for path in sorted(dataset.rglob("*")):
+        if path.is_file():
+            assert path.read_bytes() == (again / path.relative_to(dataset)).read_bytes(), path
+
+
+def test_poses_csv_holds_exactly_the_poses_that_were_rendered(dataset):
+    for name in ("map", "query"):
+        _, stored = read_poses(dataset / name)
+        assert np.array_equal(stored, build_scene(TINY, name).poses)

@@ -6,6 +6,7 @@ import sys
 import time
 
 from app.commands.arguments import positive_int, size
+from app.commands.progress import progress_bar
 
 
 def register(subparsers) -> None:
@@ -29,18 +30,13 @@ def register(subparsers) -> None:
 
 
 def run_synth(args) -> int:
-    from tqdm import tqdm
-
     from localization.synthetic import SynthConfig, with_overrides, write_dataset
     from localization.synthetic.traversal import check_output
 
     config = with_overrides(SynthConfig(seed=args.seed, frames=args.frames, size=args.size), dict(args.overrides))
     check_output(args.out, args.force, hint="remove it, or pass --force to replace it")
     start = time.perf_counter()
-    with tqdm(total=2 * config.frames, desc="rendering", unit="frame", file=sys.stderr, dynamic_ncols=True) as bar:
-        def progress(done, total):
-            bar.update(done - bar.n)
-
+    with progress_bar("rendering") as progress:
         out = write_dataset(args.out, config, progress, overwrite=args.force)
     print(f"wrote {out} (2 x {config.frames} frames at {config.size[0]}x{config.size[1]}, seed {config.seed}) "
           f"in {time.perf_counter() - start:.1f} s", file=sys.stderr)

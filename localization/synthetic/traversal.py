@@ -82,8 +82,10 @@ def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = 
     """Render both traversals into the existing, empty ``folder`` (not atomic as a whole:
     :func:`write_dataset` and the cache wrap it). The top-level metadata comes last."""
     folder = Path(folder)
-    scenes = build_scenes(config)
     total = config.frames * len(TRAVERSALS)
+    if progress is not None:
+        progress(0, total)  # before the scene is built (about a second), so a bar shows at once
+    scenes = build_scenes(config)
     done = 0
     for name in TRAVERSALS:
         def step(k, _frames, offset=done):

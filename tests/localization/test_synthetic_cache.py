@@ -77,7 +77,7 @@ def test_default_dataset_is_rendered_once_with_progress(ctx, monkeypatch):
     tiny = SynthConfig(seed=1, frames=3, size=(32, 24))
     seen = []
     path = cache.ensure_default_dataset(progress=lambda done, total: seen.append((done, total)), config=tiny)
-    assert seen[-1] == (6, 6) and [d for d, _ in seen] == sorted(d for d, _ in seen)
+    assert seen[0] == (0, 6) and seen[-1] == (6, 6) and [d for d, _ in seen] == sorted(d for d, _ in seen)
     names, poses = read_poses(path / "query")
     assert len(names) == 3
     # Loaded the second time: rendering is not even attempted.

@@ -1,0 +1,32 @@
+"""A tqdm progress bar on stderr behind a ``progress(done, total)`` callback.
+
+The library code (``localization.synthetic``, and later model training) reports
+progress through such callbacks and knows nothing of tqdm; commands wrap them::
+
+    with progress_bar("rendering") as progress:
+        ensure_default_dataset(progress=progress)
+"""
+from __future__ import annotations
+
+import contextlib
+import sys
+
+
+@contextlib.contextmanager
+def progress_bar(desc: str, unit: str = "frame"):
+    from tqdm import tqdm
+
+    bar = None
+
+    def update(done: int, total: int) -> None:
+        nonlocal bar
+        if bar is None:  # opened on the first report: nothing is drawn when nothing needs doing
+            bar = tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True)
+        bar.total = total
+        bar.update(done - bar.n)
+
+    try:
+        yield update
+    finally:
+        if bar is not None:
+            bar.close()

@@ -241,29 +241,56 @@ def build_layout(params: LibraryParams, rng: np.random.Generator) -> Layout:
                   tuple(landmarks), tuple(props))
 
 
+MOVABLE_MARKS = ("poster", "board", "clock")  # wall landmarks that may be re-hung between visits
+
+
 def move_props(layout: Layout, count: int, rng: np.random.Generator) -> tuple[Layout, list[str]]:
-    """A copy of ``layout`` with ``count`` props slid along their wall (or removed when
-    there is no room), as between two visits to a real library. Returns the new layout
-    and the names of the props that changed."""
+    """A copy of ``layout`` with ``count`` objects moved, as between two visits to a real
+    library: props (plants, carts, benches, chairs) slid 0.6-1.6 m along their wall, or
+    posters, notice boards and clocks re-hung 0.5-1.2 m along it; an object with no free
+    spot is removed. Returns the new layout and the names of the objects that changed."""
     if count < 0:
         raise ValueError(f"moved objects must be zero or more, got {count}")
-    movable = [i for i, p in enumerate(layout.props) if p.kind not in FIXED_PROPS]
-    chosen = sorted(rng.choice(movable, size=min(count, len(movable)), replace=False).tolist()) if movable else []
-    props = list(layout.props)
-    for i in chosen:
-        prop = props[i]
-        for _ in range(20):
-            shift = float(rng.choice([-1, 1]) * rng.uniform(0.6, 1.6))
-            moved = replace(prop, x=round(prop.x + shift, 3))
-            others = [q.footprint for k, q in enumerate(props) if k != i and q is not None]
-            fp = moved.footprint
-            if fp.x0 > layout.room.x0 + 0.05 and fp.x1 < layout.room.x1 - 0.05 and not any(_overlap(fp, o) for o in others):
-                props[i] = moved
-                break
+    candidates = [("prop", i) for i, p in enumerate(layout.props) if p.kind not in FIXED_PROPS]
+    candidates += [("mark", j) for j, m in enumerate(layout.landmarks) if m.kind in MOVABLE_MARKS]
+    picks = rng.choice(len(candidates), size=min(count, len(candidates)), replace=False) if candidates else []
+    chosen = sorted(candidates[k] for k in np.asarray(picks, int).tolist())
+    props, marks = list(layout.props), list(layout.landmarks)
+    room = layout.room
+    for what, i in chosen:
+        if what == "prop":
+            prop = props[i]
+            for _ in range(20):
+                moved = replace(prop, x=round(prop.x + float(rng.choice([-1, 1]) * rng.uniform(0.6, 1.6)), 3))
+                fp = moved.footprint
+                others = [q.footprint for k, q in enumerate(props) if k != i and q is not None]
+                if fp.x0 > room.x0 + 0.05 and fp.x1 < room.x1 - 0.05 and not any(_overlap(fp, o) for o in others):
+                    props[i] = moved
+                    break
+            else:
+                props[i] = None
         else:
-            props[i] = None
-    names = [layout.props[i].name for i in chosen]
-    return replace(layout, props=tuple(p for p in props if p is not None)), names
+            mark = marks[i]
+            for _ in range(20):
+                x = round(mark.centre[0] + float(rng.choice([-1, 1]) * rng.uniform(0.5, 1.2)), 3)
+                moved = replace(mark, centre=(x, *mark.centre[1:]))
+                same_wall = [m for k, m in enumerate(marks) if k != i and m is not None and m.normal == mark.normal
+                             and abs(m.centre[1] - mark.centre[1]) < 0.01]
+                if x - mark.width / 2 > room.x0 + 0.1 and x + mark.width / 2 < room.x1 - 0.1 and not any(
+                        _overlap(_wall_rect(moved), _wall_rect(m), 0.05) for m in same_wall):
+                    marks[i] = moved
+                    break
+            else:
+                marks[i] = None
+    names = [(layout.props[i] if what == "prop" else layout.landmarks[i]).name for what, i in chosen]
+    return replace(layout, props=tuple(p for p in props if p is not None),
+                   landmarks=tuple(m for m in marks if m is not None)), names
+
+
+def _wall_rect(mark: Landmark) -> Rect:
+    """A wall landmark's extent on its wall: x across, z up (as a Rect's x and y)."""
+    x, _, z = mark.centre
+    return Rect(x - mark.width / 2, x + mark.width / 2, z - mark.height / 2, z + mark.height / 2)
 
 
 # ---------------------------------------------------------------------------------------
@@ -292,26 +319,34 @@ def _wall_landmarks(p, rng, room, aisles, shelves):
             slots.append((wall, wall_y, normal, (aisle.x0 + aisle.x1) / 2, f"a{a}"))
         for r, row in enumerate(shelves):
             slots.append((wall, wall_y, normal, (row.x0 + row.x1) / 2, f"r{r}"))
+    placed: dict[str, list[Rect]] = {"south": [], "north": []}
     for wall, wall_y, normal, x, slot in slots:
         if rng.random() >= p.landmark_density:
             continue
-        kind = rng.choice(["poster", "window", "clock", "board"], p=[0.4, 0.3, 0.1, 0.2])
-        y = wall_y + normal * 0.003
+        kind = str(rng.choice(["poster", "window", "clock", "board"], p=[0.4, 0.3, 0.1, 0.2]))
         if kind == "poster":
             w = float(rng.uniform(0.5, 0.8))
-            out.append(Landmark("poster", f"poster-{wall}-{slot}", (x, y, 1.55), (0.0, normal), w,
-                                round(w * 1.4, 3), f"poster-{poster}"))
+            w, h, z = w, round(w * 1.4, 3), 1.55
+        else:
+            w, h, z = {"window": (1.1, 1.6, 1.75), "board": (1.2, 0.8, 1.6), "clock": (0.4, 0.4, 2.3)}[kind]
+        x = float(np.clip(x, w / 2 + 0.1, room.x1 - w / 2 - 0.1))  # keep clear of the corners
+        extent = Rect(x - w / 2, x + w / 2, z - h / 2, z + h / 2)
+        if any(_overlap(extent, other, 0.1) for other in placed[wall]):
+            continue  # the neighbouring slot's landmark is in the way
+        placed[wall].append(extent)
+        y = wall_y + normal * 0.003
+        if kind == "poster":
+            out.append(Landmark("poster", f"poster-{wall}-{slot}", (x, y, z), (0.0, normal), w, h, f"poster-{poster}"))
             poster += 1
         elif kind == "window":
-            out.append(Landmark("window", f"window-{wall}-{slot}", (x, y, 1.75), (0.0, normal), 1.1, 1.6,
+            out.append(Landmark("window", f"window-{wall}-{slot}", (x, y, z), (0.0, normal), w, h,
                                 f"window-{window}", emissive=1.0))
             window += 1
         elif kind == "board":
-            out.append(Landmark("board", f"board-{wall}-{slot}", (x, y, 1.6), (0.0, normal), 1.2, 0.8,
-                                f"board-{board}"))
+            out.append(Landmark("board", f"board-{wall}-{slot}", (x, y, z), (0.0, normal), w, h, f"board-{board}"))
             board += 1
         else:
-            out.append(Landmark("clock", f"clock-{wall}-{slot}", (x, y, 2.3), (0.0, normal), 0.4, 0.4, "clock"))
+            out.append(Landmark("clock", f"clock-{wall}-{slot}", (x, y, z), (0.0, normal), w, h, "clock"))
     # High windows on the side walls, seen over the shelves.
     for wall_x, normal in ((0.0, 1.0), (room.x1, -1.0)):
         for k in range(p.bays_per_row):

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
-from localization.synthetic.layout import FIXED_PROPS, move_props
+from localization.synthetic.layout import FIXED_PROPS, MOVABLE_MARKS, move_props
 from localization.synthetic.route import CameraParams, sample_route, traversal_poses
 
 
@@ -111,15 +111,41 @@ def test_query_run_is_offset_sideways_and_in_heading():
     assert np.percentile(dh, 90) < config.query.heading_offset_deg + 0.5
 
 
-def test_moving_props_changes_a_few_and_keeps_them_in_the_room():
+@pytest.mark.parametrize("seed", range(4))
+def test_wall_landmarks_fit_their_wall_and_do_not_overlap(seed):
+    layout = layout_for(seed, landmark_density=1.0)
+    for wall_normal in ((0.0, 1.0), (0.0, -1.0)):
+        marks = sorted((m for m in layout.landmarks if m.normal == wall_normal and m.kind != "endcap"
+                        and m.kind != "sign"), key=lambda m: m.centre[0])
+        assert marks
+        for m in marks:
+            assert 0.0 < m.centre[0] - m.width / 2 and m.centre[0] + m.width / 2 < layout.room.x1
+        for a in marks:
+            for b in marks:
+                if a is not b:
+                    apart_x = abs(a.centre[0] - b.centre[0]) >= (a.width + b.width) / 2
+                    apart_z = abs(a.centre[2] - b.centre[2]) >= (a.height + b.height) / 2
+                    assert apart_x or apart_z, (a.name, b.name)
+
+
+def test_moving_objects_changes_a_few_and_keeps_them_in_the_room():
     layout = layout_for(3, landmark_density=1.0)
-    movable = [p for p in layout.props if p.kind not in FIXED_PROPS]
-    assert len(movable) > 3
-    moved, names = move_props(layout, 3, np.random.default_rng(0))
-    assert len(names) == 3 and not {n for n in names} & {p.name for p in layout.props if p.kind in FIXED_PROPS}
-    before = {p.name: p for p in layout.props}
-    after = {p.name: p for p in moved.props}
+    moved, names = move_props(layout, 6, np.random.default_rng(0))
+    assert len(names) == 6
+    fixed = {p.name for p in layout.props if p.kind in FIXED_PROPS}
+    fixed |= {m.name for m in layout.landmarks if m.kind not in MOVABLE_MARKS}
+    assert not set(names) & fixed
+    before = {o.name: o for o in layout.props + layout.landmarks}
+    after = {o.name: o for o in moved.props + moved.landmarks}
     assert all(before[n] != after.get(n) for n in names)
     assert all(before[n] == after[n] for n in before if n not in names)
     for p in moved.props:
-        assert layout.room.contains(p.x, p.y)
+        assert layout.room.contains(p.footprint.x0, p.footprint.y0) and layout.room.contains(p.footprint.x1, p.footprint.y1)
+    for m in (m for m in moved.landmarks if m.normal[0] == 0.0):  # on the end walls
+        assert layout.room.x0 < m.centre[0] - m.width / 2 and m.centre[0] + m.width / 2 < layout.room.x1
+
+
+def test_default_query_run_moves_the_objects_it_asks_for():
+    for seed in range(5):
+        scenes = build_scenes(SynthConfig(seed=seed, frames=10), ("query",))
+        assert len(scenes["query"].moved) == SynthConfig().query.moved_objects

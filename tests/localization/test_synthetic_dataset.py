@@ -141,3 +141,18 @@ def test_poses_csv_holds_exactly_the_poses_that_were_rendered(dataset):
     for name in ("map", "query"):
         _, stored = read_poses(dataset / name)
         assert np.array_equal(stored, build_scene(TINY, name).poses)
+
+
+def test_rendering_leaves_the_shared_context_as_it_found_it(ctx):
+    # The rendering lab and the GUI draw on the same context between our frames.
+    previous, other = ctx.fbo, ctx.simple_framebuffer((8, 8))
+    other.use()
+    try:
+        scene = build_scene(TINY, "map")
+        with LibraryRenderer(scene, (32, 24)) as renderer:
+            renderer.render(scene.poses[0])
+            assert ctx.fbo is other and tuple(ctx.viewport) == (0, 0, 8, 8)
+    finally:
+        if previous is not None:  # a standalone context may have had no framebuffer bound yet
+            previous.use()
+        other.release()

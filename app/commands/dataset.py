@@ -27,6 +27,11 @@ def register(subparsers) -> None:
                             "query.lateral_offset=0.3, query_lighting.lights_off=0.5 (repeatable)")
     synth.add_argument("--force", action="store_true", help="replace DIR if it exists")
     synth.set_defaults(run=run_synth)
+    default = actions.add_parser(
+        "default", help="make sure the built-in dataset is in the cache; print its folder",
+        description="Render the built-in synthetic library into visilab's cache folder unless it is already "
+                    "there and complete (VISILAB_CACHE_DIR overrides the folder), then print its path.")
+    default.set_defaults(run=run_default)
 
 
 def run_synth(args) -> int:
@@ -40,6 +45,15 @@ def run_synth(args) -> int:
         out = write_dataset(args.out, config, progress, overwrite=args.force)
     print(f"wrote {out} (2 x {config.frames} frames at {config.size[0]}x{config.size[1]}, seed {config.seed}) "
           f"in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    return 0
+
+
+def run_default(args) -> int:
+    from localization.synthetic import ensure_default_dataset
+
+    with progress_bar("rendering the built-in library") as progress:
+        path = ensure_default_dataset(progress)
+    print(path)
     return 0
 
 
@@ -68,6 +82,5 @@ def knob(text: str) -> tuple[str, str]:
 
 
 def _missing_action(parser) -> int:
-    parser.print_usage(sys.stderr)
-    print(f"{parser.prog}: error: choose an action: synth", file=sys.stderr)
+    print(f"{parser.prog}: error: choose an action: synth or default", file=sys.stderr)
     return 2

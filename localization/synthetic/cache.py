@@ -83,7 +83,9 @@ def ensure_cached(name: str, build: Callable[[Path], None], key: dict) -> Path:
     return path
 
 
-def default_dataset_key(config: SynthConfig = DEFAULT_CONFIG) -> dict:
+def default_dataset_key(config: SynthConfig | None = None) -> dict:
+    """What a cached default dataset must have been built with to be loaded."""
+    config = DEFAULT_CONFIG if config is None else config
     return {"generator_version": GENERATOR_VERSION, "config": config.to_dict()}
 
 
@@ -92,9 +94,14 @@ def default_dataset_path() -> Path:
     return cache_root() / DEFAULT_DATASET
 
 
-def ensure_default_dataset(progress: Progress | None = None, config: SynthConfig = DEFAULT_CONFIG) -> Path:
+def ensure_default_dataset(progress: Progress | None = None, config: SynthConfig | None = None) -> Path:
     """The built-in synthetic library (``map/``, ``query/``, ``metadata.json``), rendered
-    into the cache the first time and loaded from it afterwards."""
+    into the cache the first time and loaded from it afterwards.
+
+    ``progress(done, total)`` is called only while rendering. ``config`` defaults to
+    :data:`DEFAULT_CONFIG`; another config replaces the cached dataset.
+    """
+    config = DEFAULT_CONFIG if config is None else config
     return ensure_cached(DEFAULT_DATASET, lambda folder: write_dataset_into(folder, config, progress),
                          default_dataset_key(config))
 

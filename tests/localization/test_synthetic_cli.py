@@ -50,3 +50,23 @@ def test_existing_folder_and_missing_parent_are_one_line_errors(tmp_path, capsys
 def test_out_is_required(capsys):
     code, err = run(capsys, "dataset", "synth")
     assert code == 2 and "--out" in err
+
+
+def test_default_renders_the_built_in_dataset_once_and_prints_its_folder(tmp_path, capsys, monkeypatch, ctx):
+    from localization.synthetic import SynthConfig, cache
+
+    monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "cache"))
+    monkeypatch.setattr(cache, "DEFAULT_CONFIG", SynthConfig(frames=2, size=(32, 24)))
+    code = main(["dataset", "default"])
+    out, err = capsys.readouterr()
+    assert code == 0 and out.strip() == str(tmp_path / "cache" / "synthetic-library")
+    assert "rendering the built-in library" in err
+    code = main(["dataset", "default"])
+    out, err = capsys.readouterr()
+    assert code == 0 and out.strip() == str(tmp_path / "cache" / "synthetic-library")
+    assert err == ""  # found complete: nothing rendered, no bar
+
+
+def test_dataset_without_an_action_says_which_exist(capsys):
+    code, err = run(capsys, "dataset")
+    assert code == 2 and "choose an action: synth or default" in err and len(err.strip().splitlines()) == 1

@@ -73,7 +73,7 @@ class LibraryRenderer:
         self.textures = ctx.texture_array((w, h, n), 3, layers.tobytes())
         self.textures.build_mipmaps()
         self.textures.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        self.textures.anisotropy = min(ANISOTROPY, ctx.max_anisotropy)
+        self.textures.anisotropy = max(1.0, min(ANISOTROPY, ctx.max_anisotropy))  # 1 = off where unsupported
         self.textures.repeat_x = self.textures.repeat_y = True
         self.program["u_textures"] = 0
         self._attachments = (ctx.renderbuffer(self.size, 4), ctx.depth_renderbuffer(self.size))

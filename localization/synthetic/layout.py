@@ -252,7 +252,8 @@ def move_props(layout: Layout, count: int, rng: np.random.Generator) -> tuple[La
     if count < 0:
         raise ValueError(f"moved objects must be zero or more, got {count}")
     candidates = [("prop", i) for i, p in enumerate(layout.props) if p.kind not in FIXED_PROPS]
-    candidates += [("mark", j) for j, m in enumerate(layout.landmarks) if m.kind in MOVABLE_MARKS]
+    candidates += [("mark", j) for j, m in enumerate(layout.landmarks)
+                   if m.kind in MOVABLE_MARKS and m.normal[0] == 0.0]  # on the end walls, slid along x
     picks = rng.choice(len(candidates), size=min(count, len(candidates)), replace=False) if candidates else []
     chosen = sorted(candidates[k] for k in np.asarray(picks, int).tolist())
     props, marks = list(layout.props), list(layout.landmarks)
@@ -355,6 +356,32 @@ def _wall_landmarks(p, rng, room, aisles, shelves):
                 out.append(Landmark("window", f"window-side-{'w' if normal > 0 else 'e'}{k}",
                                     (wall_x + normal * 0.003, y, 2.55), (normal, 0.0), 0.8, 0.6,
                                     f"window-{window}", emissive=1.0))
+                window += 1
+    # The side walls at the ends of the corridors, which the camera faces all along them:
+    # a door under an EXIT sign, or a poster, notice board or window.
+    corridors_y = (p.corridor_width / 2, room.y1 - p.corridor_width / 2)
+    for wall_x, normal in ((0.0, 1.0), (room.x1, -1.0)):
+        side = "w" if normal > 0 else "e"
+        for c, y in zip(("south", "north"), corridors_y):
+            if rng.random() >= min(1.0, 2 * p.landmark_density):
+                continue
+            x = wall_x + normal * 0.003
+            kind = str(rng.choice(["door", "poster", "board", "window"], p=[0.4, 0.25, 0.2, 0.15]))
+            name = f"{kind}-{side}-{c}"
+            if kind == "door":
+                out.append(Landmark("door", name, (x, y, 1.05), (normal, 0.0), 1.0, 2.1, "door"))
+                out.append(Landmark("exit", f"exit-{side}-{c}", (x, y, 2.35), (normal, 0.0), 0.5, 0.2, "exit"))
+            elif kind == "poster":
+                w = float(rng.uniform(0.6, 0.9))
+                out.append(Landmark("poster", name, (x, y, 1.55), (normal, 0.0), w, round(w * 1.4, 3),
+                                    f"poster-{poster}"))
+                poster += 1
+            elif kind == "board":
+                out.append(Landmark("board", name, (x, y, 1.6), (normal, 0.0), 1.4, 0.9, f"board-{board}"))
+                board += 1
+            else:
+                out.append(Landmark("window", name, (x, y, 1.75), (normal, 0.0), 1.1, 1.6, f"window-{window}",
+                                    emissive=1.0))
                 window += 1
     return out
 

@@ -255,6 +255,29 @@ def board_texture(rng: np.random.Generator) -> np.ndarray:
     return img
 
 
+def door_texture() -> np.ndarray:
+    """A wooden door in a grey frame, with a wired-glass pane and a push bar."""
+    h, w = 420, 200
+    img = np.empty((h, w, 3), np.float32)
+    img[:] = (125, 85, 50)
+    img += (np.sin(np.arange(w) / 3.0) * 4)[None, :, None]  # grain
+    img[:, :10] = img[:, -10:] = (120, 120, 125)
+    img[:10] = (120, 120, 125)
+    img[50:170, 60:140] = (170, 195, 210)
+    img[50:170:12, 60:140] = (140, 160, 175)
+    img[50:170, 60:140:12] = (140, 160, 175)
+    img[225:237, 25:175] = (200, 200, 205)
+    img[237:240, 25:175] = (90, 90, 95)
+    return _u8(img)
+
+
+def exit_texture() -> np.ndarray:
+    img = np.zeros((100, 250, 3), np.uint8)
+    img[:] = (20, 150, 60)
+    _centred_text(img, "EXIT", 72, 2.0, 5, (250, 250, 250))
+    return img
+
+
 def lowshelf_texture(rng: np.random.Generator) -> np.ndarray:
     """The front of a low bookcase against a wall: three levels of books."""
     return bay_texture(rng, 3, 256, 256)
@@ -289,6 +312,10 @@ def texture_set(layout: Layout, rng: np.random.Generator) -> dict[str, np.ndarra
             out[mark.texture] = window_texture(rng)
         elif kind == "board":
             out[mark.texture] = board_texture(rng)
+        elif kind == "door":
+            out[mark.texture] = door_texture()
+        elif kind == "exit":
+            out[mark.texture] = exit_texture()
         elif kind == "clock":
             out[mark.texture] = clock_texture()
         else:

@@ -157,25 +157,24 @@ def library_mesh(layout: Layout, layers: dict[str, int]) -> Mesh:
                   bottom=True)
             for hx in (x - half * 0.8, x + half * 0.8):
                 m.box((hx - 0.006, ya + 0.004, z + mark.height / 2), (hx + 0.006, yb - 0.004, H), (0.3, 0.3, 0.3))
-        elif mark.kind in ("window", "poster"):
-            _frame(m, mark)
+        elif mark.kind == "window":
+            _window_sill(m, mark)
 
     for prop in layout.props:
         _prop(m, prop, layers, south=prop.y < room.y1 / 2)
     return m.build()
 
 
-def _frame(m: MeshBuilder, mark) -> None:
-    """A thin frame around a poster or a window sill under a window."""
+def _window_sill(m: MeshBuilder, mark) -> None:
+    """A white sill standing 12 cm out of the wall under a window."""
     x, y, z = mark.centre
     nx, ny = mark.normal
-    if mark.kind == "window":
-        lo = (x - mark.width / 2 - 0.05, y, z - mark.height / 2 - 0.04) if ny else \
-            (x, y - mark.width / 2 - 0.05, z - mark.height / 2 - 0.04)
-        hi = (x + mark.width / 2 + 0.05, y + ny * 0.12, z - mark.height / 2) if ny else \
-            (x + nx * 0.12, y + mark.width / 2 + 0.05, z - mark.height / 2)
-        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-        m.box(lo, hi, (0.9, 0.9, 0.88))
+    half, bottom = mark.width / 2 + 0.05, z - mark.height / 2
+    if ny:
+        lo, hi = (x - half, y, bottom - 0.04), (x + half, y + ny * 0.12, bottom)
+    else:
+        lo, hi = (x, y - half, bottom - 0.04), (x + nx * 0.12, y + half, bottom)
+    m.box(np.minimum(lo, hi), np.maximum(lo, hi), (0.9, 0.9, 0.88))
 
 
 def _prop(m: MeshBuilder, prop, layers, south: bool) -> None:

@@ -77,10 +77,17 @@ class StencilFramebuffer:
         GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
 
     def release(self) -> None:
+        if self.ctx.fbo is self.fbo:  # leave nobody holding a framebuffer about to vanish
+            default_framebuffer(self.ctx).use()
         self.fbo.release()
         GL.glDeleteFramebuffers(1, [self._glo])
         GL.glDeleteRenderbuffers(1, [self._depth_stencil])
         self.color.release()
+
+
+def default_framebuffer(ctx: moderngl.Context) -> moderngl.Framebuffer:
+    """Framebuffer 0: the window's, or a headless context's (ModernGL's ``ctx.screen`` is None there)."""
+    return ctx.screen or ctx.detect_framebuffer(0)
 
 
 def read_screen(size: tuple[int, int]) -> np.ndarray:

@@ -162,6 +162,9 @@ class ShadowRenderer:
         """Render one frame and read back ``all`` buffers, the ``color`` only, or ``none``
         (the benchmark: the GPU work is finished but nothing is copied back)."""
         started = time.perf_counter()
+        # The GUI's or another lab's framebuffer is given back at the end (ModernGL's scopes
+        # restore whatever was bound last, so it must never be ours once we are gone).
+        caller_framebuffer = self.ctx.fbo or gl_stencil.default_framebuffer(self.ctx)
         width, height = self.size
         aspect = width / height
         view, proj = camera.view(), camera.projection(aspect, options.depth_clamp)
@@ -217,6 +220,7 @@ class ShadowRenderer:
         if read == "all":
             depth = np.flipud(self.target.read_depth())
             stencil = np.flipud(self.target.read_stencil())
+        caller_framebuffer.use()
         frame_ms = (time.perf_counter() - started) * 1e3
         stats = FrameStats(
             triangles=state.triangle_count,

@@ -1,0 +1,90 @@
+"""Distinct-frame selection by GIST distance (the FAB-MAP* pre-processing step)."""
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["consecutive_distances", "auto_threshold", "select_distinct"]
+
+
+def consecutive_distances(descriptors: np.ndarray) -> np.ndarray:
+    """Euclidean distances between consecutive rows.
+
+    Parameters
+    ----------
+    descriptors : ndarray of shape (N, D)
+
+    Returns
+    -------
+    distances : ndarray of shape (N - 1,)
+        ``distances[i - 1] = ||descriptors[i] - descriptors[i - 1]||``.
+    """
+    d = _check(descriptors)
+    return np.linalg.norm(np.diff(d.astype(np.float64), axis=0), axis=1)
+
+
+def auto_threshold(descriptors: np.ndarray) -> float:
+    """The automatic theta_GIST: the median distance between consecutive frames.
+
+    The paper picks theta_GIST "by experiment"; the median is the experiment-free
+    choice that keeps about half of the frames with the paper's rule, dropping the
+    frames that differ least from their predecessor (a robot standing still or moving
+    slowly gives runs of near-identical frames, which fall below the median).
+
+    Parameters
+    ----------
+    descriptors : ndarray of shape (N, D), N >= 2
+
+    Returns
+    -------
+    theta : float
+    """
+    d = _check(descriptors)
+    if len(d) < 2:
+        raise ValueError("an automatic GIST threshold needs at least 2 frames")
+    return float(np.median(consecutive_distances(d)))
+
+
+def select_distinct(descriptors: np.ndarray, threshold: float, reference: str = "previous") -> np.ndarray:
+    """Indices of the distinct frames.
+
+    Frame 0 is always kept. Frame i (i >= 1) is kept when its distance exceeds
+    ``threshold`` (strictly), measured against frame i - 1 (``reference="previous"``, the
+    paper's rule) or against the last kept frame (``reference="last-kept"``, which also
+    thins out slow drifts that never change much from one frame to the next).
+
+    Parameters
+    ----------
+    descriptors : ndarray of shape (N, D)
+    threshold : float
+        theta_GIST, >= 0.
+    reference : {"previous", "last-kept"}
+
+    Returns
+    -------
+    kept : ndarray of shape (M,), int64
+        Increasing frame indices, ``kept[0] == 0`` when N > 0.
+    """
+    d = _check(descriptors).astype(np.float64)
+    if not (np.isfinite(threshold) and threshold >= 0):
+        raise ValueError(f"GIST threshold must be a finite number >= 0, got {threshold}")
+    if len(d) == 0:
+        return np.zeros(0, dtype=np.int64)
+    if reference == "previous":
+        dist = consecutive_distances(d)
+        return np.concatenate([[0], 1 + np.flatnonzero(dist > threshold)]).astype(np.int64)
+    if reference == "last-kept":
+        kept = [0]
+        for i in range(1, len(d)):
+            if np.linalg.norm(d[i] - d[kept[-1]]) > threshold:
+                kept.append(i)
+        return np.asarray(kept, dtype=np.int64)
+    raise ValueError(f"reference must be 'previous' or 'last-kept', got {reference!r}")
+
+
+def _check(descriptors) -> np.ndarray:
+    d = np.asarray(descriptors)
+    if d.ndim != 2:
+        raise ValueError(f"descriptors must have shape (N, D), got {d.shape}")
+    if not np.isfinite(d).all():
+        raise ValueError("descriptors contain non-finite values")
+    return d

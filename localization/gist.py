@@ -1,0 +1,215 @@
+"""GIST descriptor (Oliva & Torralba 2001), following the reference ``LMgist`` code.
+
+The computation, for one image:
+
+1. grey level = mean of the colour channels, resized to 256 x 256 (``cv2.INTER_AREA``),
+   stretched to 0..255;
+2. prefilter (``fc = 4``): ``log(1 + I)``, symmetric padding by 5 pixels, whitening by
+   subtracting a Gaussian low-pass (``s1 = fc / sqrt(log 2)``) in the frequency domain,
+   then local contrast normalisation ``I / (0.2 + sqrt(lowpass(I**2)))``;
+3. symmetric padding by 32 pixels (320 x 320) and one FFT; the spectrum is multiplied by
+   the 32 Gabor transfer functions of :func:`gabor_bank` (4 scales x 8 orientations) and
+   transformed back, all filters of a batch in one call;
+4. the magnitude of each response, cropped back to 256 x 256, averaged over a 4 x 4 grid
+   of 64 x 64 cells.
+
+Order of the 512 values: ``descriptor.reshape(4, 8, 4, 4)[scale, orientation, row, col]``
+(C order). ``scale`` 0 is the finest (peak frequency 0.3 cycles/pixel, each next scale
+1.85 times lower); ``orientation`` j has its pass band centred on the frequency direction
+``-j * pi / 8`` (angle of ``(fx, fy)``, ``fy`` pointing down the image rows): j = 0
+responds to vertical edges (horizontal intensity change); ``row``/``col`` index the grid
+cell from the top-left of the image.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import cv2
+import numpy as np
+import scipy.fft
+
+IMAGE_SIZE = 256
+N_SCALES = 4
+N_ORIENTATIONS = 8
+N_BLOCKS = 4
+FC_PREFILTER = 4.0
+BOUNDARY = 32
+DESCRIPTOR_SIZE = N_SCALES * N_ORIENTATIONS * N_BLOCKS * N_BLOCKS  # 512
+
+__all__ = ["gist_descriptor", "gist_descriptors", "gabor_bank", "DESCRIPTOR_SIZE"]
+
+
+def gabor_bank(n: int, n_scales: int = N_SCALES, n_orientations: int = N_ORIENTATIONS) -> np.ndarray:
+    """Gabor transfer functions of ``LMgist``'s ``createGabor``, in unshifted FFT layout.
+
+    Parameters
+    ----------
+    n : int
+        Side of the (square) padded image the filters apply to.
+
+    Returns
+    -------
+    bank : ndarray of shape (n_scales * n_orientations, n, n), float32
+        ``bank[s * n_orientations + j]`` is the filter of scale ``s`` and orientation ``j``:
+        ``exp(-10 * 0.35 * (f / (n * f_s) - 1)**2 - 2 * o * pi * t_j**2)`` with ``f`` the
+        radial frequency in bins, ``f_s = 0.3 / 1.85**s`` cycles/pixel,
+        ``o = 16 * n_orientations**2 / 32**2``, and ``t_j`` the angle of ``(fx, fy)`` plus
+        ``j * pi / n_orientations``, wrapped to ``[-pi, pi]``. Index ``[k, l]`` is the
+        frequency ``(fy, fx) = (k, l)`` in numpy's FFT order (negative frequencies last).
+    """
+    if n < 2 or n % 2:
+        raise ValueError(f"filter size must be an even number >= 2, got {n}")
+    f = np.fft.fftfreq(n, 1.0 / n)  # bins: 0, 1, ..., n/2-1, -n/2, ..., -1
+    fx, fy = np.meshgrid(f, f)
+    radius = np.sqrt(fx**2 + fy**2)
+    theta = np.arctan2(fy, fx)
+    bank = np.empty((n_scales * n_orientations, n, n), dtype=np.float32)
+    spread = 16.0 * n_orientations**2 / 32.0**2
+    for s in range(n_scales):
+        peak = 0.3 / 1.85**s
+        radial = -10.0 * 0.35 * (radius / n / peak - 1.0) ** 2
+        for j in range(n_orientations):
+            t = theta + math.pi / n_orientations * j
+            t = t + 2 * math.pi * (t < -math.pi) - 2 * math.pi * (t > math.pi)
+            bank[s * n_orientations + j] = np.exp(radial - 2.0 * spread * math.pi * t**2)
+    return bank
+
+
+@functools.lru_cache(maxsize=4)
+def _cached_bank(n: int) -> np.ndarray:
+    bank = gabor_bank(n)
+    bank.setflags(write=False)
+    return bank
+
+
+@functools.lru_cache(maxsize=4)
+def _prefilter_gaussian(n: int) -> np.ndarray:
+    s1 = FC_PREFILTER / math.sqrt(math.log(2.0))
+    f = np.fft.fftfreq(n, 1.0 / n)
+    fx, fy = np.meshgrid(f, f)
+    g = np.exp(-(fx**2 + fy**2) / s1**2)
+    g.setflags(write=False)
+    return g
+
+
+def _to_grey(image: np.ndarray) -> np.ndarray:
+    image = np.asarray(image)
+    if image.ndim == 3 and image.shape[2] in (3, 4):
+        grey = image[:, :, :3].astype(np.float32).mean(axis=2)
+    elif image.ndim == 2:
+        grey = image.astype(np.float32)
+    else:
+        raise ValueError(f"image must have shape (H, W) or (H, W, 3|4), got {image.shape}")
+    if grey.shape[0] < 2 or grey.shape[1] < 2:
+        raise ValueError(f"image is too small for GIST: {grey.shape}")
+    if not np.isfinite(grey).all():
+        raise ValueError("image contains non-finite values")
+    if grey.shape != (IMAGE_SIZE, IMAGE_SIZE):
+        grey = cv2.resize(grey, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA)
+    grey = grey - grey.min()
+    top = grey.max()
+    if top > 0:
+        grey = grey * (255.0 / top)
+    return grey
+
+
+def _prefilter(batch: np.ndarray) -> np.ndarray:
+    """Whitening and local contrast normalisation of (B, 256, 256) images."""
+    w = 5
+    img = np.log1p(batch.astype(np.float32))
+    img = np.pad(img, ((0, 0), (w, w), (w, w)), mode="symmetric")
+    n = img.shape[1]  # 266, even
+    gf = _prefilter_gaussian(n)[:, : n // 2 + 1]
+    axes = (1, 2)
+    low = scipy.fft.irfft2(scipy.fft.rfft2(img, axes=axes, workers=-1) * gf, s=(n, n), axes=axes, workers=-1)
+    out = img - low
+    local = scipy.fft.irfft2(scipy.fft.rfft2(out**2, axes=axes, workers=-1) * gf, s=(n, n), axes=axes, workers=-1)
+    out = out / (0.2 + np.sqrt(np.abs(local)))
+    return out[:, w:-w, w:-w]
+
+
+@functools.lru_cache(maxsize=4)
+def _pruned_bank(n: int):
+    """Per filter: the frequency rows (or columns) where it is non-negligible, and its values there.
+
+    A filter below 1e-7 of its peak changes the float32 result by less than its rounding,
+    so the first pass of the inverse 2-D FFT runs only over those rows, and the second
+    pass only over the output columns kept after cropping. Same result, about half the work.
+    """
+    bank = _cached_bank(n)
+    plan = []
+    for f in range(bank.shape[0]):
+        mask = bank[f] > 1e-7 * bank[f].max()
+        rows = np.flatnonzero(mask.any(axis=1))
+        cols = np.flatnonzero(mask.any(axis=0))
+        if len(rows) <= len(cols):
+            plan.append((0, rows, np.ascontiguousarray(bank[f][rows, :])))
+        else:
+            plan.append((1, cols, np.ascontiguousarray(bank[f][:, cols])))
+    return plan
+
+
+def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
+    batch = pre.shape[0]
+    padded = np.pad(pre, ((0, 0), (BOUNDARY, BOUNDARY), (BOUNDARY, BOUNDARY)), mode="symmetric")
+    n = padded.shape[1]
+    spectrum = scipy.fft.fft2(padded.astype(np.float32), workers=-1)  # (B, n, n) complex64
+    spectrum_t = np.ascontiguousarray(spectrum.transpose(0, 2, 1))
+    keep = slice(BOUNDARY, BOUNDARY + IMAGE_SIZE)
+    cells = IMAGE_SIZE // N_BLOCKS
+    plan = _pruned_bank(n)
+    out = np.empty((batch, len(plan), N_BLOCKS, N_BLOCKS), dtype=np.float32)
+    full = np.zeros((batch, n, IMAGE_SIZE), dtype=np.complex64)
+    for f, (axis, index, values) in enumerate(plan):
+        # axis 0: filter non-zero on frequency rows `index`; 1: on columns (work transposed).
+        source = spectrum if axis == 0 else spectrum_t
+        values = values if axis == 0 else values.T
+        part = scipy.fft.ifft(source[:, index, :] * values, axis=2, workers=-1)[:, :, keep]
+        full[:] = 0
+        full[:, index, :] = part
+        resp = scipy.fft.ifft(full, axis=1, workers=-1)[:, keep, :]
+        mag = np.abs(resp)
+        if axis == 1:
+            mag = mag.transpose(0, 2, 1)
+        out[:, f] = mag.reshape(batch, N_BLOCKS, cells, N_BLOCKS, cells).mean(axis=(2, 4))
+    return out.reshape(batch, DESCRIPTOR_SIZE)
+
+
+def gist_descriptors(images, batch_size: int = 16) -> np.ndarray:
+    """GIST of several images.
+
+    Parameters
+    ----------
+    images : sequence of ndarray
+        Each of shape (H, W) or (H, W, 3|4), any size and numeric dtype.
+    batch_size : int
+        Images transformed together (memory grows with it: about 30 MB an image).
+
+    Returns
+    -------
+    descriptors : ndarray of shape (len(images), 512), float32
+        Rows in the order documented in this module.
+    """
+    images = list(images)
+    result = np.empty((len(images), DESCRIPTOR_SIZE), dtype=np.float32)
+    for start in range(0, len(images), batch_size):
+        chunk = np.stack([_to_grey(im) for im in images[start:start + batch_size]])
+        result[start:start + len(chunk)] = _gist_of_prefiltered(_prefilter(chunk))
+    return result
+
+
+def gist_descriptor(image: np.ndarray) -> np.ndarray:
+    """GIST of one image.
+
+    Parameters
+    ----------
+    image : ndarray of shape (H, W) or (H, W, 3|4)
+        Grey or colour (a colour image counts as the mean of its channels).
+
+    Returns
+    -------
+    descriptor : ndarray of shape (512,), float32
+        ``descriptor.reshape(4, 8, 4, 4)[scale, orientation, row, col]``.
+    """
+    return gist_descriptors([image])[0]

@@ -1,0 +1,369 @@
+"""The estimator: images of a map traversal -> vocabulary, Chow-Liu tree, places -> localisation.
+
+``method="fabmap"`` (the paper's baseline) builds everything from all frames of the map
+traversal. ``method="fabmap-star"`` first keeps the distinct frames (GIST distance above
+theta_GIST); only those build the vocabulary, the tree and the map of places, and every
+query is then localised against that whole fixed map.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import cv2
+import numpy as np
+from tqdm import tqdm
+
+from .chow_liu import ChowLiuTree, learn_chow_liu
+from .dataset import Traversal, read_image
+from .distinct import auto_threshold, select_distinct
+from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
+from .features import FeatureExtractor
+from .gist import IMAGE_SIZE, gist_descriptors
+from .vocabulary import Vocabulary, learn_vocabulary, presence_matrix
+
+__all__ = ["METHODS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning"]
+
+METHODS = ("fabmap", "fabmap-star")
+
+
+class BadImageWarning(UserWarning):
+    """An unreadable image was skipped (``skip_bad=True``)."""
+
+
+@dataclass
+class Frames:
+    """What the pipeline needs from a set of images, computed once.
+
+    Attributes
+    ----------
+    names : list of str
+        File names (or labels) of the frames that were read.
+    descriptors : list of ndarray of shape (M_i, D), float32
+    gist : ndarray of shape (N, 512), float32, or None
+        Only when requested.
+    skipped : list of str
+        Files that could not be read (``skip_bad=True``).
+    """
+
+    names: list[str]
+    descriptors: list[np.ndarray]
+    gist: np.ndarray | None
+    skipped: list[str]
+
+    def subset(self, index) -> "Frames":
+        index = list(map(int, index))
+        return Frames([self.names[i] for i in index], [self.descriptors[i] for i in index],
+                      None if self.gist is None else self.gist[index], list(self.skipped))
+
+
+def _progress(iterable, desc: str, total: int | None, enabled: bool):
+    return tqdm(iterable, desc=desc, total=total, disable=not enabled, file=sys.stderr,
+                unit="img", leave=False, dynamic_ncols=True)
+
+
+def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
+                   progress: bool = False, n_jobs: int | None = None, names=None) -> Frames:
+    """Read images, compute their local descriptors and (optionally) their GIST.
+
+    Parameters
+    ----------
+    paths : sequence of path-like or ndarray
+        Image files, or images already in memory (uint8, (H, W) or (H, W, 3)).
+    extractor : FeatureExtractor
+    with_gist : bool
+    skip_bad : bool
+        Skip unreadable files with a :class:`BadImageWarning` instead of raising.
+    n_jobs : int, optional
+        Threads (OpenCV and the FFTs release the GIL); default: the CPU count, at most 4.
+    """
+    paths = list(paths)
+    if names is None:
+        names = [os.path.basename(os.fspath(p)) if not isinstance(p, np.ndarray) else f"image{i}"
+                 for i, p in enumerate(paths)]
+    n_jobs = n_jobs or min(4, os.cpu_count() or 1)
+
+    def work(item):
+        try:
+            image = item if isinstance(item, np.ndarray) else read_image(item)
+        except (ValueError, OSError) as exc:
+            if not skip_bad:
+                raise
+            return exc
+        image = np.asarray(image)
+        if image.ndim == 3:
+            grey_f = image[:, :, :3].astype(np.float32).mean(axis=2)
+        else:
+            grey_f = image.astype(np.float32)
+        grey = np.clip(np.rint(grey_f), 0, 255).astype(np.uint8)
+        small = cv2.resize(grey_f, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA) if with_gist else None
+        return extractor(grey), small
+
+    kept_names, descs, smalls, skipped = [], [], [], []
+    with ThreadPoolExecutor(max_workers=n_jobs) as pool:
+        for name, item, result in zip(names, paths,
+                                      _progress(pool.map(work, paths), "features", len(paths), progress)):
+            if isinstance(result, Exception):
+                warnings.warn(f"skipped {result}", BadImageWarning, stacklevel=2)
+                skipped.append(os.fspath(item))
+                continue
+            kept_names.append(name)
+            descs.append(result[0])
+            smalls.append(result[1])
+    gist = None
+    if with_gist:
+        gist = np.empty((len(smalls), 512), dtype=np.float32)
+        step = 16
+        for start in _progress(range(0, len(smalls), step), "GIST", -(-len(smalls) // step), progress):
+            gist[start:start + step] = gist_descriptors(smalls[start:start + step])
+    return Frames(kept_names, descs, gist, skipped)
+
+
+@dataclass
+class Localization:
+    """The answer for one query frame.
+
+    Attributes
+    ----------
+    query : str
+    best_place : int
+        Index into the map's places.
+    best_name : str
+        Image name of that place in the map traversal.
+    probability : float
+        ``p(L_best | Z)``.
+    new_place_probability : float
+        ``p(L_new | Z)``.
+    posterior : ndarray of shape (N + 1,)
+        All places, then the new place.
+    """
+
+    query: str
+    best_place: int
+    best_name: str
+    probability: float
+    new_place_probability: float
+    posterior: np.ndarray
+
+    def top(self, k: int = 5) -> list[tuple[int, float]]:
+        """The k most probable places as (index, probability), best first."""
+        places = self.posterior[:-1]
+        k = min(k, len(places))
+        idx = np.argpartition(-places, k - 1)[:k]
+        idx = idx[np.argsort(-places[idx], kind="stable")]
+        return [(int(i), float(places[i])) for i in idx]
+
+
+class FabMapLocalizer:
+    """FAB-MAP / FAB-MAP* localisation against a map learned from one traversal.
+
+    Parameters
+    ----------
+    method : {"fabmap", "fabmap-star"}
+    n_words : int
+        Vocabulary size K.
+    features : {"sift", "orb", "surf"}
+    max_features : int
+        Keypoints an image at most.
+    gist_threshold : float or "auto"
+        theta_GIST for FAB-MAP* (ignored by FAB-MAP); "auto" is the median consecutive
+        distance (:func:`localization.distinct.auto_threshold`).
+    gist_reference : {"previous", "last-kept"}
+        Compare frame i with frame i - 1 (the paper) or with the last kept frame.
+    detector : DetectorModel
+    new_place : {"mean-field", "sampling"}
+        How ``p(Z | L_new)`` is estimated.
+    n_samples : int
+        Training observations sampled for ``new_place="sampling"``.
+    new_place_prior : float
+    alpha : float
+        Chow-Liu smoothing pseudo-count.
+    path : {"full", "fast"}
+        Likelihood evaluation (same scores; "fast" uses the inverted index).
+    seed : int
+    accept_threshold : float
+        theta_FABMAP: a query is a known place when its best probability >= this.
+
+    Attributes
+    ----------
+    vocabulary_ : Vocabulary
+    tree_ : ChowLiuTree
+    places_ : ndarray of shape (N, K), bool
+        One word-presence observation per place.
+    place_names_ : list of str
+        Map image of each place.
+    place_frames_ : ndarray of shape (N,), int
+        Index of each place's frame in the map traversal.
+    place_positions_ : ndarray of shape (N, 3) or None
+    samples_ : ndarray of shape (S, K), bool
+        Training observations kept for new-place sampling.
+    gist_threshold_ : float or None
+        The theta_GIST used (None for FAB-MAP).
+    n_training_frames_ : int
+    """
+
+    def __init__(self, method: str = "fabmap-star", n_words: int = 1000, features: str = "sift",
+                 max_features: int = 1500, gist_threshold="auto", gist_reference: str = "previous",
+                 detector: DetectorModel = DetectorModel(), new_place: str = "mean-field",
+                 n_samples: int = 100, new_place_prior: float = 0.1, alpha: float = 1.0,
+                 path: str = "full", seed: int = 0, accept_threshold: float = 0.4):
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+        if gist_threshold != "auto":
+            gist_threshold = float(gist_threshold)
+            if not (np.isfinite(gist_threshold) and gist_threshold >= 0):
+                raise ValueError(f"GIST threshold must be 'auto' or a number >= 0, got {gist_threshold}")
+        if gist_reference not in ("previous", "last-kept"):
+            raise ValueError(f"gist_reference must be 'previous' or 'last-kept', got {gist_reference!r}")
+        if new_place not in NEW_PLACE_METHODS:
+            raise ValueError(f"new_place must be one of {', '.join(NEW_PLACE_METHODS)}, got {new_place!r}")
+        if path not in ("full", "fast"):
+            raise ValueError(f"path must be 'full' or 'fast', got {path!r}")
+        if not 0 <= accept_threshold <= 1:
+            raise ValueError(f"accept_threshold must be in [0, 1], got {accept_threshold}")
+        if int(n_words) < 2 or int(n_samples) < 1:
+            raise ValueError("n_words must be >= 2 and n_samples >= 1")
+        self.method = method
+        self.n_words = int(n_words)
+        self.extractor = FeatureExtractor(features, int(max_features))
+        self.gist_threshold = gist_threshold
+        self.gist_reference = gist_reference
+        self.detector = detector
+        self.new_place = new_place
+        self.n_samples = int(n_samples)
+        self.new_place_prior = float(new_place_prior)
+        self.alpha = float(alpha)
+        self.path = path
+        self.seed = int(seed)
+        self.accept_threshold = float(accept_threshold)
+        self._fabmap = None
+
+    # -- fitting --------------------------------------------------------------
+    def fit(self, traversal, *, progress: bool = False, skip_bad: bool = False, frames: Frames | None = None):
+        """Learn the vocabulary, the tree and the places from a map traversal.
+
+        Parameters
+        ----------
+        traversal : Traversal or sequence of image paths
+        frames : Frames, optional
+            Already extracted frames of the traversal (as from :func:`extract_frames`
+            with GIST for FAB-MAP*); then nothing is read from disk.
+
+        Returns
+        -------
+        self
+        """
+        positions = traversal.positions if isinstance(traversal, Traversal) else None
+        if frames is None:
+            paths = traversal.paths if isinstance(traversal, Traversal) else list(traversal)
+            if not paths:
+                raise ValueError("the map traversal has no images")
+            frames = extract_frames(paths, self.extractor, self.method == "fabmap-star",
+                                    skip_bad=skip_bad, progress=progress)
+        if len(frames.names) < 2:
+            raise ValueError(f"need at least 2 readable map images, got {len(frames.names)}")
+        all_names = list(traversal.names) if isinstance(traversal, Traversal) else list(frames.names)
+        index_of = {n: i for i, n in enumerate(all_names)}
+        frame_index = np.array([index_of.get(n, i) for i, n in enumerate(frames.names)], dtype=np.int64)
+
+        if self.method == "fabmap-star":
+            if frames.gist is None:
+                raise ValueError("FAB-MAP* needs the GIST of the map frames")
+            theta = auto_threshold(frames.gist) if self.gist_threshold == "auto" else float(self.gist_threshold)
+            kept = select_distinct(frames.gist, theta, self.gist_reference)
+            if len(kept) < 2:
+                raise ValueError(
+                    f"theta_GIST = {theta:.4g} keeps only {len(kept)} frame(s); use a lower --gist-threshold"
+                )
+            self.gist_threshold_ = theta
+        else:
+            kept = np.arange(len(frames.names))
+            self.gist_threshold_ = None
+        selected = frames.subset(kept)
+        steps = _progress(range(3), "vocabulary, tree, places", 3, progress)
+        descriptors = [d for d in selected.descriptors if len(d)]
+        if not descriptors:
+            raise ValueError("no local features found in the map images (blank images?)")
+        self.vocabulary_ = learn_vocabulary(np.concatenate(descriptors), self.n_words, seed=self.seed)
+        steps.update(1)
+        observations = presence_matrix(self.vocabulary_, selected.descriptors)
+        self.tree_ = learn_chow_liu(observations, self.alpha)
+        steps.update(1)
+        self.places_ = observations
+        self.place_names_ = list(selected.names)
+        self.place_frames_ = frame_index[kept]
+        self.place_positions_ = None if positions is None else np.asarray(positions)[self.place_frames_]
+        rng = np.random.default_rng(self.seed)
+        count = min(self.n_samples, len(observations))
+        self.samples_ = observations[np.sort(rng.choice(len(observations), count, replace=False))]
+        self.n_training_frames_ = len(frames.names)
+        self._build()
+        steps.update(1)
+        steps.close()
+        return self
+
+    def _build(self):
+        self._fabmap = FabMap(self.tree_, self.places_, self.detector, self.new_place,
+                              self.samples_, self.new_place_prior)
+
+    def _check_fitted(self):
+        if self._fabmap is None:
+            raise ValueError("this localizer is not fitted yet: call fit() or load a model")
+
+    @property
+    def fabmap_(self) -> FabMap:
+        self._check_fitted()
+        return self._fabmap
+
+    # -- localisation ---------------------------------------------------------
+    def observe(self, descriptors: np.ndarray) -> np.ndarray:
+        """Word presence (K,) bool of one image's descriptors (M, D)."""
+        self._check_fitted()
+        return self.vocabulary_.presence(descriptors)
+
+    def localize_observation(self, z: np.ndarray, query: str = "") -> Localization:
+        """Localise one word-presence vector of shape (K,)."""
+        post = self.fabmap_.posterior(z, self.path)
+        best = int(np.argmax(post[:-1]))
+        return Localization(query, best, self.place_names_[best], float(post[best]), float(post[-1]), post)
+
+    def localize(self, image) -> Localization:
+        """Localise one query image (a path or an array (H, W[, 3]) uint8)."""
+        self._check_fitted()
+        frames = extract_frames([image], self.extractor, False, n_jobs=1)
+        return self.localize_observation(self.observe(frames.descriptors[0]), frames.names[0])
+
+    def localize_batch(self, images, *, progress: bool = False, skip_bad: bool = False,
+                       frames: Frames | None = None) -> tuple[list[Localization], list[str]]:
+        """Localise query images in order.
+
+        Returns
+        -------
+        results : list of Localization
+            One per readable image.
+        skipped : list of str
+            Unreadable files (``skip_bad=True``).
+        """
+        self._check_fitted()
+        if frames is None:
+            frames = extract_frames(list(images), self.extractor, False, skip_bad=skip_bad, progress=progress)
+        z = presence_matrix(self.vocabulary_, frames.descriptors)
+        results = [self.localize_observation(z[i], frames.names[i])
+                   for i in _progress(range(len(z)), "localise", len(z), progress)]
+        return results, frames.skipped
+
+    def params(self) -> dict:
+        """The constructor parameters, as plain values."""
+        return {
+            "method": self.method, "n_words": self.n_words, "features": self.extractor.kind,
+            "max_features": self.extractor.max_features, "max_side": self.extractor.max_side,
+            "gist_threshold": self.gist_threshold, "gist_reference": self.gist_reference,
+            "p_z_given_e": self.detector.p_z_given_e, "p_z_given_not_e": self.detector.p_z_given_not_e,
+            "new_place": self.new_place, "n_samples": self.n_samples,
+            "new_place_prior": self.new_place_prior, "alpha": self.alpha, "path": self.path,
+            "seed": self.seed, "accept_threshold": self.accept_threshold,
+        }

@@ -1,0 +1,140 @@
+"""Visual vocabulary: seeded k-means over descriptors, fast quantisation, word presence."""
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+__all__ = ["Vocabulary", "learn_vocabulary", "presence_matrix"]
+
+
+class Vocabulary:
+    """K cluster centres in descriptor space; a descriptor's word is its nearest centre.
+
+    Parameters
+    ----------
+    centers : ndarray of shape (K, D)
+    """
+
+    def __init__(self, centers: np.ndarray):
+        centers = np.asarray(centers, dtype=np.float32)
+        if centers.ndim != 2 or centers.shape[0] < 2 or centers.shape[1] < 1:
+            raise ValueError(f"vocabulary centres must have shape (K >= 2, D), got {centers.shape}")
+        if not np.isfinite(centers).all():
+            raise ValueError("vocabulary centres contain non-finite values")
+        self.centers_ = np.ascontiguousarray(centers)
+        self._sq_norms = np.einsum("ij,ij->i", self.centers_, self.centers_)
+
+    @property
+    def n_words(self) -> int:
+        return self.centers_.shape[0]
+
+    @property
+    def dimension(self) -> int:
+        return self.centers_.shape[1]
+
+    def quantize(self, descriptors: np.ndarray, chunk: int = 4096) -> np.ndarray:
+        """Word index of each descriptor (nearest centre, Euclidean).
+
+        Parameters
+        ----------
+        descriptors : ndarray of shape (M, D)
+
+        Returns
+        -------
+        words : ndarray of shape (M,), int64
+        """
+        x = np.asarray(descriptors, dtype=np.float32)
+        if x.ndim != 2 or x.shape[1] != self.dimension:
+            raise ValueError(f"descriptors must have shape (M, {self.dimension}), got {x.shape}")
+        words = np.empty(len(x), dtype=np.int64)
+        for start in range(0, len(x), chunk):
+            block = x[start:start + chunk]
+            # ||x - c||^2 = ||x||^2 - 2 x.c + ||c||^2; ||x||^2 does not change the argmin.
+            words[start:start + chunk] = np.argmin(self._sq_norms - 2.0 * block @ self.centers_.T, axis=1)
+        return words
+
+    def presence(self, descriptors: np.ndarray) -> np.ndarray:
+        """Binary word-presence vector of one image.
+
+        Parameters
+        ----------
+        descriptors : ndarray of shape (M, D)
+
+        Returns
+        -------
+        z : ndarray of shape (K,), bool
+        """
+        z = np.zeros(self.n_words, dtype=bool)
+        if len(descriptors):
+            z[self.quantize(descriptors)] = True
+        return z
+
+
+def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
+                     max_samples: int = 200_000, max_iter: int = 100) -> Vocabulary:
+    """k-means vocabulary (scikit-learn's MiniBatchKMeans, k-means++ seeding).
+
+    Parameters
+    ----------
+    descriptors : ndarray of shape (M, D)
+        Stacked descriptors of the training frames.
+    n_words : int
+        K, the number of words; needs M >= K.
+    seed : int
+        Seeds both the subsample (when M > max_samples) and k-means.
+    max_samples : int
+        At most this many descriptors (a seeded random subset) are clustered.
+
+    Returns
+    -------
+    vocabulary : Vocabulary
+    """
+    from sklearn.cluster import MiniBatchKMeans
+
+    x = np.asarray(descriptors, dtype=np.float32)
+    if x.ndim != 2:
+        raise ValueError(f"descriptors must have shape (M, D), got {x.shape}")
+    n_words = int(n_words)
+    if n_words < 2:
+        raise ValueError(f"the vocabulary needs at least 2 words, got {n_words}")
+    if len(x) < n_words:
+        raise ValueError(
+            f"only {len(x)} descriptors for a vocabulary of {n_words} words; use fewer words "
+            "(--words) or more/larger training images"
+        )
+    rng = np.random.default_rng(seed)
+    if len(x) > max_samples:
+        x = x[np.sort(rng.choice(len(x), max_samples, replace=False))]
+    kmeans = MiniBatchKMeans(
+        n_clusters=n_words, init="k-means++", n_init=1, max_iter=max_iter,
+        batch_size=max(2048, 3 * n_words), random_state=int(rng.integers(2**31 - 1)),
+        max_no_improvement=10, reassignment_ratio=0.01, compute_labels=False,
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # e.g. convergence chatter; the result is checked below
+        kmeans.fit(x)
+    return Vocabulary(kmeans.cluster_centers_)
+
+
+def presence_matrix(vocabulary: Vocabulary, descriptor_sets) -> np.ndarray:
+    """Binary word presence of several images.
+
+    Parameters
+    ----------
+    descriptor_sets : sequence of ndarray of shape (M_i, D)
+
+    Returns
+    -------
+    Z : ndarray of shape (len(descriptor_sets), K), bool
+    """
+    sets = list(descriptor_sets)
+    z = np.zeros((len(sets), vocabulary.n_words), dtype=bool)
+    if not sets:
+        return z
+    sizes = [len(s) for s in sets]
+    if sum(sizes):
+        words = vocabulary.quantize(np.concatenate([s for s in sets if len(s)]))
+        rows = np.repeat(np.arange(len(sets)), sizes)
+        z[rows, words] = True
+    return z

@@ -7,6 +7,7 @@ query is then localised against that whole fixed map.
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import warnings
@@ -47,7 +48,7 @@ class Frames:
     gist : ndarray of shape (N, 512), float32, or None
         Only when requested.
     skipped : list of str
-        Files that could not be read (``skip_bad=True``).
+        One message per file that could not be read (``skip_bad=True``), naming it.
     """
 
     names: list[str]
@@ -61,9 +62,20 @@ class Frames:
                       None if self.gist is None else self.gist[index], list(self.skipped))
 
 
-def _progress(iterable, desc: str, total: int | None, enabled: bool):
+def _progress(iterable, desc: str, total: int | None, enabled: bool, unit: str = "img"):
     return tqdm(iterable, desc=desc, total=total, disable=not enabled, file=sys.stderr,
-                unit="img", leave=False, dynamic_ncols=True)
+                unit=unit, leave=False, dynamic_ncols=True)
+
+
+@contextlib.contextmanager
+def _stage(desc: str, enabled: bool):
+    """A one-step progress bar for a stage that has no finer progress to show."""
+    bar = _progress(None, desc, 1, enabled, unit="stage")
+    try:
+        yield
+        bar.update(1)
+    finally:
+        bar.close()
 
 
 def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
@@ -109,7 +121,7 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
                                       _progress(pool.map(work, paths), "features", len(paths), progress)):
             if isinstance(result, Exception):
                 warnings.warn(f"skipped {result}", BadImageWarning, stacklevel=2)
-                skipped.append(os.fspath(item))
+                skipped.append(str(result))
                 continue
             kept_names.append(name)
             descs.append(result[0])
@@ -118,8 +130,10 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
     if with_gist:
         gist = np.empty((len(smalls), 512), dtype=np.float32)
         step = 16
-        for start in _progress(range(0, len(smalls), step), "GIST", -(-len(smalls) // step), progress):
-            gist[start:start + step] = gist_descriptors(smalls[start:start + step])
+        with _progress(None, "GIST", len(smalls), progress) as bar:
+            for start in range(0, len(smalls), step):
+                gist[start:start + step] = gist_descriptors(smalls[start:start + step])
+                bar.update(len(smalls[start:start + step]))
     return Frames(kept_names, descs, gist, skipped)
 
 
@@ -204,6 +218,9 @@ class FabMapLocalizer:
     gist_threshold_ : float or None
         The theta_GIST used (None for FAB-MAP).
     n_training_frames_ : int
+        Map frames that were read.
+    skipped_ : list of str
+        Unreadable map images that ``fit(skip_bad=True)`` skipped.
     """
 
     def __init__(self, method: str = "fabmap-star", n_words: int = 1000, features: str = "sift",
@@ -284,15 +301,15 @@ class FabMapLocalizer:
             kept = np.arange(len(frames.names))
             self.gist_threshold_ = None
         selected = frames.subset(kept)
-        steps = _progress(range(3), "vocabulary, tree, places", 3, progress)
         descriptors = [d for d in selected.descriptors if len(d)]
         if not descriptors:
             raise ValueError("no local features found in the map images (blank images?)")
-        self.vocabulary_ = learn_vocabulary(np.concatenate(descriptors), self.n_words, seed=self.seed)
-        steps.update(1)
-        observations = presence_matrix(self.vocabulary_, selected.descriptors)
-        self.tree_ = learn_chow_liu(observations, self.alpha)
-        steps.update(1)
+        with _stage(f"vocabulary ({self.n_words} words)", progress):
+            self.vocabulary_ = learn_vocabulary(np.concatenate(descriptors), self.n_words, seed=self.seed)
+        with _stage("word presence", progress):
+            observations = presence_matrix(self.vocabulary_, selected.descriptors)
+        with _stage("Chow-Liu tree", progress):
+            self.tree_ = learn_chow_liu(observations, self.alpha)
         self.places_ = observations
         self.place_names_ = list(selected.names)
         self.place_frames_ = frame_index[kept]
@@ -301,9 +318,8 @@ class FabMapLocalizer:
         count = min(self.n_samples, len(observations))
         self.samples_ = observations[np.sort(rng.choice(len(observations), count, replace=False))]
         self.n_training_frames_ = len(frames.names)
+        self.skipped_ = list(frames.skipped)
         self._build()
-        steps.update(1)
-        steps.close()
         return self
 
     def _build(self):

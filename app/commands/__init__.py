@@ -1,3 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
+from app.commands import localization
 
-COMMAND_MODULES = []
+COMMAND_MODULES = [localization]

@@ -1,0 +1,196 @@
+"""``visilab train``, ``visilab localize`` and ``visilab evaluate``: the localisation lab's command line."""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import csv
+import io
+import json
+import sys
+import warnings
+
+from app.commands.arguments import finite_float, positive_int, writable_file
+
+
+def _gist_threshold(text: str):
+    if text == "auto":
+        return "auto"
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 'auto' or a number >= 0, got {text!r}")
+    return value
+
+
+def _thresholds(text: str) -> list[float]:
+    try:
+        values = [float(p) for p in text.split(",") if p.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected numbers like 0.1,0.2,0.5, got {text!r}") from None
+    if not values or not all(0 <= v <= 1 for v in values):
+        raise argparse.ArgumentTypeError(f"thresholds must be numbers in [0, 1], got {text!r}")
+    return values
+
+
+def _tolerance(text: str) -> float:
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"tolerance must be >= 0, got {text!r}")
+    return value
+
+
+def register(subparsers) -> None:
+    train = subparsers.add_parser(
+        "train", help="learn a FAB-MAP / FAB-MAP* model from a map traversal folder",
+        description="Learn the vocabulary, Chow-Liu tree and map of places from the images of MAP_DIR.")
+    train.add_argument("map_dir", metavar="MAP_DIR", help="folder of map images (see README: Traversal format)")
+    train.add_argument("--out", required=True, type=writable_file, metavar="MODEL", help="model file to write (.npz)")
+    train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
+                       help="fabmap: all frames; fabmap-star: distinct frames only (default)")
+    train.add_argument("--gist-threshold", type=_gist_threshold, default="auto", metavar="X|auto",
+                       help="theta_GIST for fabmap-star (default auto: median consecutive GIST distance)")
+    train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
+                       help="compare each frame with the previous frame (paper) or the last kept one")
+    train.add_argument("--words", type=positive_int, default=1000, metavar="K", help="vocabulary size (default 1000)")
+    train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
+    train.add_argument("--max-features", type=positive_int, default=1500, metavar="N",
+                       help="keypoints per image at most (default 1500)")
+    train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
+                       help="how p(Z | new place) is estimated (default mean-field)")
+    train.add_argument("--seed", type=int, default=0, help="seed for k-means and sampling (default 0)")
+    train.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
+    train.add_argument("--no-progress", action="store_true", help="no progress bars")
+    train.set_defaults(run=run_train)
+
+    localize = subparsers.add_parser(
+        "localize", help="localise each image of a folder against a trained model",
+        description="Write, per query image, the best place, its probability, the new-place probability and the top 5.")
+    localize.add_argument("model", metavar="MODEL", help="model file from visilab train")
+    localize.add_argument("query_dir", metavar="QUERY_DIR", help="folder of query images")
+    localize.add_argument("--out", required=True, type=writable_file, metavar="CSV", help="results file to write")
+    _common_query_options(localize)
+    localize.set_defaults(run=run_localize)
+
+    evaluate = subparsers.add_parser(
+        "evaluate", help="precision/recall of a model on a query folder with ground truth",
+        description="Localise QUERY_DIR and compare with its poses.csv or matches.csv (the paper's TP/FP/FN).")
+    evaluate.add_argument("model", metavar="MODEL", help="model file from visilab train")
+    evaluate.add_argument("query_dir", metavar="QUERY_DIR", help="folder of query images with poses.csv or matches.csv")
+    evaluate.add_argument("--tolerance", type=_tolerance, default=0.4, metavar="METRES",
+                          help="a place within this distance of the query is correct (poses; default 0.4)")
+    evaluate.add_argument("--thresholds", type=_thresholds, default=None, metavar="LIST",
+                          help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
+    evaluate.add_argument("--plot", type=writable_file, metavar="PNG", help="write the precision/recall curve")
+    evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
+    _common_query_options(evaluate)
+    evaluate.set_defaults(run=run_evaluate)
+
+
+def _common_query_options(parser) -> None:
+    parser.add_argument("--path", choices=("full", "fast"), default=None,
+                        help="likelihood evaluation: full, or the inverted-index fast path (same scores)")
+    parser.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def _report_skipped(command: str, skipped: list[str]) -> None:
+    if skipped:
+        print(f"visilab {command}: warning: skipped {len(skipped)} unreadable image(s):", file=sys.stderr)
+        for message in skipped:
+            print(f"  {message}", file=sys.stderr)
+
+
+@contextlib.contextmanager
+def _quiet_bad_images():
+    """Skipped images are listed once at the end, not as Python warnings on the way."""
+    from localization import BadImageWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", BadImageWarning)
+        yield
+
+
+def run_train(args) -> int:
+    from localization import FabMapLocalizer, load_traversal, save_model
+
+    traversal = load_traversal(args.map_dir)
+    localizer = FabMapLocalizer(method=args.method, n_words=args.words, features=args.features,
+                                max_features=args.max_features, gist_threshold=args.gist_threshold,
+                                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
+    with _quiet_bad_images():
+        localizer.fit(traversal, progress=not args.no_progress, skip_bad=args.skip_bad)
+    save_model(localizer, args.out)
+    kept = len(localizer.place_names_)
+    theta = "" if localizer.gist_threshold_ is None else f", theta_GIST {localizer.gist_threshold_:.4g}"
+    print(f"{args.out}: {args.method}, {kept} places from {localizer.n_training_frames_} frames{theta}, "
+          f"{localizer.vocabulary_.n_words} words")
+    _report_skipped("train", localizer.skipped_)
+    return 0
+
+
+def _localize(args):
+    from localization import load_model, load_traversal
+
+    localizer = load_model(args.model)
+    if args.path:
+        localizer.path = args.path
+    queries = load_traversal(args.query_dir)
+    return localizer, queries
+
+
+def _run_queries(args, localizer, queries):
+    with _quiet_bad_images():
+        results, skipped = localizer.localize_batch(queries.paths, progress=not args.no_progress,
+                                                    skip_bad=args.skip_bad)
+    if not results:
+        raise ValueError(f"{queries.folder}: none of the query images could be read")
+    return results, skipped
+
+
+def run_localize(args) -> int:
+    from localization._atomic import write_text
+
+    localizer, queries = _localize(args)
+    results, skipped = _run_queries(args, localizer, queries)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["query_image", "best_image", "best_place", "probability", "new_place_probability", "top5"])
+    for r in results:
+        top = ";".join(f"{localizer.place_names_[i]}:{p:.6g}" for i, p in r.top(5))
+        writer.writerow([r.query, r.best_name, r.best_place, f"{r.probability:.6g}",
+                         f"{r.new_place_probability:.6g}", top])
+    write_text(args.out, buffer.getvalue())
+    accepted = sum(r.probability >= localizer.accept_threshold for r in results)
+    print(f"{args.out}: {len(results)} queries, {accepted} localised with p >= {localizer.accept_threshold:g}")
+    _report_skipped("localize", skipped)
+    return 0
+
+
+def run_evaluate(args) -> int:
+    from localization import correctness, plot_pr, summarize
+    from localization._atomic import write_text
+    from localization.evaluation import DEFAULT_THRESHOLDS, format_table
+
+    localizer, queries = _localize(args)
+    if not queries.has_truth:
+        raise ValueError(f"{queries.folder}: no poses.csv or matches.csv, nothing to evaluate against")
+    if queries.positions is not None and localizer.place_positions_ is None:
+        raise ValueError(f"{queries.folder} has poses.csv but the model {args.model} was trained without poses")
+    results, skipped = _run_queries(args, localizer, queries)
+    correct, in_map = correctness(localizer, queries, results, args.tolerance)
+    evaluation = summarize([r.probability for r in results], correct, in_map,
+                           args.thresholds or DEFAULT_THRESHOLDS)
+    method = localizer.method
+    label = "FAB-MAP*" if method == "fabmap-star" else "FAB-MAP"
+    print(f"{label} on {queries.folder} ({evaluation.queries} queries, {len(localizer.place_names_)} places)")
+    print(format_table(evaluation.table))
+    print(f"recall at 100% precision: {evaluation.recall_at_100_precision:.4f}")
+    print(f"area under the PR curve:  {evaluation.auc:.4f}")
+    print(f"top-1 correct:            {evaluation.top1:.4f}")
+    if args.json:
+        payload = evaluation.as_dict(method=method, tolerance=args.tolerance, model=args.model,
+                                     query_dir=str(queries.folder), skipped=skipped)
+        write_text(args.json, json.dumps(payload, indent=2) + "\n")
+    if args.plot:
+        plot_pr({label: evaluation}, args.plot, title=f"{label}: {queries.folder.name}")
+    _report_skipped("evaluate", skipped)
+    return 0

@@ -1,0 +1,224 @@
+"""Precision/recall of localisation results, with the paper's definitions.
+
+For a threshold theta and each query with best place probability ``p``:
+
+- ``p < theta``: **FN** (the query is declared "not in the map"), except that a query
+  whose ground truth has no correct place among the model's places is then a correct
+  rejection (**TN**, not part of recall);
+- ``p >= theta`` and the best place is correct: **TP**;
+- ``p >= theta`` otherwise: **FP**.
+
+``precision = TP / (TP + FP)`` (undefined, ``None``, when nothing is accepted) and
+``recall = TP / (TP + FN)``. A place is correct when (poses) its map position lies
+within ``tolerance`` metres (Euclidean, x, y, z) of the query's position, or (matches)
+its image is one of the query's listed map images.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .dataset import Traversal
+
+__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation", "plot_pr"]
+
+DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
+
+
+def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
+    """Which best places are correct, and which queries have a correct place at all.
+
+    Parameters
+    ----------
+    localizer : FabMapLocalizer
+        Fitted; its ``place_names_`` and ``place_positions_`` are used.
+    queries : Traversal
+        With ``positions`` or ``matches``.
+    results : sequence of Localization
+        ``result.query`` names an image of ``queries``.
+    tolerance : float
+        Metres, for poses.
+
+    Returns
+    -------
+    correct : ndarray of shape (Q,), bool
+    in_map : ndarray of shape (Q,), bool
+    """
+    if not queries.has_truth:
+        raise ValueError(
+            f"{queries.folder}: no ground truth (poses.csv or matches.csv) to evaluate against"
+        )
+    index = {n: i for i, n in enumerate(queries.names)}
+    correct = np.zeros(len(results), dtype=bool)
+    in_map = np.zeros(len(results), dtype=bool)
+    if queries.positions is not None:
+        if localizer.place_positions_ is None:
+            raise ValueError(
+                f"{queries.folder} has poses.csv but the model's map had no poses; "
+                "train on a map folder with poses.csv (or give the queries a matches.csv)"
+            )
+        if not (np.isfinite(tolerance) and tolerance >= 0):
+            raise ValueError(f"tolerance must be a number >= 0, got {tolerance}")
+        places = localizer.place_positions_
+        for r, res in enumerate(results):
+            q = queries.positions[index[res.query]]
+            dist = np.linalg.norm(places - q, axis=1)
+            correct[r] = dist[res.best_place] <= tolerance
+            in_map[r] = bool((dist <= tolerance).any())
+    else:
+        names = set(localizer.place_names_)
+        for r, res in enumerate(results):
+            truth = queries.matches[res.query]
+            correct[r] = res.best_name in truth
+            in_map[r] = bool(truth & names)
+    return correct, in_map
+
+
+def _counts(prob, correct, in_map, theta):
+    accepted = prob >= theta
+    tp = int(np.count_nonzero(accepted & correct))
+    fp = int(np.count_nonzero(accepted & ~correct))
+    fn = int(np.count_nonzero(~accepted & in_map))
+    tn = int(np.count_nonzero(~accepted & ~in_map))
+    return tp, fp, fn, tn
+
+
+def pr_table(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS) -> list[dict]:
+    """One row per threshold: threshold, recall, precision, tp, fp, fn, tn.
+
+    Parameters
+    ----------
+    probabilities : ndarray of shape (Q,)
+        Best place probability of each query.
+    correct : ndarray of shape (Q,), bool
+    in_map : ndarray of shape (Q,), bool, optional
+        Default: every query has a correct place.
+    """
+    prob, correct, in_map = _arrays(probabilities, correct, in_map)
+    rows = []
+    for theta in thresholds:
+        tp, fp, fn, tn = _counts(prob, correct, in_map, float(theta))
+        rows.append({
+            "threshold": float(theta),
+            "recall": tp / (tp + fn) if tp + fn else None,
+            "precision": tp / (tp + fp) if tp + fp else None,
+            "tp": tp, "fp": fp, "fn": fn, "tn": tn,
+        })
+    return rows
+
+
+def pr_curve(probabilities, correct, in_map=None):
+    """Recall and precision at every distinct threshold, highest first.
+
+    Returns
+    -------
+    thresholds, recall, precision : ndarrays of shape (T,)
+        Operating points where at least one query is accepted.
+    """
+    prob, correct, in_map = _arrays(probabilities, correct, in_map)
+    thresholds = np.unique(prob)[::-1]
+    recall, precision = [], []
+    for theta in thresholds:
+        tp, fp, fn, _ = _counts(prob, correct, in_map, theta)
+        recall.append(tp / (tp + fn) if tp + fn else 0.0)
+        precision.append(tp / (tp + fp))
+    return thresholds, np.array(recall), np.array(precision)
+
+
+def _arrays(probabilities, correct, in_map):
+    prob = np.asarray(probabilities, dtype=np.float64)
+    correct = np.asarray(correct, dtype=bool)
+    in_map = np.ones_like(correct) if in_map is None else np.asarray(in_map, dtype=bool)
+    if prob.ndim != 1 or correct.shape != prob.shape or in_map.shape != prob.shape:
+        raise ValueError(f"probabilities, correct and in_map must have one shape (Q,), got "
+                         f"{prob.shape}, {correct.shape}, {in_map.shape}")
+    if not np.isfinite(prob).all():
+        raise ValueError("probabilities contain non-finite values")
+    if (correct & ~in_map).any():
+        raise ValueError("a query cannot be correct without a correct place in the map")
+    return prob, correct, in_map
+
+
+@dataclass
+class Evaluation:
+    """Everything ``visilab evaluate`` reports."""
+
+    table: list[dict]
+    recall_at_100_precision: float
+    auc: float
+    top1: float
+    queries: int
+    curve: tuple[np.ndarray, np.ndarray, np.ndarray]
+
+    def as_dict(self, **extra) -> dict:
+        return dict(extra, thresholds=self.table, recall_at_100_precision=self.recall_at_100_precision,
+                    auc=self.auc, top1=self.top1, queries=self.queries)
+
+
+def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS) -> Evaluation:
+    """The table, recall at 100% precision, area under the PR curve and top-1 accuracy.
+
+    ``recall_at_100_precision`` is the highest recall of any operating point without a
+    false positive (0 when none has a true positive). ``auc`` is the area under the
+    step-wise PR curve (average precision: ``sum (R_k - R_{k-1}) P_k`` over the distinct
+    thresholds, highest first). ``top1`` is the fraction of queries whose best place is
+    correct, whatever its probability.
+    """
+    prob, correct, in_map = _arrays(probabilities, correct, in_map)
+    if len(prob) == 0:
+        raise ValueError("no queries to evaluate")
+    curve = pr_curve(prob, correct, in_map)
+    _, recall, precision = curve
+    perfect = recall[precision >= 1.0]
+    r100 = float(perfect.max()) if len(perfect) else 0.0
+    auc = float(np.sum(np.diff(np.concatenate([[0.0], recall])) * precision))
+    return Evaluation(pr_table(prob, correct, in_map, thresholds), r100, auc,
+                      float(np.mean(correct)), int(len(prob)), curve)
+
+
+def format_table(table: list[dict]) -> str:
+    """The rows as text, like the paper's Table 2."""
+    lines = [f"{'theta':>6} {'recall':>8} {'precision':>9} {'TP':>5} {'FP':>5} {'FN':>5}"]
+    for row in table:
+        r = "-" if row["recall"] is None else f"{100 * row['recall']:.2f}%"
+        p = "-" if row["precision"] is None else f"{100 * row['precision']:.2f}%"
+        lines.append(f"{row['threshold']:>6.2f} {r:>8} {p:>9} {row['tp']:>5} {row['fp']:>5} {row['fn']:>5}")
+    return "\n".join(lines)
+
+
+def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
+    """Write the PR curve(s) as a PNG (atomically).
+
+    Parameters
+    ----------
+    curves : dict of str to (Evaluation)
+        Label -> evaluation; each is drawn as its full curve plus the table's thresholds.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from ._atomic import atomic_path
+
+    fig = Figure(figsize=(6, 4.5), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    for label, ev in curves.items():
+        _, recall, precision = ev.curve
+        line, = ax.step(recall, precision, where="post", label=f"{label} (AUC {ev.auc:.3f})")
+        pts = [(row["recall"], row["precision"], row["threshold"]) for row in ev.table
+               if row["recall"] is not None and row["precision"] is not None]
+        if pts:
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", color=line.get_color(), ms=4)
+            for rcl, prc, th in pts:
+                ax.annotate(f"{th:g}", (rcl, prc), textcoords="offset points", xytext=(3, 3), fontsize=7)
+    ax.set_xlabel("recall")
+    ax.set_ylabel("precision")
+    ax.set_xlim(0, 1.02)
+    ax.set_ylim(0, 1.02)
+    ax.grid(True, alpha=0.3)
+    ax.set_title(title)
+    ax.legend(loc="lower left")
+    fig.tight_layout()
+    with atomic_path(path, suffix=".png") as tmp:
+        fig.savefig(tmp, format="png")

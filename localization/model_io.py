@@ -1,0 +1,131 @@
+"""A trained localizer as one versioned ``.npz`` file, written atomically.
+
+Contents (all plain arrays, loaded with ``allow_pickle=False``):
+
+``format`` ("visilab-localization"), ``version`` (int), ``params`` (JSON text of the
+constructor parameters plus the learned theta_GIST), ``vocabulary`` (K, D) float32,
+``tree_parents`` (K,), ``tree_marginals`` (K,), ``tree_conditionals`` (K, 2),
+``places`` (N, ceil(K / 8)) uint8 (bit-packed word presences), ``place_names`` (N,) str,
+``place_frames`` (N,), ``place_positions`` (N, 3) or (0, 3) when unknown,
+``samples`` (S, ceil(K / 8)) uint8, ``n_training_frames`` ().
+"""
+from __future__ import annotations
+
+import json
+import zipfile
+
+import numpy as np
+
+from ._atomic import atomic_path
+from .chow_liu import ChowLiuTree
+from .fabmap import DetectorModel
+from .pipeline import FabMapLocalizer
+from .vocabulary import Vocabulary
+
+__all__ = ["FORMAT_VERSION", "save_model", "load_model"]
+
+FORMAT = "visilab-localization"
+FORMAT_VERSION = 1
+
+
+def save_model(localizer: FabMapLocalizer, path) -> None:
+    """Write a fitted localizer to ``path`` (atomically: a complete file or none)."""
+    localizer._check_fitted()
+    params = dict(localizer.params(), gist_threshold_=localizer.gist_threshold_)
+    positions = localizer.place_positions_
+    arrays = {
+        "format": np.array(FORMAT),
+        "version": np.array(FORMAT_VERSION),
+        "params": np.array(json.dumps(params)),
+        "vocabulary": localizer.vocabulary_.centers_,
+        "tree_parents": localizer.tree_.parents_,
+        "tree_marginals": localizer.tree_.marginals_,
+        "tree_conditionals": localizer.tree_.conditionals_,
+        "places": np.packbits(localizer.places_, axis=1),
+        "place_names": np.array(localizer.place_names_, dtype=str),
+        "place_frames": np.asarray(localizer.place_frames_, dtype=np.int64),
+        "place_positions": np.zeros((0, 3)) if positions is None else np.asarray(positions, dtype=np.float64),
+        "samples": np.packbits(localizer.samples_, axis=1),
+        "n_training_frames": np.array(localizer.n_training_frames_),
+    }
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+
+
+def load_model(path) -> FabMapLocalizer:
+    """Read a model written by :func:`save_model`.
+
+    Raises
+    ------
+    ValueError
+        When the file is not a visilab model, is from another format version, or its
+        arrays are corrupt or disagree in shape.
+    OSError
+        When it cannot be read.
+    """
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+    except OSError:
+        raise
+    except (ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
+        raise ValueError(f"{path}: not a readable visilab model file ({exc})") from None
+    if str(arrays.get("format", "")) != FORMAT:
+        raise ValueError(f"{path}: not a visilab localisation model")
+    version = int(arrays["version"]) if "version" in arrays else -1
+    if version != FORMAT_VERSION:
+        raise ValueError(
+            f"{path}: model file version {version}, this visilab reads version {FORMAT_VERSION}; "
+            "train the model again with this version"
+        )
+    try:
+        params = json.loads(str(arrays["params"]))
+        vocabulary = Vocabulary(arrays["vocabulary"])
+        k = vocabulary.n_words
+        tree = ChowLiuTree(arrays["tree_parents"], arrays["tree_marginals"], arrays["tree_conditionals"])
+        if tree.n_words != k:
+            raise ValueError(f"the tree has {tree.n_words} words, the vocabulary {k}")
+        places = _unpack(arrays["places"], k, "places")
+        samples = _unpack(arrays["samples"], k, "samples")
+        names = [str(n) for n in arrays["place_names"]]
+        frames = arrays["place_frames"]
+        positions = arrays["place_positions"]
+        n = places.shape[0]
+        if len(names) != n or frames.shape != (n,):
+            raise ValueError(f"{n} places but {len(names)} names and {frames.shape} frame indices")
+        if positions.shape not in ((0, 3), (n, 3)) or not np.isfinite(positions).all():
+            raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
+        loc = FabMapLocalizer(
+            method=params["method"], n_words=params["n_words"], features=params["features"],
+            max_features=params["max_features"], gist_threshold=params["gist_threshold"],
+            gist_reference=params["gist_reference"],
+            detector=DetectorModel(params["p_z_given_e"], params["p_z_given_not_e"]),
+            new_place=params["new_place"], n_samples=params["n_samples"],
+            new_place_prior=params["new_place_prior"], alpha=params["alpha"], path=params["path"],
+            seed=params["seed"], accept_threshold=params["accept_threshold"],
+        )
+        if vocabulary.dimension != loc.extractor.dimension:
+            raise ValueError(f"vocabulary of dimension {vocabulary.dimension} for {loc.extractor.kind} features")
+    except KeyError as exc:
+        raise ValueError(f"{path}: corrupt visilab model file (missing {exc})") from None
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{path}: corrupt visilab model file ({exc})") from None
+    loc.vocabulary_ = vocabulary
+    loc.tree_ = tree
+    loc.places_ = places
+    loc.place_names_ = names
+    loc.place_frames_ = frames.astype(np.int64)
+    loc.place_positions_ = positions if len(positions) else None
+    loc.samples_ = samples
+    loc.gist_threshold_ = params.get("gist_threshold_")
+    loc.n_training_frames_ = int(arrays["n_training_frames"])
+    loc.skipped_ = []
+    loc._build()
+    return loc
+
+
+def _unpack(packed: np.ndarray, k: int, what: str) -> np.ndarray:
+    if packed.ndim != 2 or packed.dtype != np.uint8 or packed.shape[1] != (k + 7) // 8 or packed.shape[0] < 1:
+        raise ValueError(f"{what} have shape {packed.shape}, expected (N >= 1, {(k + 7) // 8}) uint8")
+    return np.unpackbits(packed, axis=1, count=k).astype(bool)

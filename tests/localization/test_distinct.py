@@ -1,0 +1,46 @@
+"""Distinct-frame selection on a hand-made sequence of descriptors."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from localization import auto_threshold, consecutive_distances, select_distinct
+
+# 1-D "descriptors" (exact binary fractions): a robot that stands still (0, 0.125, 0.125),
+# moves (3), creeps (3.5, 4, 4.5, 5: each step 0.5), jumps (10) and stands still (10.0625).
+SEQUENCE = np.array([[0.0], [0.125], [0.125], [3.0], [3.5], [4.0], [4.5], [5.0], [10.0], [10.0625]])
+
+
+def test_consecutive_distances():
+    np.testing.assert_allclose(consecutive_distances(SEQUENCE),
+                               [0.125, 0.0, 2.875, 0.5, 0.5, 0.5, 0.5, 5.0, 0.0625], atol=1e-12)
+
+
+def test_paper_rule_compares_with_previous_frame():
+    # D_i > 0.25: frames 3 (2.875), 4..7 (0.5 each) and 8 (5); frame 0 always.
+    assert select_distinct(SEQUENCE, 0.25).tolist() == [0, 3, 4, 5, 6, 7, 8]
+    assert select_distinct(SEQUENCE, 0.75).tolist() == [0, 3, 8]
+    assert select_distinct(SEQUENCE, 0.5).tolist() == [0, 3, 8]  # strictly greater
+
+
+def test_last_kept_rule_also_thins_a_slow_creep():
+    # Against the last kept frame: 3 (3 from 0), 5 (1 from 3), 7 (1 from 4), 8.
+    assert select_distinct(SEQUENCE, 0.75, reference="last-kept").tolist() == [0, 3, 5, 7, 8]
+
+
+def test_auto_threshold_is_the_median_distance():
+    theta = auto_threshold(SEQUENCE)
+    assert theta == 0.5
+    kept = select_distinct(SEQUENCE, theta)
+    assert kept.tolist() == [0, 3, 8]
+
+
+def test_edge_cases_and_errors():
+    assert select_distinct(np.zeros((0, 4)), 1.0).tolist() == []
+    assert select_distinct(np.zeros((1, 4)), 1.0).tolist() == [0]
+    with pytest.raises(ValueError, match="threshold"):
+        select_distinct(SEQUENCE, -1.0)
+    with pytest.raises(ValueError, match="reference"):
+        select_distinct(SEQUENCE, 1.0, reference="next")
+    with pytest.raises(ValueError, match="at least 2"):
+        auto_threshold(SEQUENCE[:1])

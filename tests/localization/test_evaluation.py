@@ -1,0 +1,76 @@
+"""Evaluation counts on hand-made cases (the paper's TP/FP/FN)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from localization import pr_table, summarize
+from localization.dataset import Traversal
+from localization.evaluation import correctness
+from localization.pipeline import Localization
+
+PROB = np.array([0.95, 0.85, 0.6, 0.45, 0.3, 0.05])
+CORRECT = np.array([True, False, True, True, False, True])
+
+
+def test_counts_per_threshold():
+    rows = {r["threshold"]: r for r in pr_table(PROB, CORRECT, thresholds=[0.1, 0.5, 0.9, 0.99])}
+    assert (rows[0.1]["tp"], rows[0.1]["fp"], rows[0.1]["fn"]) == (3, 2, 1)
+    assert rows[0.1]["recall"] == pytest.approx(3 / 4) and rows[0.1]["precision"] == pytest.approx(3 / 5)
+    assert (rows[0.5]["tp"], rows[0.5]["fp"], rows[0.5]["fn"]) == (2, 1, 3)
+    assert (rows[0.9]["tp"], rows[0.9]["fp"], rows[0.9]["fn"]) == (1, 0, 5)
+    assert rows[0.9]["precision"] == 1.0
+    assert rows[0.99]["precision"] is None and rows[0.99]["recall"] == 0.0
+
+
+def test_threshold_equal_to_probability_accepts():
+    rows = pr_table([0.4], [True], thresholds=[0.4])
+    assert rows[0]["tp"] == 1
+
+
+def test_rejected_query_without_a_place_in_the_map_is_a_true_negative():
+    rows = pr_table([0.9, 0.2, 0.8], [True, False, False], [True, False, False], thresholds=[0.5])
+    assert (rows[0]["tp"], rows[0]["fp"], rows[0]["fn"], rows[0]["tn"]) == (1, 1, 0, 1)
+
+
+def test_summary_metrics():
+    ev = summarize(PROB, CORRECT)
+    # Recall = TP / (TP + FN) with FN = every rejected query, so its denominator shrinks
+    # by the FPs. Sweep (TP, FP, FN): 0.95 (1,0,5) R 1/6 P 1; 0.85 (1,1,4) R 1/5 P 1/2;
+    # 0.6 (2,1,3) R 2/5 P 2/3; 0.45 (3,1,2) R 3/5 P 3/4; 0.3 (3,2,1) R 3/4 P 3/5; 0.05 (4,2,0).
+    assert ev.recall_at_100_precision == pytest.approx(1 / 6)
+    recall = [1 / 6, 1 / 5, 2 / 5, 3 / 5, 3 / 4, 1]
+    precision = [1, 1 / 2, 2 / 3, 3 / 4, 3 / 5, 4 / 6]
+    expected_auc = sum((r - r0) * p for r, r0, p in zip(recall, [0] + recall[:-1], precision))
+    assert ev.auc == pytest.approx(expected_auc)
+    assert ev.top1 == pytest.approx(4 / 6) and ev.queries == 6
+    data = json.loads(json.dumps(ev.as_dict(method="fabmap")))
+    assert {"thresholds", "recall_at_100_precision", "auc", "top1", "method", "queries"} <= set(data)
+    assert {"threshold", "recall", "precision", "tp", "fp", "fn"} <= set(data["thresholds"][0])
+
+
+def test_no_perfect_operating_point_gives_zero():
+    assert summarize([0.9, 0.5], [False, True]).recall_at_100_precision == 0.0
+
+
+class _Model:
+    place_names_ = ["a.png", "b.png", "c.png"]
+    place_positions_ = np.array([[0.0, 0, 0], [1.0, 0, 0], [5.0, 0, 0]])
+
+
+def _result(query, best):
+    return Localization(query, best, _Model.place_names_[best], 0.9, 0.0, np.zeros(4))
+
+
+def test_correctness_by_distance_and_by_matches():
+    q = Traversal(Path("q"), ["1.png", "2.png", "3.png"], positions=np.array([[0.9, 0.3, 0], [4.0, 0, 0], [20.0, 0, 0]]))
+    correct, in_map = correctness(_Model(), q, [_result("1.png", 1), _result("2.png", 1), _result("3.png", 2)], 0.4)
+    assert correct.tolist() == [True, False, False] and in_map.tolist() == [True, False, False]
+    q = Traversal(Path("q"), ["1.png", "2.png"], matches={"1.png": frozenset({"b.png", "c.png"}), "2.png": frozenset()})
+    correct, in_map = correctness(_Model(), q, [_result("1.png", 2), _result("2.png", 0)])
+    assert correct.tolist() == [True, False] and in_map.tolist() == [True, False]
+    with pytest.raises(ValueError, match="ground truth"):
+        correctness(_Model(), Traversal(Path("q"), ["1.png"]), [_result("1.png", 0)])

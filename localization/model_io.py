@@ -65,11 +65,15 @@ def load_model(path) -> FabMapLocalizer:
         When it cannot be read.
     """
     try:
-        with np.load(path, allow_pickle=False) as data:
+        fh = open(path, "rb")
+    except OSError as exc:
+        raise OSError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    try:
+        with fh, np.load(fh, allow_pickle=False) as data:
+            if not hasattr(data, "files"):
+                raise ValueError("a bare array, not an archive")
             arrays = {k: data[k] for k in data.files}
-    except OSError:
-        raise
-    except (ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
+    except (ValueError, OSError, zipfile.BadZipFile, EOFError, KeyError) as exc:
         raise ValueError(f"{path}: not a readable visilab model file ({exc})") from None
     if str(arrays.get("format", "")) != FORMAT:
         raise ValueError(f"{path}: not a visilab localisation model")

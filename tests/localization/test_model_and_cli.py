@@ -1,0 +1,145 @@
+"""Model file round trip and refusal; the train/localize/evaluate commands, errors included."""
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from app.cli import main
+from localization import FabMapLocalizer, available_features, load_model, load_traversal, save_model
+
+from helpers import write_traversal
+
+MAP_SEEDS = list(range(8))
+
+
+@pytest.fixture(scope="module")
+def folders(tmp_path_factory):
+    root = tmp_path_factory.mktemp("traversals")
+    positions = [(float(i), 0.0) for i in range(len(MAP_SEEDS))]
+    map_dir = write_traversal(root / "map", MAP_SEEDS, truth="poses", positions=positions)
+    # Queries revisit map places 2, 5, 6 (same scenes) and one unseen place.
+    query_seeds = [2, 5, 6, 100]
+    query_pos = [(2.1, 0.0), (5.0, 0.2), (6.0, 0.0), (50.0, 0.0)]
+    query_dir = write_traversal(root / "query", query_seeds, names=[f"q{i}.png" for i in range(4)],
+                                truth="poses", positions=query_pos)
+    return map_dir, query_dir
+
+
+@pytest.fixture(scope="module")
+def model(folders, tmp_path_factory):
+    map_dir, _ = folders
+    path = tmp_path_factory.mktemp("model") / "model.npz"
+    assert main(["train", str(map_dir), "--out", str(path), "--method", "fabmap", "--words", "40", "--no-progress"]) == 0
+    return path
+
+
+def test_model_round_trip_keeps_every_learned_attribute(folders, tmp_path):
+    map_dir, query_dir = folders
+    loc = FabMapLocalizer(method="fabmap-star", n_words=30, gist_threshold=0.0).fit(load_traversal(map_dir))
+    save_model(loc, tmp_path / "m.npz")
+    back = load_model(tmp_path / "m.npz")
+    np.testing.assert_array_equal(back.vocabulary_.centers_, loc.vocabulary_.centers_)
+    np.testing.assert_array_equal(back.tree_.parents_, loc.tree_.parents_)
+    np.testing.assert_array_equal(back.places_, loc.places_)
+    assert back.place_names_ == loc.place_names_ and back.gist_threshold_ == loc.gist_threshold_
+    np.testing.assert_array_equal(back.place_positions_, loc.place_positions_)
+    q = load_traversal(query_dir).paths[0]
+    np.testing.assert_allclose(back.localize(q).posterior, loc.localize(q).posterior)
+    assert not list(tmp_path.glob(".*tmp"))  # the atomic write left no temporary file
+
+
+def test_corrupt_and_foreign_model_files_are_refused(model, tmp_path):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(model.read_bytes()[:200])
+    with pytest.raises(ValueError, match="not a readable visilab model"):
+        load_model(bad)
+    with np.load(model) as data:
+        arrays = {k: data[k] for k in data.files}
+    arrays["version"] = np.array(99)
+    np.savez(tmp_path / "v99.npz", **arrays)
+    with pytest.raises(ValueError, match="version 99"):
+        load_model(tmp_path / "v99.npz")
+    arrays["version"] = np.array(1)
+    arrays["tree_parents"] = arrays["tree_parents"][:-1]
+    np.savez(tmp_path / "shape.npz", **arrays)
+    with pytest.raises(ValueError, match="corrupt"):
+        load_model(tmp_path / "shape.npz")
+
+
+def test_localize_writes_best_place_probabilities_and_top5(model, folders, tmp_path, capsys):
+    _, query_dir = folders
+    out = tmp_path / "results.csv"
+    assert main(["localize", str(model), str(query_dir), "--out", str(out), "--no-progress"]) == 0
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert [r["query_image"] for r in rows] == ["q0.png", "q1.png", "q2.png", "q3.png"]
+    assert [r["best_image"] for r in rows[:3]] == ["2.png", "5.png", "6.png"]
+    for r in rows:
+        top = r["top5"].split(";")
+        assert len(top) == 5 and top[0].split(":")[0] == r["best_image"]
+        assert 0 <= float(r["probability"]) <= 1 and 0 <= float(r["new_place_probability"]) <= 1
+
+
+def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_path, capsys):
+    _, query_dir = folders
+    js, png = tmp_path / "m.json", tmp_path / "pr.png"
+    assert main(["evaluate", str(model), str(query_dir), "--tolerance", "0.4", "--json", str(js),
+                 "--plot", str(png), "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
+    text = capsys.readouterr().out
+    assert "recall" in text and "precision" in text and "recall at 100% precision" in text
+    data = json.loads(js.read_text())
+    assert data["method"] == "fabmap" and data["queries"] == 4
+    assert [r["threshold"] for r in data["thresholds"]] == [0.2, 0.5, 0.9]
+    assert data["top1"] == pytest.approx(0.75)  # the unseen place cannot be right
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def run_error(argv, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's usage errors
+        code = exc.code
+    err = capsys.readouterr().err.strip().splitlines()
+    return code, err
+
+
+def test_error_cases_are_one_line_and_status_2(model, folders, tmp_path, capsys):
+    map_dir, query_dir = folders
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    code, err = run_error(["train", str(empty), "--out", str(tmp_path / "x.npz")], capsys)
+    assert code == 2 and len(err) == 1 and "no images" in err[0] and err[0].startswith("visilab train: error:")
+
+    foreign = tmp_path / "foreign.npz"
+    np.savez(foreign, a=np.zeros(3))
+    code, err = run_error(["localize", str(foreign), str(query_dir), "--out", str(tmp_path / "r.csv")], capsys)
+    assert code == 2 and len(err) == 1 and "not a visilab localisation model" in err[0]
+
+    notruth = write_traversal(tmp_path / "notruth", [1, 2])
+    code, err = run_error(["evaluate", str(model), str(notruth), "--no-progress"], capsys)
+    assert code == 2 and len(err) == 1 and "nothing to evaluate against" in err[0]
+
+    if "surf" not in available_features():
+        code, err = run_error(["train", str(map_dir), "--out", str(tmp_path / "s.npz"), "--features", "surf"], capsys)
+        assert code == 2 and len(err) == 1 and "SURF is not available" in err[0]
+
+    code, err = run_error(["evaluate", str(model), str(query_dir), "--thresholds", "0.5,2"], capsys)
+    assert code == 2 and len(err) == 1 and "thresholds must be numbers in [0, 1]" in err[0]
+
+
+def test_bad_image_is_named_or_skipped_with_skip_bad(model, folders, tmp_path, capsys):
+    _, query_dir = folders
+    bad_dir = tmp_path / "bad"
+    bad_dir.mkdir()
+    for p in query_dir.glob("*.png"):
+        (bad_dir / p.name).write_bytes(p.read_bytes())
+    (bad_dir / "q1.png").write_bytes(b"not a png")
+    out = tmp_path / "r.csv"
+    code, err = run_error(["localize", str(model), str(bad_dir), "--out", str(out), "--no-progress"], capsys)
+    assert code == 2 and len(err) == 1 and "q1.png" in err[0] and "not a readable image" in err[0]
+    assert not out.exists()
+    code, err = run_error(["localize", str(model), str(bad_dir), "--out", str(out), "--no-progress", "--skip-bad"], capsys)
+    assert code == 0 and "skipped 1 unreadable image" in err[0] and "q1.png" in err[1]
+    assert [r["query_image"] for r in csv.DictReader(out.read_text().splitlines())] == ["q0.png", "q2.png", "q3.png"]

@@ -131,23 +131,43 @@ def _prefilter(batch: np.ndarray) -> np.ndarray:
 
 @functools.lru_cache(maxsize=4)
 def _pruned_bank(n: int):
-    """Per filter: the frequency rows (or columns) where it is non-negligible, and its values there.
+    """Per filter: the band of frequency rows (or columns) where it is non-negligible.
 
-    A filter below 1e-7 of its peak changes the float32 result by less than its rounding,
-    so the first pass of the inverse 2-D FFT runs only over those rows, and the second
-    pass only over the output columns kept after cropping. Same result, about half the work.
+    A filter below 1e-7 of its peak changes the float32 result by less than its rounding.
+    The band is a circular range ``start, start + 1, ...`` of rows; taking those rows in
+    that order shifts the spectrum by ``start`` rows, which multiplies the response by a
+    phase ``exp(2 pi i start y / n)`` and leaves its magnitude unchanged. So the first
+    pass of the inverse 2-D FFT runs over the band's rows only, the second pass over the
+    columns kept after cropping, zero-padded to ``n`` by the FFT itself. Same magnitudes
+    as ``abs(ifft2(spectrum * filter))``, about half the work.
     """
     bank = _cached_bank(n)
     plan = []
     for f in range(bank.shape[0]):
         mask = bank[f] > 1e-7 * bank[f].max()
-        rows = np.flatnonzero(mask.any(axis=1))
-        cols = np.flatnonzero(mask.any(axis=0))
-        if len(rows) <= len(cols):
-            plan.append((0, rows, np.ascontiguousarray(bank[f][rows, :])))
-        else:
-            plan.append((1, cols, np.ascontiguousarray(bank[f][:, cols])))
+        best = None
+        for axis, occupied in ((0, mask.any(axis=1)), (1, mask.any(axis=0))):
+            rows = _circular_band(occupied)
+            if best is None or len(rows) < len(best[1]):
+                best = (axis, rows)
+        axis, rows = best
+        values = bank[f][rows, :] if axis == 0 else bank[f][:, rows].T
+        plan.append((axis, rows, np.ascontiguousarray(values)))
     return plan
+
+
+def _circular_band(occupied: np.ndarray) -> np.ndarray:
+    """Indices of the shortest circular range covering every True entry, in circular order."""
+    n = len(occupied)
+    idx = np.flatnonzero(occupied)
+    if len(idx) == 0:
+        return np.arange(1)
+    # The largest circular gap between occupied entries is left out.
+    gaps = np.diff(np.concatenate([idx, [idx[0] + n]]))
+    g = int(np.argmax(gaps))
+    start = idx[(g + 1) % len(idx)]
+    length = n - (gaps[g] - 1)
+    return (start + np.arange(length)) % n
 
 
 def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
@@ -160,19 +180,14 @@ def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
     cells = IMAGE_SIZE // N_BLOCKS
     plan = _pruned_bank(n)
     out = np.empty((batch, len(plan), N_BLOCKS, N_BLOCKS), dtype=np.float32)
-    full = np.zeros((batch, n, IMAGE_SIZE), dtype=np.complex64)
-    for f, (axis, index, values) in enumerate(plan):
-        # axis 0: filter non-zero on frequency rows `index`; 1: on columns (work transposed).
+    for f, (axis, rows, values) in enumerate(plan):
+        # axis 0: the filter lives on frequency rows `rows`; 1: on columns (work transposed).
         source = spectrum if axis == 0 else spectrum_t
-        values = values if axis == 0 else values.T
-        part = scipy.fft.ifft(source[:, index, :] * values, axis=2, workers=-1)[:, :, keep]
-        full[:] = 0
-        full[:, index, :] = part
-        resp = scipy.fft.ifft(full, axis=1, workers=-1)[:, keep, :]
+        part = scipy.fft.ifft(source[:, rows, :] * values, axis=2, workers=-1)[:, :, keep]
+        resp = scipy.fft.ifft(part, n=n, axis=1, workers=-1)[:, keep, :]
         mag = np.abs(resp)
-        if axis == 1:
-            mag = mag.transpose(0, 2, 1)
-        out[:, f] = mag.reshape(batch, N_BLOCKS, cells, N_BLOCKS, cells).mean(axis=(2, 4))
+        sums = mag.reshape(batch, N_BLOCKS, cells, N_BLOCKS, cells).sum(axis=(2, 4)) / (cells * cells)
+        out[:, f] = sums if axis == 0 else sums.transpose(0, 2, 1)
     return out.reshape(batch, DESCRIPTOR_SIZE)
 
 

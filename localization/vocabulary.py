@@ -72,7 +72,7 @@ class Vocabulary:
 
 
 def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
-                     max_samples: int = 200_000, max_iter: int = 100) -> Vocabulary:
+                     max_samples: int = 100_000, max_iter: int = 20) -> Vocabulary:
     """k-means vocabulary (scikit-learn's MiniBatchKMeans, k-means++ seeding).
 
     Parameters
@@ -108,8 +108,10 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
         x = x[np.sort(rng.choice(len(x), max_samples, replace=False))]
     kmeans = MiniBatchKMeans(
         n_clusters=n_words, init="k-means++", n_init=1, max_iter=max_iter,
-        batch_size=max(2048, 3 * n_words), random_state=int(rng.integers(2**31 - 1)),
-        max_no_improvement=10, reassignment_ratio=0.01, compute_labels=False,
+        # k-means++ on a sample of 2 K descriptors: initialisation on sklearn's default
+        # (3 batches) would cost more than the whole clustering.
+        batch_size=4096, init_size=min(len(x), 2 * n_words + 1024), random_state=int(rng.integers(2**31 - 1)),
+        max_no_improvement=5, reassignment_ratio=0.01, compute_labels=False,
     )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # e.g. convergence chatter; the result is checked below

@@ -1,0 +1,54 @@
+"""``visilab bench localize``: stage timings and Gardens Point accuracy of the localisation lab.
+
+The lead wires ``register_bench`` into ``visilab bench``; until then run it with
+``python -m app.commands.bench_localize [--json FILE] [--data DIR]``.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from app.commands.arguments import positive_int, writable_file
+
+DEFAULT_DATA = Path(__file__).resolve().parents[3] / "shared" / "data"
+
+
+def register_bench(bench_subparsers) -> None:
+    parser = bench_subparsers.add_parser(
+        "localize", help="time GIST, features, vocabulary, Chow-Liu and queries; Gardens Point accuracy",
+        description="Print and write (JSON) the localisation lab's speed and accuracy numbers.")
+    parser.add_argument("--json", type=writable_file, default="bench_localize.json", metavar="FILE",
+                        help="where to write the numbers (default bench_localize.json)")
+    parser.add_argument("--data", default=os.environ.get("VISILAB_DATA", str(DEFAULT_DATA)), metavar="DIR",
+                        help="folder holding gardens_point/ (default $VISILAB_DATA or ../shared/data)")
+    parser.add_argument("--words", type=positive_int, default=2600, metavar="K",
+                        help="vocabulary size for Gardens Point (default 2600, like the openFABMAP peer)")
+    parser.add_argument("--quick", action="store_true", help="small sizes only (a smoke run)")
+    parser.set_defaults(run=run_bench_localize)
+
+
+def run_bench_localize(args) -> int:
+    from localization.bench import run_bench
+
+    run_bench(args.data, args.json, n_words=args.words, quick=args.quick)
+    print(f"wrote {args.json}")
+    return 0
+
+
+def _main(argv=None) -> int:
+    from app.cli import OneLineParser
+
+    parser = OneLineParser(prog="visilab bench")
+    register_bench(parser.add_subparsers(dest="bench", metavar="BENCH", parser_class=OneLineParser))
+    args = parser.parse_args(["localize", *(sys.argv[1:] if argv is None else argv)])
+    try:
+        return args.run(args)
+    except (ValueError, OSError) as exc:
+        print(f"visilab bench localize: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(_main())

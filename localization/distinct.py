@@ -22,13 +22,15 @@ def consecutive_distances(descriptors: np.ndarray) -> np.ndarray:
     return np.linalg.norm(np.diff(d.astype(np.float64), axis=0), axis=1)
 
 
-def auto_threshold(descriptors: np.ndarray) -> float:
-    """The automatic theta_GIST: the median distance between consecutive frames.
+def auto_threshold(descriptors: np.ndarray, factor: float = 0.5) -> float:
+    """The automatic theta_GIST: half the median distance between consecutive frames.
 
-    The paper picks theta_GIST "by experiment"; the median is the experiment-free
-    choice that keeps about half of the frames with the paper's rule, dropping the
-    frames that differ least from their predecessor (a robot standing still or moving
-    slowly gives runs of near-identical frames, which fall below the median).
+    The paper picks theta_GIST "by experiment" to drop repeated observations (a robot
+    standing still or creeping gives runs of near-identical frames). Without an
+    experiment, the median consecutive distance is the sequence's typical step, and a
+    frame that changed less than half a typical step is taken as a repeat. On a
+    sequence without repeats this drops few frames (4 of 200 on Gardens Point day_left);
+    ``factor=1`` would drop half of any sequence.
 
     Parameters
     ----------
@@ -41,7 +43,9 @@ def auto_threshold(descriptors: np.ndarray) -> float:
     d = _check(descriptors)
     if len(d) < 2:
         raise ValueError("an automatic GIST threshold needs at least 2 frames")
-    return float(np.median(consecutive_distances(d)))
+    if not factor > 0:
+        raise ValueError(f"factor must be > 0, got {factor}")
+    return float(factor * np.median(consecutive_distances(d)))
 
 
 def select_distinct(descriptors: np.ndarray, threshold: float, reference: str = "previous") -> np.ndarray:

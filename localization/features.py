@@ -47,12 +47,13 @@ class FeatureExtractor:
     max_features : int
         At most this many keypoints an image (the strongest ones).
     max_side : int
-        Images whose longer side exceeds this are shrunk first (``INTER_AREA``).
+        Images whose longer side exceeds this are shrunk first (``INTER_AREA``). 640
+        keeps Gardens Point's accuracy (960 x 540 frames) at half the SIFT time.
     """
 
     kind: str = "sift"
     max_features: int = 1500
-    max_side: int = 1024
+    max_side: int = 640
 
     def __post_init__(self):
         if self.kind not in FEATURE_KINDS:

@@ -102,7 +102,7 @@ def load_model(path) -> FabMapLocalizer:
             raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
         loc = FabMapLocalizer(
             method=params["method"], n_words=params["n_words"], features=params["features"],
-            max_features=params["max_features"], gist_threshold=params["gist_threshold"],
+            max_features=params["max_features"], max_side=params["max_side"], gist_threshold=params["gist_threshold"],
             gist_reference=params["gist_reference"],
             detector=DetectorModel(params["p_z_given_e"], params["p_z_given_not_e"]),
             new_place=params["new_place"], n_samples=params["n_samples"],

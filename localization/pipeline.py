@@ -183,9 +183,11 @@ class FabMapLocalizer:
     features : {"sift", "orb", "surf"}
     max_features : int
         Keypoints an image at most.
+    max_side : int
+        Images are shrunk to this longer side before feature detection.
     gist_threshold : float or "auto"
-        theta_GIST for FAB-MAP* (ignored by FAB-MAP); "auto" is the median consecutive
-        distance (:func:`localization.distinct.auto_threshold`).
+        theta_GIST for FAB-MAP* (ignored by FAB-MAP); "auto" is half the median
+        consecutive distance (:func:`localization.distinct.auto_threshold`).
     gist_reference : {"previous", "last-kept"}
         Compare frame i with frame i - 1 (the paper) or with the last kept frame.
     detector : DetectorModel
@@ -224,7 +226,7 @@ class FabMapLocalizer:
     """
 
     def __init__(self, method: str = "fabmap-star", n_words: int = 1000, features: str = "sift",
-                 max_features: int = 1500, gist_threshold="auto", gist_reference: str = "previous",
+                 max_features: int = 1500, max_side: int = 640, gist_threshold="auto", gist_reference: str = "previous",
                  detector: DetectorModel = DetectorModel(), new_place: str = "mean-field",
                  n_samples: int = 100, new_place_prior: float = 0.1, alpha: float = 1.0,
                  path: str = "full", seed: int = 0, accept_threshold: float = 0.4):
@@ -246,7 +248,7 @@ class FabMapLocalizer:
             raise ValueError("n_words must be >= 2 and n_samples >= 1")
         self.method = method
         self.n_words = int(n_words)
-        self.extractor = FeatureExtractor(features, int(max_features))
+        self.extractor = FeatureExtractor(features, int(max_features), int(max_side))
         self.gist_threshold = gist_threshold
         self.gist_reference = gist_reference
         self.detector = detector

@@ -47,13 +47,15 @@ def register(subparsers) -> None:
     train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
                        help="fabmap: all frames; fabmap-star: distinct frames only (default)")
     train.add_argument("--gist-threshold", type=_gist_threshold, default="auto", metavar="X|auto",
-                       help="theta_GIST for fabmap-star (default auto: median consecutive GIST distance)")
+                       help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance)")
     train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
                        help="compare each frame with the previous frame (paper) or the last kept one")
     train.add_argument("--words", type=positive_int, default=1000, metavar="K", help="vocabulary size (default 1000)")
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
     train.add_argument("--max-features", type=positive_int, default=1500, metavar="N",
                        help="keypoints per image at most (default 1500)")
+    train.add_argument("--max-side", type=positive_int, default=640, metavar="PX",
+                       help="shrink images to this longer side before feature detection (default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
     train.add_argument("--seed", type=int, default=0, help="seed for k-means and sampling (default 0)")
@@ -114,7 +116,7 @@ def run_train(args) -> int:
 
     traversal = load_traversal(args.map_dir)
     localizer = FabMapLocalizer(method=args.method, n_words=args.words, features=args.features,
-                                max_features=args.max_features, gist_threshold=args.gist_threshold,
+                                max_features=args.max_features, max_side=args.max_side, gist_threshold=args.gist_threshold,
                                 gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
     with _quiet_bad_images():
         localizer.fit(traversal, progress=not args.no_progress, skip_bad=args.skip_bad)

@@ -28,11 +28,12 @@ def test_last_kept_rule_also_thins_a_slow_creep():
     assert select_distinct(SEQUENCE, 0.75, reference="last-kept").tolist() == [0, 3, 5, 7, 8]
 
 
-def test_auto_threshold_is_the_median_distance():
+def test_auto_threshold_is_half_the_median_distance():
+    # Median step 0.5: the standing-still frames (0.125, 0, 0.0625) are the repeats.
     theta = auto_threshold(SEQUENCE)
-    assert theta == 0.5
-    kept = select_distinct(SEQUENCE, theta)
-    assert kept.tolist() == [0, 3, 8]
+    assert theta == 0.25
+    assert select_distinct(SEQUENCE, theta).tolist() == [0, 3, 4, 5, 6, 7, 8]
+    assert select_distinct(SEQUENCE, auto_threshold(SEQUENCE, factor=1.0)).tolist() == [0, 3, 8]
 
 
 def test_edge_cases_and_errors():

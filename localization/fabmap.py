@@ -128,31 +128,60 @@ class FabMap:
         n = self.places.shape[0]
         self._log_place_prior = np.log((1 - self.new_place_prior) / n)
         self._log_new_prior = np.log(self.new_place_prior)
-        # Query-independent part for the fast path: words with z_q = z_p = 0.
-        t0, t1 = self._terms_for_state(np.zeros(k, dtype=np.int64), np.zeros(k, dtype=np.int64))
-        self._d00 = t1 - t0
+        # Every per-word log term depends only on the word's state s = 2 z_q + z_parent:
+        # tabulate them once, (K, 4) each, so a query is a gather (and, on the fast path,
+        # a correction of the all-zero state's sums for the touched words only).
+        self._t0_tab = np.empty((k, 4))
+        self._t1_tab = np.empty((k, 4))
+        self._mf_tab = np.empty((k, 4))
+        for zq in (0, 1):
+            for zp in (0, 1):
+                state = 2 * zq + zp
+                zq_v = np.full(k, zq, dtype=np.int64)
+                zp_v = np.full(k, zp, dtype=np.int64)
+                self._t0_tab[:, state], self._t1_tab[:, state] = self._terms_for_state(zq_v, zp_v)
+                self._mf_tab[:, state] = self._terms_for_state(zq_v, zp_v, self.tree.marginals_)
+        self._t0_sum00 = self._t0_tab[:, 0].sum()
+        self._mf_sum00 = self._mf_tab[:, 0].sum()
+        self._d00 = self._t1_tab[:, 0] - self._t0_tab[:, 0]
         self._dense = None
         self._index = None
         self._place_const = None
 
-    def _terms_for_state(self, zq: np.ndarray, zp: np.ndarray):
-        """Per-word log terms for a place that did not (T0) / did (T1) see the word. (K,), (K,)"""
+    def _terms_for_state(self, zq: np.ndarray, zp: np.ndarray, p_e: np.ndarray | None = None):
+        """Per-word log terms for a place that did not (T0) / did (T1) see the word. (K,), (K,)
+
+        With ``p_e`` (K,), the one term of a place model with ``p(e_q = 1) = p_e``.
+        """
         q = np.arange(self.tree.n_words)
         a = self._p1[q, 1, zp]  # p(z_q = 1 | e = 1, z_p)
         b = self._p1[q, 0, zp]  # p(z_q = 1 | e = 0, z_p)
         a = np.where(zq == 1, a, 1 - a)  # p(z_q = observed | e = 1, z_p)
         b = np.where(zq == 1, b, 1 - b)
-        with np.errstate(divide="ignore"):
-            t0 = np.log(b + (a - b) * self._pe[:, 0])
-            t1 = np.log(b + (a - b) * self._pe[:, 1])
+        if p_e is not None:
+            return np.log(b + (a - b) * p_e)
+        t0 = np.log(b + (a - b) * self._pe[:, 0])
+        t1 = np.log(b + (a - b) * self._pe[:, 1])
         return t0, t1
+
+    def _states(self, z: np.ndarray) -> np.ndarray:
+        zi = z.astype(np.int64)
+        return 2 * zi + np.where(self._has_parent, zi[self._safe_parents], 0)
+
+    def _build_index(self):
+        """Inverted index word -> places that saw it (CSR arrays), and the per-place constant."""
+        word_major = scipy.sparse.csr_matrix(self.places.T)
+        self._postings_ptr = word_major.indptr.astype(np.int64)
+        self._postings = word_major.indices.astype(np.int64)
+        self._place_const = np.bincount(self._postings, weights=np.repeat(self._d00, np.diff(self._postings_ptr)),
+                                        minlength=self.places.shape[0])
+        self._index = True
 
     def query_terms(self, z: np.ndarray):
         """T0 and T1 of one query, see the module docstring. Both of shape (K,)."""
-        z = self._check_query(z)
-        zi = z.astype(np.int64)
-        zp = np.where(self._has_parent, zi[self._safe_parents], 0)
-        return self._terms_for_state(zi, zp)
+        state = self._states(self._check_query(z))
+        q = np.arange(self.tree.n_words)
+        return self._t0_tab[q, state], self._t1_tab[q, state]
 
     def _check_query(self, z) -> np.ndarray:
         z = np.asarray(z)
@@ -173,23 +202,30 @@ class FabMap:
         -------
         log_lik : ndarray of shape (N,), float64
         """
-        t0, t1 = self.query_terms(z)
         if path == "full":
+            t0, t1 = self.query_terms(z)
             if self._dense is None:
                 self._dense = self.places.astype(np.float32)
             return t0.sum() + self._dense @ (t1 - t0).astype(np.float32)
         if path == "fast":
             if self._index is None:
-                self._index = scipy.sparse.csc_matrix(self.places, dtype=np.float64)
-                self._place_const = self._index @ self._d00
-            z = np.asarray(z, dtype=bool)
+                self._build_index()
+            z = self._check_query(z)
             touched = z | np.where(self._has_parent, z[self._safe_parents], False)
             words = np.flatnonzero(touched)
-            delta = (t1 - t0)[words] - self._d00[words]
-            base = t0.sum() + self._place_const
-            if len(words):
-                base = base + self._index[:, words] @ delta
-            return base
+            state = self._states(z)[words]
+            t0 = self._t0_tab[words, state]
+            delta = (self._t1_tab[words, state] - t0) - self._d00[words]
+            scores = (self._t0_sum00 + (t0 - self._t0_tab[words, 0]).sum()) + self._place_const
+            # Walk the posting lists of the touched words, all at once.
+            starts = self._postings_ptr[words]
+            lengths = self._postings_ptr[words + 1] - starts
+            total = int(lengths.sum())
+            if total:
+                offsets = np.repeat(starts - np.cumsum(lengths) + lengths, lengths) + np.arange(total)
+                scores = scores + np.bincount(self._postings[offsets], weights=np.repeat(delta, lengths),
+                                              minlength=len(scores))
+            return scores
         raise ValueError(f"path must be 'full' or 'fast', got {path!r}")
 
     def log_likelihood_of_models(self, z: np.ndarray, observations: np.ndarray) -> np.ndarray:
@@ -204,13 +240,10 @@ class FabMap:
         if self.new_place == "sampling":
             ll = self.log_likelihood_of_models(z, self.samples)
             return float(logsumexp(ll) - np.log(len(ll)))
-        zi = z.astype(np.int64)
-        zp = np.where(self._has_parent, zi[self._safe_parents], 0)
-        q = np.arange(self.tree.n_words)
-        a = self._p1[q, 1, zp]
-        b = self._p1[q, 0, zp]
-        p = b + (a - b) * self.tree.marginals_
-        return float(np.where(zi == 1, np.log(p), np.log1p(-p)).sum())
+        states = self._states(z)
+        words = np.flatnonzero(states)
+        state = states[words]
+        return float(self._mf_sum00 + (self._mf_tab[words, state] - self._mf_tab[words, 0]).sum())
 
     def posterior(self, z: np.ndarray, path: str = "full") -> np.ndarray:
         """``p(L_i | Z)`` for the N places, then the new place.

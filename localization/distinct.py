@@ -29,7 +29,7 @@ def auto_threshold(descriptors: np.ndarray, factor: float = 0.5) -> float:
     standing still or creeping gives runs of near-identical frames). Without an
     experiment, the median consecutive distance is the sequence's typical step, and a
     frame that changed less than half a typical step is taken as a repeat. On a
-    sequence without repeats this drops few frames (4 of 200 on Gardens Point day_left);
+    sequence without repeats this drops few frames (6 of 200 on Gardens Point day_left);
     ``factor=1`` would drop half of any sequence.
 
     Parameters

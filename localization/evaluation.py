@@ -205,13 +205,16 @@ def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
     ax = fig.add_subplot()
     for label, ev in curves.items():
         _, recall, precision = ev.curve
-        line, = ax.step(recall, precision, where="post", label=f"{label} (AUC {ev.auc:.3f})")
-        pts = [(row["recall"], row["precision"], row["threshold"]) for row in ev.table
-               if row["recall"] is not None and row["precision"] is not None]
-        if pts:
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", color=line.get_color(), ms=4)
-            for rcl, prc, th in pts:
-                ax.annotate(f"{th:g}", (rcl, prc), textcoords="offset points", xytext=(3, 3), fontsize=7)
+        # "pre": precision P_k holds on (R_{k-1}, R_k], the steps the AUC sums.
+        line, = ax.step(recall, precision, where="pre", label=f"{label} (AUC {ev.auc:.3f})")
+        points: dict[tuple[float, float], list[float]] = {}
+        for row in ev.table:
+            if row["recall"] is not None and row["precision"] is not None:
+                points.setdefault((row["recall"], row["precision"]), []).append(row["threshold"])
+        for (rcl, prc), thetas in points.items():
+            ax.plot([rcl], [prc], "o", color=line.get_color(), ms=4)
+            text = f"{min(thetas):g}" if len(thetas) == 1 else f"{min(thetas):g}-{max(thetas):g}"
+            ax.annotate(text, (rcl, prc), textcoords="offset points", xytext=(3, 3), fontsize=7)
     ax.set_xlabel("recall")
     ax.set_ylabel("precision")
     ax.set_xlim(0, 1.02)

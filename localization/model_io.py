@@ -68,6 +68,12 @@ def load_model(path) -> FabMapLocalizer:
         fh = open(path, "rb")
     except OSError as exc:
         raise OSError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    with fh:
+        magic = fh.read(4)
+        fh.seek(0)
+        if magic != b"PK\x03\x04":
+            raise ValueError(f"{path}: not a visilab model file (not an .npz archive)")
+    fh = open(path, "rb")
     try:
         with fh, np.load(fh, allow_pickle=False) as data:
             if not hasattr(data, "files"):

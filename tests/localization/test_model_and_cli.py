@@ -56,6 +56,9 @@ def test_corrupt_and_foreign_model_files_are_refused(model, tmp_path):
     bad.write_bytes(model.read_bytes()[:200])
     with pytest.raises(ValueError, match="not a readable visilab model"):
         load_model(bad)
+    (tmp_path / "text.npz").write_text("not a model")
+    with pytest.raises(ValueError, match="not an .npz archive"):
+        load_model(tmp_path / "text.npz")
     with np.load(model) as data:
         arrays = {k: data[k] for k in data.files}
     arrays["version"] = np.array(99)

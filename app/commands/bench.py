@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 
 from app.commands import arguments
+from app.commands.bench_localize import register_bench as register_localize_bench
 
 
 def register(commands) -> None:
@@ -19,6 +20,7 @@ def register(commands) -> None:
     gui.add_argument("--frames", type=arguments.positive_int, default=150, help="frames to run")
     gui.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH")
     gui.set_defaults(run=run_gui)
+    register_localize_bench(benches)
 
 
 def write_json(path, results: dict) -> None:

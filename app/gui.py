@@ -15,6 +15,8 @@ from pathlib import Path
 import dearpygui.dearpygui as dpg
 
 from app.errors import CliError
+from app.localize_lab import LocalizeLab
+from app.localize_panel import LocalizePanel
 from app.render_lab import RenderLab
 from app.render_panel import CONTROLS_WIDTH, TOOLTIP_DELAY, RenderPanel
 from renderer.context import create_context, set_shared_context
@@ -30,6 +32,8 @@ class GuiOptions:
     screenshot: str | None = None
     frames: int = 30
     font_scale: float = 1.0
+    data: str | None = None  # the localisation lab's dataset folder; None: the built-in library
+    wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
 
 
 def lab_image_size(window_size: tuple[int, int], labs: int) -> tuple[int, int]:
@@ -72,41 +76,63 @@ def _run(options: GuiOptions, started: float) -> int:
                     dpg.add_text("Rendering lab: stencil shadow volumes")
                 lab = RenderLab(size=lab_image_size(options.size, len(options.labs)))
                 panels["render"] = RenderPanel(lab, render_area, registry)
+            if "localize" in options.labs:
+                panel_width = width // len(options.labs) - 12
+                with dpg.child_window(width=panel_width, border=False) as localize_area:
+                    dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
+                localize_lab = LocalizeLab()
+                panels["localize"] = LocalizePanel(localize_lab, localize_area, registry, panel_width)
+                localize_lab.load(options.data)
     dpg.set_primary_window("main", True)
 
+    render_panel, localize_panel = panels.get("render"), panels.get("localize")
     step = SCREENSHOT_STEP if options.screenshot else None
-    first_frame_s, frames, last = None, 0, time.perf_counter()
-    fps_started = None
-    def on_resize():
+    clock = {"last": time.perf_counter()}
+
+    def tick() -> None:
+        """One frame of the whole window."""
+        now = time.perf_counter()
+        if render_panel:
+            render_panel.update(ctx, step or (now - clock["last"]))
+        if localize_panel:
+            localize_panel.update()
+        clock["last"] = now
+        ctx.screen.use()
+        dpg.render_dearpygui_frame()
+
+    def on_resize() -> None:
         size = dpg.get_viewport_client_width(), dpg.get_viewport_client_height()
         for child in dpg.get_item_children(row, slot=1):
             dpg.configure_item(child, width=size[0] // len(options.labs) - 12)
-        if "render" in panels:
-            panels["render"].resize(lab_image_size(size, len(options.labs)))
+        if render_panel:
+            render_panel.resize(lab_image_size(size, len(options.labs)))
 
-    dpg.set_viewport_resize_callback(lambda: pending.append(True))
     pending = []
+    dpg.set_viewport_resize_callback(lambda: pending.append(True))
+    first_frame_s = first_frame_at = fps_started = None
+    counted = 0
     while dpg.is_dearpygui_running():
         if pending:  # resize between frames, not inside Dear PyGui's callback
             pending.clear()
             on_resize()
-        now = time.perf_counter()
-        for panel in panels.values():
-            panel.update(ctx, step or (now - last))
-        last = now
-        ctx.screen.use()
-        dpg.render_dearpygui_frame()
-        frames += 1
+        if localize_panel:  # GL work of the localisation lab, with the window kept alive
+            localize_panel.lab.run_main_thread_work(tick)
+        tick()
         if first_frame_s is None:
             first_frame_s, fps_started = time.perf_counter() - started, time.perf_counter()
             first_frame_at = time.time()  # wall clock, for a launcher timing the whole start-up
-        if options.screenshot and frames >= options.frames:
+        # A screenshot waits for the localisation lab's data (or its error), then counts frames.
+        settled = not (localize_panel and localize_panel.lab.busy) or time.perf_counter() - started > options.wait_s
+        if settled and not counted:
+            fps_started = time.perf_counter()  # the frame rate of the settled window, not of the wait
+        counted += settled
+        if options.screenshot and counted >= options.frames:
             break
-    fps = (frames - 1) / (time.perf_counter() - fps_started) if frames > 1 else 0.0
+    fps = counted / (time.perf_counter() - fps_started) if counted else 0.0
     if options.screenshot:
         _write_screenshot(options.screenshot, panels, first_frame_s, first_frame_at, fps)
-    for panel in panels.values():
-        panel.lab.release()
+    if render_panel:
+        render_panel.lab.release()
     return 0
 
 
@@ -122,6 +148,10 @@ def _write_screenshot(path: str, panels: dict, first_frame_s: float, first_frame
         if Path(path).exists() and Path(path).stat().st_size > 0:
             break
     state = {"first_frame_s": first_frame_s, "first_frame_at": first_frame_at, "fps": fps, "labs": {}}
+    if "localize" in panels:
+        lab = panels["localize"].lab
+        state["labs"]["localize"] = {"ready": lab.ready, "error": lab.error, "method": lab.method,
+                                     "query": lab.index, "theta_fabmap": lab.theta_fabmap}
     if "render" in panels:
         lab = panels["render"].lab
         camera = lab.camera()

@@ -28,3 +28,24 @@ RENDER_HELP = {
     "passes": "The passes of this frame, in order: what each draws, which buffers it writes, the depth and stencil tests.",
     "frame_time": "Milliseconds for the whole frame, the volumes built on the CPU and the GPU work finished.",
 }
+
+LOCALIZE_HELP = {
+    "source": "Where the map and query traversals come from: the built-in synthetic library (exact ground truth),\n"
+              "or a folder holding map/ and query/ traversals (README: Traversal format).",
+    "method": "FAB-MAP: every map frame is a place and builds the vocabulary and the Chow-Liu tree.\n"
+              "FAB-MAP*: only distinct frames (GIST distance to the previous frame above theta_GIST) do;\n"
+              "repeated views no longer split the probability between near-identical places.",
+    "theta_fabmap": "theta_FABMAP: a query is accepted as a known place when its best place's probability reaches this.\n"
+                    "Below it the query counts as 'not in the map' (a false negative if it was).",
+    "theta_gist": "theta_GIST: FAB-MAP* keeps frame i when the GIST distance between frames i and i-1 exceeds this.\n"
+                  "Move it to see which frames would be kept; retrain to use it.",
+    "retrain": "Train FAB-MAP* again with the theta_GIST of the slider (in the background).",
+    "step": "Step through the query run, one frame at a time, or play it.",
+    "images": "Left: the query frame. Right: the map frame of the place the method chose.",
+    "bars": "p(L_i | Z): the five most probable places and the new place (not in the map). They sum to at most 1.",
+    "route": "The route from above: map frames (grey), the query's true position (blue), the chosen place\n"
+             "(green when within the tolerance, red when not).",
+    "gist": "GIST distance between consecutive map frames, the threshold, and the frames FAB-MAP* keeps.",
+    "pr": "Precision against recall as theta_FABMAP sweeps from 1 down to 0; the dots are the current theta.",
+    "table": "Recall / precision at the paper's thresholds (its Table 2), for both methods on this data.",
+}

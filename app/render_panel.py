@@ -10,6 +10,7 @@ from renderer.passes import TECHNIQUES
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none"}
 CONTROLS_WIDTH = 230
+SLIDER_WIDTH = 120
 
 
 TOOLTIP_DELAY = {"seconds": 0.3}  # screenshot runs set it out of reach: no help popping up in pictures
@@ -49,7 +50,7 @@ class RenderPanel:
                         with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
                             self.series = dpg.add_line_series([], [])
                 with_help(plot_group, "frame_time")
-            with dpg.group(width=CONTROLS_WIDTH - 20):
+            with dpg.group():
                 self._controls()
         with dpg.group(parent=parent) as table_group:
             dpg.add_text("Passes of this frame")
@@ -74,19 +75,19 @@ class RenderPanel:
                                        callback=lambda s, v, n=name: lab.toggle_overlay(n, v)), name)
         dpg.add_separator()
         with dpg.group(horizontal=True):
-            self.pause_button = with_help(dpg.add_button(label="pause", callback=self._toggle_pause), "pause")
-            with_help(dpg.add_button(label="step", callback=lambda: lab.step()), "step")
-        with_help(dpg.add_slider_float(label="speed", default_value=lab.speed, min_value=0.0, max_value=3.0,
+            self.pause_button = with_help(dpg.add_button(label="pause", width=60, callback=self._toggle_pause), "pause")
+            with_help(dpg.add_button(label="step", width=60, callback=lambda: lab.step()), "step")
+        with_help(dpg.add_slider_float(label="speed", width=SLIDER_WIDTH, default_value=lab.speed, min_value=0.0, max_value=3.0,
                                        callback=lambda s, v: setattr(lab, "speed", v)), "speed")
-        with_help(dpg.add_slider_float(label="light y", default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
+        with_help(dpg.add_slider_float(label="light y", width=SLIDER_WIDTH, default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
                                        callback=lambda s, v: lab.move_light(position=[lab.light[0], v, lab.light[2]])), "light")
-        with_help(dpg.add_slider_int(label="precision", default_value=lab.precision, min_value=3, max_value=96,
+        with_help(dpg.add_slider_int(label="precision", width=SLIDER_WIDTH, default_value=lab.precision, min_value=3, max_value=96,
                                      callback=lambda s, v: lab.set_precision(v)), "precision")
         dpg.add_separator()
         dpg.add_text("Camera")
         with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="overview", callback=lambda: lab.set_preset("overview")), "overview")
-            with_help(dpg.add_button(label="eye inside", callback=lambda: lab.set_preset("inside")), "inside")
+            with_help(dpg.add_button(label="overview", width=80, callback=lambda: lab.set_preset("overview")), "overview")
+            with_help(dpg.add_button(label="eye inside", width=90, callback=lambda: lab.set_preset("inside")), "inside")
 
     def resize(self, size: tuple[int, int]) -> None:
         """Give the picture a new size (the window was resized)."""
@@ -121,8 +122,8 @@ class RenderPanel:
         self.lab.advance(dt)
         dpg.set_value(self.texture, rgba_float(self.lab.render(ctx)))
         stats = self.lab.last_frame.stats
-        dpg.set_value(self.counts, f"t = {self.lab.time:6.2f} s   triangles {stats.triangles}   "
-                                   f"silhouette edges {stats.silhouette_edges}   frame {stats.frame_ms:5.1f} ms")
+        dpg.set_value(self.counts, f"t {self.lab.time:.2f} s  {stats.triangles} triangles\n"
+                                   f"{stats.silhouette_edges} silhouette edges  frame {stats.frame_ms:.1f} ms")
         history = list(self.lab.frame_ms)
         dpg.set_value(self.series, [list(range(len(history))), history])
         dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)

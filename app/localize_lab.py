@@ -1,0 +1,211 @@
+"""The localisation lab's live state, without any window: data source, training in the
+background, the query being studied, the thresholds, and what the panel plots.
+
+Rendering the built-in library needs the GL context, which belongs to the GUI's
+thread: that step runs on the main thread between GUI frames (``run_main_thread_work``
+pumps the GUI from its progress callback). Training is CPU work and runs in a worker
+thread, so the window stays responsive.
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from localization.distinct import consecutive_distances, select_distinct
+from localization.evaluation import DEFAULT_THRESHOLDS, pr_table
+from localization.pipeline import METHODS
+from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
+from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
+
+METHOD_LABELS = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
+
+
+@dataclass
+class Progress:
+    stage: str = ""
+    fraction: float = 0.0
+
+
+class MethodView:
+    """One method's answers, scored once (they change only when the study does)."""
+
+    def __init__(self, study: Study, method: str, tolerance: float):
+        self.results = study.methods[method]
+        self.localizations = study.localizations(method)
+        self.correct, self.in_map = study.correctness(method, tolerance)
+        self.evaluation = study.evaluate(method, tolerance)
+
+    def operating_point(self, theta: float) -> dict:
+        """Recall and precision when queries below ``theta`` are declared "not in the map"."""
+        return pr_table(self.results.best_probability, self.correct, self.in_map, [theta])[0]
+
+
+class LocalizeLab:
+    def __init__(self, tolerance: float = 0.4):
+        self.tolerance = tolerance
+        self.method = "fabmap-star"
+        self.theta_fabmap = 0.4
+        self.theta_gist: float | None = None
+        self.index = 0
+        self.playing = False
+        self.source: Path | None = None  # None: the built-in library
+        self.study: Study | None = None
+        self.error: str | None = None
+        self.progress = Progress()
+        self._worker: threading.Thread | None = None
+        self._main_thread_work = None
+        self._views: dict[str, MethodView] = {}
+
+    # -- loading -------------------------------------------------------------------------
+    @property
+    def busy(self) -> bool:
+        return self._worker is not None or self._main_thread_work is not None
+
+    def load(self, folder=None) -> None:
+        """Start loading the built-in study (``folder=None``) or training on a dataset folder."""
+        if self.busy:
+            return
+        self.source, self.error = (Path(folder) if folder else None), None
+        if folder is None and not is_complete(default_dataset_path(), default_dataset_key()):
+            self._main_thread_work = self._render_default_library  # GL: the GUI's thread
+            self.progress = Progress("rendering the built-in library", 0.0)
+            return
+        self._start_worker(lambda: ensure_default_study(self._report)[0] if folder is None
+                           else build_study(folder, self._report))
+
+    def retrain(self) -> None:
+        """Train again with the slider's theta_GIST (FAB-MAP* is the method it changes)."""
+        if self.busy or not self.ready:
+            return
+        folder = self.source or default_dataset_path()
+        training = dict(DEFAULT_TRAINING, gist_threshold=float(self.theta_gist))
+        self.error = None
+        self._start_worker(lambda: build_study(folder, self._report, training))
+
+    def run_main_thread_work(self, pump) -> None:
+        """Do pending GL work on this (the GUI's) thread, calling ``pump()`` now and then."""
+        work, self._main_thread_work = self._main_thread_work, None
+        if work is not None:
+            work(pump)
+
+    def _render_default_library(self, pump) -> None:
+        def progress(done, total):
+            self._report("rendering the built-in library", done, total)
+            if done % 8 == 0:
+                pump()
+        try:
+            ensure_default_dataset(progress)
+        except Exception as exc:  # shown in the window; the app goes on
+            self.error = f"could not render the built-in library: {exc}"
+            return
+        self._start_worker(lambda: ensure_default_study(self._report)[0])
+
+    def _start_worker(self, job) -> None:
+        def run():
+            try:
+                study = job()
+            except Exception as exc:  # a folder without images, a failed training: shown, never a crash
+                self.error = str(exc)
+            else:
+                self._set_study(study)
+            finally:
+                self._worker = None
+        self._worker = threading.Thread(target=run, name="localization-training", daemon=True)
+        self._worker.start()
+
+    def _report(self, stage: str, done: int, total: int) -> None:
+        self.progress = Progress(stage, done / total if total else 1.0)
+
+    def _set_study(self, study: Study) -> None:
+        views = {method: MethodView(study, method, self.tolerance) for method in METHODS}
+        self._views, self.study = views, study
+        self.theta_gist = float(study.methods["fabmap-star"].localizer.gist_threshold_)
+        self.index = min(self.index, len(study.queries) - 1)
+        self.__dict__.pop("gist_distances", None)
+
+    def wait(self, timeout: float | None = None) -> None:
+        """Block until background work ends (tests and screenshot runs)."""
+        worker = self._worker
+        if worker is not None:
+            worker.join(timeout)
+
+    # -- stepping ------------------------------------------------------------------------
+    @property
+    def ready(self) -> bool:
+        return self.study is not None
+
+    def step(self, delta: int) -> None:
+        if self.ready:
+            self.index = int(np.clip(self.index + delta, 0, len(self.study.queries) - 1))
+
+    def advance(self) -> None:
+        """One frame of "play": the next query, stopping at the end."""
+        if self.playing and self.ready:
+            if self.index >= len(self.study.queries) - 1:
+                self.playing = False
+            else:
+                self.index += 1
+
+    # -- what is shown -------------------------------------------------------------------
+    @property
+    def view(self) -> MethodView:
+        return self._views[self.method]
+
+    def current(self) -> dict:
+        """The query being studied and the method's answer for it."""
+        view, study = self.view, self.study
+        answer = view.localizations[self.index]
+        accepted = answer.probability >= self.theta_fabmap
+        place_frame = int(view.results.localizer.place_frames_[answer.best_place])
+        return {
+            "query_image": study.queries.paths[self.index],
+            "place_image": study.map.paths[place_frame],
+            "best_name": answer.best_name,
+            "probability": answer.probability,
+            "new_place_probability": answer.new_place_probability,
+            "top": answer.top(5),
+            "accepted": accepted,
+            "correct": bool(view.correct[self.index]),
+            "verdict": ("TP" if view.correct[self.index] else "FP") if accepted
+            else ("FN" if view.in_map[self.index] else "TN"),
+        }
+
+    def route(self) -> dict:
+        """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""
+        study = self.study
+        if study.map.positions is None or study.queries.positions is None:
+            return {}
+        answer = self.view.localizations[self.index]
+        places = self.view.results.localizer.place_positions_
+        return {"route": study.map.positions[:, :2], "places": places[:, :2],
+                "query": study.queries.positions[self.index, :2], "chosen": places[answer.best_place, :2]}
+
+    @cached_property
+    def gist_distances(self) -> np.ndarray:
+        """GIST distance between consecutive map frames, shape (M - 1,)."""
+        return consecutive_distances(self.study.map_gist)
+
+    def kept_frames(self) -> np.ndarray:
+        """Map frames FAB-MAP* keeps at the current theta_GIST."""
+        return select_distinct(self.study.map_gist, self.theta_gist)
+
+    def table(self) -> list[tuple]:
+        """(theta, recall and precision of each method) at the paper's thresholds."""
+        rows = []
+        tables = {m: self._views[m].evaluation.table for m in METHODS}
+        for i, theta in enumerate(DEFAULT_THRESHOLDS):
+            rows.append((theta, *[(tables[m][i]["recall"], tables[m][i]["precision"]) for m in METHODS]))
+        return rows
+
+    def curves(self) -> dict:
+        """Method -> (recall, precision) arrays of its PR curve, and its point at theta_FABMAP."""
+        out = {}
+        for method in METHODS:
+            view = self._views[method]
+            _, recall, precision = view.evaluation.curve
+            out[method] = (recall, precision, view.operating_point(self.theta_fabmap))
+        return out

@@ -1,0 +1,169 @@
+"""What the localisation lab shows: FAB-MAP and FAB-MAP* trained on one map traversal,
+every query frame localised by both, and the built-in default of it cached once.
+
+A dataset folder holds a ``map/`` and a ``query/`` traversal (the synthetic library's
+layout). The default study is the synthetic library with both models trained on it,
+built into the user's cache the first time and loaded afterwards; an interrupted
+build is never loaded (see ``localization.synthetic.cache``).
+"""
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ._atomic import atomic_path
+from .dataset import Traversal, load_traversal
+from .evaluation import Evaluation, correctness, summarize
+from .model_io import FORMAT_VERSION, load_model, save_model
+from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
+from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
+
+Progress = Callable[[str, int, int], None]  # (stage, done, total)
+STUDY_VERSION = 1
+DEFAULT_STUDY = "default-study"
+DEFAULT_TRAINING = {"n_words": 1000, "features": "sift", "seed": 0, "gist_threshold": "auto"}
+RESULTS_FILE = "results.npz"
+CHUNK = 24  # images per progress step
+
+
+@dataclass
+class MethodResults:
+    """One method's model and its answer for every query frame.
+
+    posteriors : ndarray of shape (Q, N + 1), float32: the N places, then the new place
+    """
+
+    localizer: FabMapLocalizer
+    posteriors: np.ndarray
+
+    def localization(self, index: int, query: str) -> Localization:
+        post = self.posteriors[index].astype(np.float64)
+        best = int(np.argmax(post[:-1]))
+        return Localization(query, best, self.localizer.place_names_[best], float(post[best]), float(post[-1]), post)
+
+    @property
+    def best_probability(self) -> np.ndarray:
+        return self.posteriors[:, :-1].max(axis=1)
+
+
+@dataclass
+class Study:
+    map: Traversal
+    queries: Traversal
+    map_gist: np.ndarray  # (M, 512), every map frame, for the distinct-frame curve
+    methods: dict  # method -> MethodResults
+
+    def localizations(self, method: str) -> list[Localization]:
+        results = self.methods[method]
+        return [results.localization(i, name) for i, name in enumerate(self.queries.names)]
+
+    def correctness(self, method: str, tolerance: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
+        return correctness(self.methods[method].localizer, self.queries, self.localizations(method), tolerance)
+
+    def evaluate(self, method: str, tolerance: float = 0.4) -> Evaluation:
+        correct, in_map = self.correctness(method, tolerance)
+        return summarize(self.methods[method].best_probability, correct, in_map)
+
+
+def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
+    """The ``map/`` and ``query/`` traversals of a dataset folder, validated."""
+    folder = Path(folder)
+    for part in ("map", "query"):
+        if not (folder / part).is_dir():
+            raise ValueError(f"{folder}: a dataset folder needs map/ and query/ traversals; {part}/ is missing")
+    queries = load_traversal(folder / "query")
+    if not queries.has_truth:
+        raise ValueError(f"{folder / 'query'}: no ground truth (poses.csv or matches.csv) to score the queries")
+    return load_traversal(folder / "map"), queries
+
+
+def build_study(folder, progress: Progress | None = None, training: dict = DEFAULT_TRAINING) -> Study:
+    """Train both methods on ``folder/map`` and localise every frame of ``folder/query``.
+
+    The images are read and described once; both methods share the descriptors.
+    """
+    progress = progress or (lambda stage, done, total: None)
+    map_traversal, queries = dataset_traversals(folder)
+    localizers = {method: FabMapLocalizer(method=method, **training) for method in METHODS}
+    extractor = localizers["fabmap-star"].extractor
+    map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
+    query_frames = _extract(queries.paths, extractor, False, "query features", progress)
+    methods = {}
+    for step, (method, localizer) in enumerate(localizers.items()):
+        progress(f"training {method}", step, len(localizers))
+        localizer.fit(map_traversal, frames=map_frames)
+        results, _ = localizer.localize_batch([], frames=query_frames)
+        methods[method] = MethodResults(localizer, np.array([r.posterior for r in results], np.float32))
+    progress("done", 1, 1)
+    return Study(map_traversal, queries, map_frames.gist, methods)
+
+
+def save_study(study: Study, folder) -> None:
+    """Both models (the ``visilab train`` format) and the answers, into ``folder``."""
+    folder = Path(folder)
+    for method, results in study.methods.items():
+        save_model(results.localizer, folder / f"{method}.npz")
+    arrays = {f"posteriors_{m}": r.posteriors for m, r in study.methods.items()}
+    with atomic_path(folder / RESULTS_FILE) as tmp, open(tmp, "wb") as handle:
+        np.savez(handle, version=np.array(STUDY_VERSION), map_gist=study.map_gist,
+                 queries=np.array(json.dumps(study.queries.names)), **arrays)
+
+
+def load_study(folder, dataset) -> Study:
+    """Read what :func:`save_study` wrote, checking it against the dataset it was built on."""
+    folder, path = Path(folder), Path(folder) / RESULTS_FILE
+    map_traversal, queries = dataset_traversals(dataset)
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            fields = {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise ValueError(f"{path}: not a visilab study ({exc or type(exc).__name__})") from None
+    if int(fields.get("version", -1)) != STUDY_VERSION:
+        raise ValueError(f"{path}: study version {fields.get('version')} is not {STUDY_VERSION}; rebuild it")
+    if json.loads(str(fields["queries"])) != queries.names:
+        raise ValueError(f"{path}: built for other query images than {dataset}/query")
+    if fields["map_gist"].shape != (len(map_traversal), 512):
+        raise ValueError(f"{path}: map GIST has shape {fields['map_gist'].shape}, expected ({len(map_traversal)}, 512)")
+    methods = {}
+    for method in METHODS:
+        localizer = load_model(folder / f"{method}.npz")
+        posteriors = fields.get(f"posteriors_{method}")
+        if posteriors is None or posteriors.shape != (len(queries), len(localizer.place_names_) + 1):
+            raise ValueError(f"{path}: the {method} answers do not match its model or the queries")
+        methods[method] = MethodResults(localizer, posteriors)
+    return Study(map_traversal, queries, fields["map_gist"], methods)
+
+
+def default_study_key() -> dict:
+    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "training": DEFAULT_TRAINING,
+            "dataset": default_dataset_key()}
+
+
+def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]:
+    """The built-in study: the synthetic library rendered and both models trained once,
+    into the user's cache; later calls load them. Returns the study and its folder
+    (which holds ``fabmap.npz`` and ``fabmap-star.npz``)."""
+    progress = progress or (lambda stage, done, total: None)
+    dataset = ensure_default_dataset(lambda done, total: progress("rendering the built-in library", done, total))
+    folder = ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress), into),
+                           default_study_key())
+    return load_study(folder, dataset), folder
+
+
+def _extract(paths, extractor, with_gist: bool, stage: str, progress: Progress) -> Frames:
+    parts = []
+    for start in range(0, len(paths), CHUNK):
+        progress(stage, start, len(paths))
+        parts.append(extract_frames(paths[start:start + CHUNK], extractor, with_gist))
+    progress(stage, len(paths), len(paths))
+    return Frames(
+        names=[n for p in parts for n in p.names],
+        descriptors=[d for p in parts for d in p.descriptors],
+        gist=np.concatenate([p.gist for p in parts]) if with_gist else None,
+        skipped=[s for p in parts for s in p.skipped],
+    )

@@ -1,0 +1,70 @@
+"""The localisation lab's state, without a window, on a tiny synthetic dataset."""
+import numpy as np
+import pytest
+
+from app.localize_lab import LocalizeLab
+from localization.synthetic import SynthConfig, write_dataset
+
+
+@pytest.fixture(scope="module")
+def tiny_dataset(tmp_path_factory, gl_context):
+    folder = tmp_path_factory.mktemp("data") / "lib"
+    write_dataset(folder, SynthConfig(seed=3, frames=40, size=(160, 120)))
+    return folder
+
+
+@pytest.fixture(scope="module")
+def lab(tiny_dataset):
+    lab = LocalizeLab()
+    lab.load(tiny_dataset)
+    lab.wait(120)
+    assert lab.error is None and lab.ready
+    return lab
+
+
+def test_training_on_a_folder_runs_in_the_background_and_scores_both_methods(lab):
+    assert set(lab._views) == {"fabmap", "fabmap-star"}
+    assert lab.progress.stage == "done"
+    rows = lab.table()
+    assert [row[0] for row in rows] == [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+    assert all(len(row) == 3 for row in rows)
+
+
+def test_stepping_stays_inside_the_query_run(lab):
+    lab.index = 0
+    lab.step(-1)
+    assert lab.index == 0
+    lab.step(1000)
+    assert lab.index == len(lab.study.queries) - 1
+    lab.playing = True
+    lab.advance()
+    assert lab.playing is False
+
+
+def test_the_current_answer_is_judged_with_the_papers_rules(lab):
+    lab.index = 5
+    for theta in (0.0, 1.01):
+        lab.theta_fabmap = theta
+        answer = lab.current()
+        assert answer["accepted"] is (theta == 0.0)
+        assert answer["verdict"] in (("TP", "FP") if theta == 0.0 else ("FN", "TN"))
+        assert answer["query_image"].exists() and answer["place_image"].exists()
+        assert len(answer["top"]) == 5 and answer["top"][0][1] == pytest.approx(answer["probability"])
+    route = lab.route()
+    assert route["route"].shape == (40, 2) and route["query"].shape == (2,)
+
+
+def test_theta_gist_moves_the_kept_frames(lab):
+    lab.theta_gist = 0.0
+    assert len(lab.kept_frames()) == 40
+    lab.theta_gist = float(np.max(lab.gist_distances)) + 1
+    assert list(lab.kept_frames()) == [0]
+
+
+def test_a_folder_without_images_is_an_error_message_not_a_crash(tmp_path):
+    (tmp_path / "map").mkdir()
+    (tmp_path / "query").mkdir()
+    lab = LocalizeLab()
+    lab.load(tmp_path)
+    lab.wait(30)
+    assert not lab.ready and "no images" in lab.error

@@ -136,13 +136,19 @@ def bench_gardens_point(root: Path, n_words: int, log=None) -> dict:
             _say(log, f"\n{label}: {len(loc.place_names_)} places, top-1 {ev.top1:.3f}, "
                       f"recall@100%P {ev.recall_at_100_precision:.3f}, AUC {ev.auc:.3f}")
             _say(log, format_table(ev.table))
+        # Target: FAB-MAP* at least as good as FAB-MAP wherever precision >= 90%. None when
+        # no threshold reaches 90% precision for either method (nothing to compare).
         star = {r["threshold"]: r for r in results["methods"]["fabmap-star"]["thresholds"]}
-        ok = True
+        compared, ok = 0, True
         for row in results["methods"]["fabmap"]["thresholds"]:
             s = star[row["threshold"]]
             if (row["precision"] or 0) >= 0.9 or (s["precision"] or 0) >= 0.9:
+                compared += 1
                 ok &= (s["recall"] or 0) >= (row["recall"] or 0) and (s["precision"] or 0) >= (row["precision"] or 0)
-        results["fabmap_star_at_least_as_good_where_precision_ge_0.9"] = bool(ok)
+        results["thresholds_with_precision_ge_0.9"] = compared
+        results["fabmap_star_at_least_as_good_where_precision_ge_0.9"] = bool(ok) if compared else None
+        _say(log, f"\nthresholds where either method reaches 90% precision: {compared}"
+                  + ("" if not compared else f"; FAB-MAP* at least as good at all of them: {ok}"))
     return results
 
 

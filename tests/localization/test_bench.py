@@ -1,0 +1,17 @@
+"""The benchmark command runs and writes its JSON (speed is reported, never asserted)."""
+from __future__ import annotations
+
+import json
+
+from app.commands.bench_localize import _main
+
+
+def test_quick_bench_writes_every_section(tmp_path, capsys):
+    out = tmp_path / "bench.json"
+    assert _main(["--quick", "--json", str(out), "--data", str(tmp_path / "no-data")]) == 0
+    data = json.loads(out.read_text())
+    assert data["gist_synthetic"]["ms_per_image"] > 0
+    assert data["chow_liu"][0]["words"] == 500
+    row = data["queries"][0]
+    assert row["places"] == 200 and row["full_ms"] > 0 and row["fast_ms"] > 0
+    assert data["gardens_point"] is None and "skipped" in capsys.readouterr().out

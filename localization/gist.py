@@ -184,10 +184,12 @@ def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
         # axis 0: the filter lives on frequency rows `rows`; 1: on columns (work transposed).
         source = spectrum if axis == 0 else spectrum_t
         part = scipy.fft.ifft(source[:, rows, :] * values, axis=2, workers=-1)[:, :, keep]
-        resp = scipy.fft.ifft(part, n=n, axis=1, workers=-1)[:, keep, :]
-        mag = np.abs(resp)
+        # Second pass along contiguous memory: transpose, then zero-pad to n by the FFT.
+        part = np.ascontiguousarray(part.transpose(0, 2, 1))
+        mag = np.abs(scipy.fft.ifft(part, n=n, axis=2, workers=-1)[:, :, keep])
         sums = mag.reshape(batch, N_BLOCKS, cells, N_BLOCKS, cells).sum(axis=(2, 4)) / (cells * cells)
-        out[:, f] = sums if axis == 0 else sums.transpose(0, 2, 1)
+        # axis 0 ends as (x, y), axis 1 as (y, x); cells are indexed (row = y, col = x).
+        out[:, f] = sums.transpose(0, 2, 1) if axis == 0 else sums
     return out.reshape(batch, DESCRIPTOR_SIZE)
 
 

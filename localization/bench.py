@@ -69,18 +69,22 @@ def bench_chow_liu(k: int, n: int, rng) -> tuple[dict, object, np.ndarray]:
     return {"words": k, "training_observations": n, "seconds": seconds}, tree, z
 
 
-def bench_queries(tree, n_places: int, rng, n_queries: int = 10) -> dict:
+def bench_queries(tree, n_places: int, rng, n_queries: int = 30) -> dict:
     k = tree.n_words
     places = synthetic_observations(n_places, k, 300, rng)
     fm = FabMap(tree, places)
     queries = synthetic_observations(n_queries, k, 300, rng)
-    out = {"places": n_places, "words": k}
+    out = {"places": n_places, "words": k, "queries": n_queries}
     for path in ("full", "fast"):
         fm.posterior(queries[0], path)  # builds the dense matrix / inverted index once
-        start = time.perf_counter()
+        times = []
         for z in queries:
+            start = time.perf_counter()
             fm.posterior(z, path)
-        out[f"{path}_ms"] = 1000 * (time.perf_counter() - start) / n_queries
+            times.append(1000 * (time.perf_counter() - start))
+        # The median resists the load spikes of a shared machine; the mean is kept too.
+        out[f"{path}_ms"] = float(np.median(times))
+        out[f"{path}_mean_ms"] = float(np.mean(times))
     return out
 
 
@@ -180,7 +184,8 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False,
     for n_places, k in grid:
         row = bench_queries(trees[k], n_places, rng)
         report["queries"].append(row)
-        _say(log, f"query: {n_places} places x {k} words: full {row['full_ms']:.2f} ms, fast {row['fast_ms']:.3f} ms")
+        _say(log, f"query: {n_places} places x {k} words: full {row['full_ms']:.2f} ms, fast {row['fast_ms']:.3f} ms"
+                  " (median of 30 queries)")
     gp = Path(data_dir) / "gardens_point" if data_dir else None
     if gp is not None and gp.is_dir() and not quick:
         report["gardens_point"] = bench_gardens_point(gp, n_words, log)

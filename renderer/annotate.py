@@ -76,19 +76,70 @@ def _text(image: np.ndarray, text: str, origin: tuple[int, int], scale: float) -
     cv2.putText(image, text, origin, cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
 
 
+def shadow_map_image(cross: np.ndarray) -> np.ndarray:
+    """The unfolded cube of distances as grey levels, near white, far dark; (H, W, 3) uint8.
+
+    Distances are shown on a log scale so the tori and the walls both read; faces
+    outside the cross are a dark blue.
+    """
+    valid = np.isfinite(cross)
+    logs = np.log(np.clip(np.where(valid, cross, 1.0), 0.05, None))
+    low, high = (np.percentile(logs[valid], [1, 99]) if valid.any() else (0.0, 1.0))
+    grey = 1 - np.clip((logs - low) / max(high - low, 1e-6), 0, 1)
+    image = np.repeat((40 + 215 * grey)[..., None], 3, axis=2).astype(np.uint8)
+    image[~valid] = (20, 24, 48)
+    return image
+
+
+def inset_shadow_map(image: np.ndarray, cross: np.ndarray, share: float = 0.42) -> np.ndarray:
+    """Put the unfolded shadow map in the bottom-left corner, ``share`` of the width."""
+    out = image.copy()
+    height, width = out.shape[:2]
+    inset_width = max(8, int(width * share))
+    inset_height = max(6, inset_width * cross.shape[0] // cross.shape[1])
+    if inset_height > height - 8:
+        inset_height = height - 8
+        inset_width = inset_height * cross.shape[1] // cross.shape[0]
+    picture = cv2.resize(shadow_map_image(cross), (inset_width, inset_height), interpolation=cv2.INTER_AREA)
+    y0 = height - inset_height - 4
+    out[y0:y0 + inset_height, 4:4 + inset_width] = picture
+    cv2.rectangle(out, (3, y0 - 1), (4 + inset_width, y0 + inset_height), (255, 255, 255), 1)
+    scale = max(0.28, min(width, height) / 1400)
+    _text(out, "shadow map (unfolded cube)", (8, y0 + int(14 * scale / 0.4)), scale)
+    return out
+
+
+def info_lines(frame) -> list[str]:
+    """The info text of a frame: technique and its settings, the work, the mesh's health."""
+    stats = frame.stats
+    technique = frame.technique
+    options = frame.options
+    if technique == "auto":
+        zfail = sum(m == "zfail" for m in stats.methods.values())
+        technique = f"auto ({len(stats.methods) - zfail} z-pass, {zfail} z-fail)"
+    if frame.technique == "shadowmap":
+        lines = [f"technique: shadow map   {options.shadowmap_size}/face   bias {options.bias:g} m   "
+                 f"slope {options.slope_bias:g}   PCF {options.pcf}x{options.pcf}",
+                 f"triangles: {stats.triangles}",
+                 f"frame: {stats.frame_ms:.1f} ms"]
+    else:
+        builder = f"   volumes: {options.volumes}" if options is not None and frame.technique != "none" else ""
+        lines = [f"technique: {technique}   caps: {'on' if frame.caps else 'off'}{builder}",
+                 f"triangles: {stats.triangles}   silhouette edges: {stats.silhouette_edges}",
+                 f"frame: {stats.frame_ms:.1f} ms   volumes built in {stats.build_ms:.1f} ms"]
+    health = getattr(frame, "mesh_health", None)
+    if health:
+        lines.append(health)
+    return lines
+
+
 def compose(frame, overlays, info: bool = True) -> np.ndarray:
-    """The picture the user sees: the frame, the stencil heat map if asked, the info text."""
+    """The picture the user sees: the frame, the stencil heat map and shadow map if asked, the info text."""
     image = frame.color
     if "stencil" in overlays and frame.stencil is not None:
         image = overlay_stencil(image, frame.stencil)
+    if "shadowmap" in overlays and getattr(frame, "shadow_map", None) is not None:
+        image = inset_shadow_map(image, frame.shadow_map)
     if info:
-        stats = frame.stats
-        technique = frame.technique
-        if technique == "auto":
-            zfail = sum(m == "zfail" for m in stats.methods.values())
-            technique = f"auto ({len(stats.methods) - zfail} z-pass, {zfail} z-fail)"
-        lines = [f"technique: {technique}   caps: {'on' if frame.caps else 'off'}",
-                 f"triangles: {stats.triangles}   silhouette edges: {stats.silhouette_edges}",
-                 f"frame: {stats.frame_ms:.1f} ms   volumes built in {stats.build_ms:.1f} ms"]
-        image = draw_info(image, lines)
+        image = draw_info(image, info_lines(frame))
     return image

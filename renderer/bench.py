@@ -14,7 +14,7 @@ from tqdm import tqdm
 from renderer.camera import preset_camera
 from renderer.connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
 from renderer.mesh import torus
-from renderer.passes import TECHNIQUES
+from renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
 from renderer.scene import Scene
 from renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
@@ -41,7 +41,7 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
         renderer.release()
     return {
         "frame_ms": {t: statistics.median(v) for t, v in frame_ms.items()},
-        "build_ms": {t: statistics.median(v) for t, v in build_ms.items() if t != "none"},
+        "build_ms": {t: statistics.median(v) for t, v in build_ms.items() if t in VOLUME_TECHNIQUES},
     }
 
 
@@ -88,7 +88,7 @@ def table(results: dict) -> str:
     lines = [f"frame time at {results['size'][0]}x{results['size'][1]}, median of {results['frames']} frames "
              f"({results['renderer']})",
              f"{'technique':<10}{'frame ms':>10}{'x none':>8}{'volumes ms':>12}"]
-    for technique in TECHNIQUES:
+    for technique in results["frame_ms"]:
         build = results["build_ms"].get(technique)
         lines.append(f"{technique:<10}{results['frame_ms'][technique]:>10.2f}{results['ratios'][technique]:>8.2f}"
                      f"{'' if build is None else f'{build:.2f}':>12}")

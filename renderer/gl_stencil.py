@@ -56,6 +56,11 @@ class StencilFramebuffer:
         data = self.fbo.read(components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)
 
+    def read_rgba(self) -> np.ndarray:
+        """(H, W, 4) uint8, bottom row first."""
+        data = self.fbo.read(components=4, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 4)
+
     def read_depth(self) -> np.ndarray:
         """(H, W) float32 window depth in [0, 1], bottom row first."""
         data = self.fbo.read(attachment=-1, components=1, dtype="f4", alignment=1)
@@ -69,6 +74,9 @@ class StencilFramebuffer:
         return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0])
 
     def release(self) -> None:
+        # ModernGL remembers the bound framebuffer and rebinds it after making a new one;
+        # left bound, the deleted name would make the next ctx.framebuffer() fail.
+        self.ctx.detect_framebuffer(0).use()
         self.fbo.release()
         GL.glDeleteFramebuffers(1, [self._glo])
         GL.glDeleteRenderbuffers(1, [self._depth_stencil])
@@ -77,7 +85,8 @@ class StencilFramebuffer:
 
 def apply(ctx: moderngl.Context, fbo: moderngl.Framebuffer, state: Pass) -> None:
     """Put the GL into the state ``state`` describes (before drawing its geometry)."""
-    fbo.color_mask = (state.color_write,) * 4
+    if state.target != "shadow map":  # the map is depth only: its framebuffer refuses a colour mask
+        fbo.color_mask = (state.color_write,) * 4
     fbo.depth_mask = state.depth_write
     fbo.use()  # ModernGL applies the masks here, not when they are set
 

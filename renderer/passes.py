@@ -1,4 +1,4 @@
-"""The passes of a shadow-volume frame as plain data.
+"""The passes of a frame (shadow volumes or shadow map) as plain data.
 
 Each pass is a frozen value: what it draws, which writes are on, the depth test,
 culling and the stencil test and operations per face. A frame is a list of passes.
@@ -9,7 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-TECHNIQUES = ("zpass", "zfail", "auto", "none")
+VOLUME_TECHNIQUES = ("zpass", "zfail", "auto")
+TECHNIQUES = (*VOLUME_TECHNIQUES, "none", "shadowmap")
+CUBE_FACES = ("+x", "-x", "+y", "-y", "+z", "-z")  # the order of renderer.cube_faces.FACES
 
 
 @dataclass(frozen=True)
@@ -30,8 +32,9 @@ KEEP = StencilOps()
 @dataclass(frozen=True)
 class Pass:
     name: str
-    draws: str  # "scene", "volumes:zpass", "volumes:zfail", "silhouettes", "volume_overlay", "light"
+    draws: str  # "scene", "volumes:zpass", "volumes:zfail", "shadowmap_face:K", "silhouettes", "volume_overlay", "light"
     purpose: str
+    target: str = "frame"  # frame, shadow map
     color_write: bool = True
     depth_write: bool = True
     depth_func: str = "less"  # less, lequal, equal, always
@@ -42,7 +45,7 @@ class Pass:
     back: StencilOps = KEEP
     blend: bool = False
     depth_clamp: bool = False
-    shading: str = "lit"  # lit, ambient, flat
+    shading: str = "lit"  # lit, ambient, flat, depth (shadow-map faces), shadowmap
 
     def stencil_summary(self) -> str:
         if self.stencil_func is None:
@@ -83,6 +86,8 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
         raise ValueError(f"unknown technique {technique!r}: use {', '.join(TECHNIQUES)}")
     if technique == "none":
         passes = [Pass("lit scene", "scene", "draw the scene fully lit, no shadows")]
+    elif technique == "shadowmap":
+        passes = shadow_map_passes()
     else:
         passes = [Pass("ambient", "scene", "lay down depth and the ambient colour everywhere", shading="ambient")]
         passes += [volume_pass(method, depth_clamp) for method in ("zpass", "zfail") if method in methods_used]
@@ -90,7 +95,7 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
             "lit", "scene", "add diffuse and specular light where the stencil count is 0 (outside every volume)",
             depth_write=False, depth_func="equal", stencil_func="equal", stencil_ref=0,
         ))
-    if "volumes" in overlays and technique != "none":
+    if "volumes" in overlays and technique in VOLUME_TECHNIQUES:
         passes.append(Pass("volume overlay", "volume_overlay", "show the volumes translucent: front faces warm, back faces cool",
                            depth_write=False, cull="none", blend=True, shading="flat"))
     if "silhouettes" in overlays:
@@ -98,3 +103,22 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
                            depth_write=False, depth_func="lequal", shading="flat"))
     passes.append(Pass("light", "light", "mark the point light", depth_write=False, shading="flat"))
     return passes
+
+
+def shadow_map_passes() -> list[Pass]:
+    """Shadow mapping for a point light: six depth-only views from the light, then the eye's.
+
+    The lit pass also writes the share of light the map lets through into the colour's
+    alpha; that is read back as the frame's shadow mask (the map's verdict, not the
+    stencil's, which this technique leaves at 0).
+    """
+    faces = [Pass(f"shadow map {name}", f"shadowmap_face:{k}",
+                  f"from the light looking along {name}: keep the depth of the nearest surface in that face's tile",
+                  target="shadow map", color_write=False, cull="none", shading="depth")
+             for k, name in enumerate(CUBE_FACES)]
+    return faces + [
+        Pass("lit (shadow map)", "scene",
+             "ambient everywhere; diffuse and specular scaled by the share of PCF taps the map lights (a tap lights "
+             "the point when it is no farther from the light than the map's depth plus the bias); alpha keeps that share",
+             shading="shadowmap"),
+    ]

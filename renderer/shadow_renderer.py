@@ -1,9 +1,11 @@
 """Draws the rendering lab's frame on the shared context: the GL side of the lab.
 
-The frame is the thesis' one: an ambient pass that lays down depth, the shadow
-volumes counted into the stencil with colour and depth writes off, then the lit
-pass where the stencil is 0. Which passes run is decided by ``renderer.passes``;
-this module only builds GPU buffers and executes the list.
+The volume frame is the thesis' one: an ambient pass that lays down depth, the
+shadow volumes counted into the stencil with colour and depth writes off, then the
+lit pass where the stencil is 0. The shadow-map frame draws the scene six times
+from the light into the map, then once from the eye, and writes the map's verdict
+into the stencil. Which passes run is decided by ``renderer.passes``; this module
+only builds GPU buffers and executes the list.
 """
 from __future__ import annotations
 
@@ -14,15 +16,18 @@ import moderngl
 import numpy as np
 
 import assets
-from renderer import gl_stencil
+from renderer import cube_faces, gl_stencil
 from renderer.camera import Camera
 from renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
 from renderer.mesh import uv_sphere
 from renderer.passes import Pass, frame_passes
 from renderer.scene import SceneState
+from renderer.shadow_map import ShadowMap
 from renderer.shadow_volume import ShadowVolume, build_shadow_volume
 
-OVERLAYS = ("silhouettes", "volumes", "stencil")
+OVERLAYS = ("silhouettes", "volumes", "stencil", "shadowmap")
+VOLUME_BUILDERS = ("cpu", "gpu")
+PCF_KERNELS = (1, 3, 5, 7)
 BACKGROUND = (0.02, 0.02, 0.03, 1.0)
 ROOM_COLOR = (0.78, 0.76, 0.72, 1.0)  # alpha 1: the room shows the checker
 VOLUME_FRONT = (1.0, 0.75, 0.2, 0.16)
@@ -33,15 +38,36 @@ LIGHT_COLOR = (1.0, 0.95, 0.7, 1.0)
 
 @dataclass(frozen=True)
 class RenderOptions:
+    """What a frame shows and how its shadows are made.
+
+    shadowmap_size : texels a cube face of the shadow map (16..4096)
+    bias : constant depth bias of the shadow-map test, metres
+    slope_bias : slope-scaled bias, in texel sizes times tan(angle of incidence)
+    pcf : side of the PCF kernel in texels (1: off, 3, 5 or 7)
+    volumes : who builds the shadow volumes, "cpu" (numpy) or "gpu" (geometry shader)
+    """
+
     technique: str = "zfail"
     caps: bool = True
     overlays: frozenset = frozenset()
     depth_clamp: bool = False
+    shadowmap_size: int = 1024
+    bias: float = 0.01
+    slope_bias: float = 1.0
+    pcf: int = 3
+    volumes: str = "cpu"
 
     def __post_init__(self):
         unknown = set(self.overlays) - set(OVERLAYS)
         if unknown:
             raise ValueError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
+        cube_faces.check_size(self.shadowmap_size)
+        if self.pcf not in PCF_KERNELS:
+            raise ValueError(f"PCF kernel must be one of {', '.join(map(str, PCF_KERNELS))} texels, got {self.pcf}")
+        if self.volumes not in VOLUME_BUILDERS:
+            raise ValueError(f"unknown volume builder {self.volumes!r}: use cpu or gpu")
+        if not (abs(self.bias) < float("inf") and abs(self.slope_bias) < float("inf")):
+            raise ValueError("the shadow-map biases must be finite numbers")
 
 
 @dataclass
@@ -70,10 +96,16 @@ class Frame:
     passes: list[Pass]
     stats: FrameStats
     volumes: list[ShadowVolume] = field(repr=False, default_factory=list)
+    shadow_map: np.ndarray | None = field(repr=False, default=None)  # (3n, 4n) float32 unfolded cube, if asked
+    options: RenderOptions | None = None
+    light_share: np.ndarray | None = field(repr=False, default=None)  # (H, W) uint8, shadowmap: 255 lit, 0 shadowed
 
     @property
     def shadow(self) -> np.ndarray:
-        """(H, W) bool: geometry pixels the lit pass refused (stencil count not 0)."""
+        """(H, W) bool: geometry pixels in shadow. Volumes: the lit pass refused them
+        (stencil count not 0). Shadow map: most of their PCF taps were shadowed."""
+        if self.technique == "shadowmap":
+            return (self.depth < 1.0) & (self.light_share < 128)
         return (self.depth < 1.0) & (self.stencil != 0)
 
 
@@ -81,7 +113,7 @@ def choose_methods(technique: str, state: SceneState, camera: Camera, aspect: fl
     """Counting method per occluder: fixed for zpass/zfail, per occluder for auto."""
     if technique in ("zpass", "zfail"):
         return {o.name: technique for o in state.occluders}
-    if technique == "none":
+    if technique in ("none", "shadowmap"):
         return {}
     corners = near_plane_corners(camera.view(), camera.fov_y, aspect, camera.near)
     planes = near_clip_volume_planes(corners, state.light)
@@ -99,6 +131,9 @@ class ShadowRenderer:
                                          fragment_shader=assets.read_text("shaders/scene.frag.glsl"))
         self.flat_program = ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
                                         fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self.shadow_map: ShadowMap | None = None  # made on first use
+        self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
+        self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
         self._buffers: dict[str, moderngl.Buffer] = {}
         self._arrays: dict[str, moderngl.VertexArray] = {}
         marker = uv_sphere(0.12, 8)
@@ -180,14 +215,28 @@ class ShadowRenderer:
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
 
+        if options.technique == "shadowmap":
+            face_view_proj = self._prepare_shadow_map(state, options)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
         self.scene_program["u_eye"].value = tuple(camera.eye)
         self.flat_program["u_view_proj"].write(view_proj.T.copy())
         for state_pass in passes:
+            if state_pass.target == "shadow map":
+                face = int(state_pass.draws.split(":")[1])
+                self.shadow_map.select_face(face, face_view_proj)
+                gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
+                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count)
+                continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
-            if state_pass.draws == "scene":
+            if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
+                program = self._shadowmap_program(options.pcf)
+                program["u_view_proj"].write(view_proj.T.copy())
+                program["u_eye"].value = tuple(camera.eye)
+                self.shadow_map.texture.use(0)
+                self._scene_arrays_for(program).render(moderngl.TRIANGLES, vertices=scene_count)
+            elif state_pass.draws == "scene":
                 self.scene_program["u_ambient_only"].value = int(state_pass.shading == "ambient")
                 scene_vao.render(moderngl.TRIANGLES, vertices=scene_count)
             elif state_pass.draws.startswith("volumes:"):
@@ -209,14 +258,20 @@ class ShadowRenderer:
 
         # No pass after the volumes writes depth or stencil, so both read back as the
         # volume pass left them. The one flip to top-row-first happens here.
-        color = depth = stencil = None
+        color = depth = stencil = light_share = None
         if read == "none":
             self.ctx.finish()
+        elif options.technique == "shadowmap":
+            rgba = np.flipud(self.target.read_rgba())
+            color, light_share = np.ascontiguousarray(rgba[..., :3]), np.ascontiguousarray(rgba[..., 3])
         else:
             color = np.flipud(self.target.read_color())
         if read == "all":
             depth = np.flipud(self.target.read_depth())
             stencil = np.flipud(self.target.read_stencil())
+        shadow_map = None
+        if "shadowmap" in options.overlays and options.technique == "shadowmap":
+            shadow_map = cube_faces.unfold_cross(self.shadow_map.read(), self.shadow_map.size)
         frame_ms = (time.perf_counter() - started) * 1e3
         stats = FrameStats(
             triangles=state.triangle_count,
@@ -225,7 +280,54 @@ class ShadowRenderer:
             methods=methods, build_ms=build_ms, frame_ms=frame_ms,
         )
         return Frame(color, depth, stencil, view, proj, state.light.copy(), state.occluder_triangles(),
-                     options.technique, any(v.near_cap_triangles for v in volumes), passes, stats, volumes)
+                     options.technique, any(v.near_cap_triangles for v in volumes), passes, stats, volumes,
+                     shadow_map, options, light_share)
+
+    # -- the shadow map ------------------------------------------------------------------
+    def _shadowmap_program(self, pcf: int) -> moderngl.Program:
+        program = self._shadowmap_programs.get(pcf)
+        if program is None:
+            source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
+                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n", 1)
+            program = self._shadowmap_programs[pcf] = self.ctx.program(
+                vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
+        return program
+
+    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> np.ndarray:
+        """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices."""
+        if self.shadow_map is None:
+            self.shadow_map = ShadowMap(self.ctx, options.shadowmap_size)
+        self.shadow_map.resize(options.shadowmap_size)
+        size = self.shadow_map.size
+        face_view_proj = cube_faces.face_view_projections(state.light, size)
+        right, up = cube_faces.face_axes(state.light, size)
+        program = self._shadowmap_program(options.pcf)
+        program["u_light"].value = tuple(state.light)
+        program["u_map"].value = 0
+        program["u_face_right"].write(right.astype(np.float32).tobytes())
+        program["u_face_up"].write(up.astype(np.float32).tobytes())
+        program["u_focal"].value = cube_faces.focal(size)
+        program["u_map_size"].value = size
+        program["u_texel_angle"].value = 2.0 / (size - 2 * cube_faces.border_texels(size))
+        program["u_near"].value, program["u_far"].value = cube_faces.NEAR, cube_faces.FAR
+        program["u_bias"].value = options.bias
+        program["u_slope_bias"].value = options.slope_bias
+        self.shadow_map.clear()
+        return face_view_proj
+
+    def _scene_arrays_for(self, program: moderngl.Program) -> moderngl.VertexArray:
+        """A vertex array over the scene's current buffers for another program than the scene's."""
+        buffer = self._buffers["scene"]
+        cached = self._scene_arrays.get(program.glo)
+        if cached is None or cached[0] is not buffer:
+            if cached is not None:
+                cached[1].release()
+            layout = (("3f 3f 4f", "in_position", "in_normal", "in_color") if program.get("in_normal", None) is not None
+                      else ("3f 28x", "in_position"))
+            vao = self.ctx.vertex_array(program, [(buffer, *layout)], index_buffer=self._buffers["scene/index"],
+                                        index_element_size=4)
+            cached = self._scene_arrays[program.glo] = (buffer, vao)
+        return cached[1]
 
     def _set_flat(self, depth_bias: float, front, back=None) -> None:
         self.flat_program["u_depth_bias"].value = depth_bias
@@ -246,6 +348,12 @@ class ShadowRenderer:
         vao.render(moderngl.LINES, vertices=len(points))
 
     def release(self) -> None:
+        for _, vao in self._scene_arrays.values():
+            vao.release()
+        for program in self._shadowmap_programs.values():
+            program.release()
+        if self.shadow_map is not None:
+            self.shadow_map.release()
         for vao in self._arrays.values():
             vao.release()
         for buffer in self._buffers.values():

@@ -6,7 +6,7 @@ import argparse
 from app.commands import arguments
 from renderer.passes import TECHNIQUES
 from renderer.camera import PRESETS
-from renderer.shadow_renderer import OVERLAYS
+from renderer.shadow_renderer import OVERLAYS, PCF_KERNELS
 
 
 def overlay_list(text: str) -> frozenset:
@@ -31,6 +31,23 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="torus tessellation: 2*N*N triangles a torus (default 24)")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
+    shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
+    shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=1024, metavar="N",
+                            help="texels a cube face (16..4096, default 1024)")
+    shadow_map.add_argument("--bias", type=arguments.finite_float, default=0.01, metavar="B",
+                            help="constant depth bias in metres (default 0.01; 0 shows shadow acne)")
+    shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=1.0, metavar="S",
+                            help="slope-scaled bias in texels x tan(incidence) (default 1; 0 shows acne at grazing light)")
+    shadow_map.add_argument("--pcf", type=int, choices=PCF_KERNELS, default=3, metavar="K",
+                            help="percentage-closer filtering over KxK texels: 1 (off), 3, 5 or 7 (default 3)")
+
+
+def render_options(args):
+    """The ``RenderOptions`` the shared scene options describe."""
+    from renderer.shadow_renderer import RenderOptions
+
+    return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
+                         shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf)
 
 
 def register(commands) -> None:
@@ -64,10 +81,10 @@ def run(args) -> int:
     from renderer.context import shared_context
     from renderer.dump import write_dump
     from renderer.files import write_png
-    from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+    from renderer.shadow_renderer import ShadowRenderer
 
     _, state, camera = scene_and_camera(args)
-    options = RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp)
+    options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
     frame = renderer.render(state, camera, options)
     image = compose(frame, args.overlay, info=args.info)

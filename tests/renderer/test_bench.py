@@ -1,12 +1,12 @@
 """The benchmark's report has what the README and later checks read from it."""
 from renderer import bench
-from renderer.passes import TECHNIQUES
+from renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
 
 
 def test_frame_times_cover_every_technique(gl_context):
     results = bench.frame_times(gl_context, size=(64, 48), frames=2, warmup=1, precision=6)
     assert set(results["frame_ms"]) == set(TECHNIQUES)
-    assert set(results["build_ms"]) == set(TECHNIQUES) - {"none"}
+    assert set(results["build_ms"]) == set(VOLUME_TECHNIQUES)
     assert all(ms > 0 for ms in results["frame_ms"].values())
 
 
@@ -19,7 +19,7 @@ def test_pairwise_connectivity_stops_at_its_limit_and_is_estimated():
 
 def test_table_reports_the_targets():
     results = {"size": [800, 600], "frames": 3, "renderer": "test",
-               "frame_ms": {"none": 2.0, "zpass": 5.0, "zfail": 6.0, "auto": 7.0},
+               "frame_ms": {"none": 2.0, "zpass": 5.0, "zfail": 6.0, "auto": 7.0, "shadowmap": 3.0},
                "build_ms": {"zpass": 1.0, "zfail": 1.0, "auto": 1.0},
                "connectivity_s": {"1058": 0.001, "1002528": 2.5},
                "connectivity_pairwise_s": {"1058": 0.01, "1002528": None},

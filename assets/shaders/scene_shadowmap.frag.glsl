@@ -1,0 +1,79 @@
+#version 330
+// The lit pass of the shadow-map technique. The lighting is scene.frag.glsl's; the
+// alpha channel keeps the share of light the map lets through (1 lit, 0 shadowed),
+// which is read back as the frame's shadow mask. PCF_RADIUS is set when the program
+// is built (one program per kernel), so the taps' loop unrolls.
+uniform vec3 u_light;
+uniform vec3 u_eye;
+uniform sampler2D u_map;       // depth atlas: six tiles of u_map_size texels, 3 x 2
+uniform vec3 u_face_right[6];  // each face's camera axes (rows of its view matrix)
+uniform vec3 u_face_up[6];
+uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
+uniform int u_map_size;        // texels a tile side
+uniform float u_texel_angle;   // 2 / texels over the 90-degree face: a texel's size at unit distance
+uniform float u_near;
+uniform float u_far;
+uniform float u_bias;          // constant bias, metres
+uniform float u_slope_bias;    // times a texel's world size times tan(angle of incidence)
+in vec3 v_position;
+in vec3 v_normal;
+in vec4 v_color;
+out vec4 f_color;
+
+const float AMBIENT = 0.2;
+const ivec2 TILES[6] = ivec2[6](ivec2(0, 0), ivec2(1, 0), ivec2(2, 0), ivec2(0, 1), ivec2(1, 1), ivec2(2, 1));
+
+// Window depth in a face back to the distance along that face's axis.
+float linear_depth(float window) {
+    float ndc = 2.0 * window - 1.0;
+    return 2.0 * u_far * u_near / (u_far + u_near - ndc * (u_far - u_near));
+}
+
+// Share of the PCF taps around this point that the map says are shadowed.
+float shadow_factor() {
+    vec3 d = v_position - u_light;
+    vec3 a = abs(d);
+    int face;
+    float major;
+    if (a.x >= a.y && a.x >= a.z) { face = d.x >= 0.0 ? 0 : 1; major = a.x; }
+    else if (a.y >= a.z) { face = d.y >= 0.0 ? 2 : 3; major = a.y; }
+    else { face = d.z >= 0.0 ? 4 : 5; major = a.z; }
+    vec2 st = vec2(dot(d, u_face_right[face]), dot(d, u_face_up[face])) * (u_focal / major);
+    ivec2 texel = clamp(ivec2(floor((st * 0.5 + 0.5) * float(u_map_size))), ivec2(0), ivec2(u_map_size - 1));
+    ivec2 origin = TILES[face] * u_map_size;
+
+    // Slope-scaled bias: where the light grazes a surface one texel spans a long run
+    // of distances. The geometric normal comes from the derivatives, so it is the
+    // triangle's own whatever the shading normals are.
+    vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));
+    float cosine = clamp(abs(dot(n, d)) / length(d), 0.05, 1.0);
+    float tangent = sqrt(1.0 - cosine * cosine) / cosine;
+    float receiver = major - u_bias - u_slope_bias * major * u_texel_angle * tangent * float(1 + PCF_RADIUS);
+
+    float shadowed = 0.0;
+    for (int dy = -PCF_RADIUS; dy <= PCF_RADIUS; ++dy) {
+        for (int dx = -PCF_RADIUS; dx <= PCF_RADIUS; ++dx) {
+            ivec2 tap = clamp(texel + ivec2(dx, dy), ivec2(0), ivec2(u_map_size - 1));
+            shadowed += receiver > linear_depth(texelFetch(u_map, origin + tap, 0).r) ? 1.0 : 0.0;
+        }
+    }
+    return shadowed / float((2 * PCF_RADIUS + 1) * (2 * PCF_RADIUS + 1));
+}
+
+void main() {
+    float shadow = shadow_factor();
+    vec3 base = v_color.rgb;
+    vec3 cell = floor(v_position + 0.5);
+    float checker = mod(cell.x + cell.y + cell.z, 2.0);
+    base *= 1.0 - 0.18 * v_color.a * checker;
+
+    vec3 ambient = AMBIENT * base;
+    vec3 n = normalize(v_normal);
+    vec3 to_light = u_light - v_position;
+    vec3 l = normalize(to_light);
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 h = normalize(l + normalize(u_eye - v_position));
+    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 48.0) : 0.0;
+    float attenuation = 1.0 / (1.0 + 0.008 * dot(to_light, to_light));
+    f_color = vec4(ambient + (1.0 - shadow) * attenuation * (0.9 * diffuse * base + 0.35 * vec3(specular)), 1.0 - shadow);
+}

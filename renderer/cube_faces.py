@@ -1,0 +1,118 @@
+"""The six faces of an omnidirectional shadow map, as plain numpy (no GL).
+
+A point light sees all around, so its depth map is a cube: six 90-degree views.
+visilab stores the six faces as tiles of one 2D depth texture (3 columns, 2 rows)
+instead of a GL cube texture, because ModernGL 5.x cannot attach one face of a cube
+map to a framebuffer (that would take raw GL, which the design keeps to the stencil
+module), and an atlas is drawn with six viewports into one framebuffer. Each tile
+is rendered a few texels wider than 90 degrees (``border``) so that PCF taps near
+a cube edge still read the face they belong to. The atlas itself is the "unfolded
+cube" the overlay shows, rearranged as a cross.
+
+The lookup turns a texel's window depth back into the distance along the face's
+axis and compares that with the point's own; the bias is then a distance in
+metres, the same on every face and at every range.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from renderer.transforms import look_at, perspective
+
+# Face order, direction the face looks along, its up vector (any fixed choice works:
+# the lookup uses the very same matrices), and its tile (column, row) in the atlas.
+FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
+_DIRECTIONS = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], float)
+_UPS = np.array([[0, 1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1], [0, 1, 0], [0, 1, 0]], float)
+TILES = ((0, 0), (1, 0), (2, 0), (0, 1), (1, 1), (2, 1))
+NEAR = 0.02
+FAR = 100.0
+MIN_SIZE, MAX_SIZE = 16, 4096
+
+
+def border_texels(size: int) -> int:
+    """Texels of each tile beyond the 90-degree face: room for a 7x7 PCF kernel."""
+    return 4 if size >= 64 else 1
+
+
+def check_size(size: int) -> int:
+    if not MIN_SIZE <= size <= MAX_SIZE:
+        raise ValueError(f"shadow map size must be in {MIN_SIZE}..{MAX_SIZE} texels a face, got {size}")
+    return size
+
+
+def face_fov_degrees(size: int) -> float:
+    """Field of view of a tile: 90 degrees over its inner ``size - 2 * border`` texels."""
+    inner = size - 2 * border_texels(size)
+    return float(np.degrees(2 * np.arctan(size / inner)))
+
+
+def face_view_projections(light, size: int) -> np.ndarray:
+    """``proj @ view`` of each face, shape (6, 4, 4), float64 (column vectors)."""
+    light = np.asarray(light, float)
+    proj = perspective(face_fov_degrees(size), 1.0, NEAR, FAR)
+    return np.stack([proj @ look_at(light, light + d, up) for d, up in zip(_DIRECTIONS, _UPS)])
+
+
+def focal(size: int) -> float:
+    """The faces' projection scale ``1 / tan(fov / 2)``: the inner share of a tile."""
+    return (size - 2 * border_texels(size)) / size
+
+
+def face_axes(light, size: int) -> tuple[np.ndarray, np.ndarray]:
+    """Right and up axes of each face's camera, shape (6, 3) each (rows of its view)."""
+    light = np.asarray(light, float)
+    views = [look_at(light, light + d, up) for d, up in zip(_DIRECTIONS, _UPS)]
+    return np.array([v[0, :3] for v in views]), np.array([v[1, :3] for v in views])
+
+
+def linear_depth(window: np.ndarray) -> np.ndarray:
+    """Window depth of a face's projection back to the distance along its axis (metres)."""
+    ndc = 2.0 * np.asarray(window, np.float64) - 1.0
+    distance = 2.0 * FAR * NEAR / (FAR + NEAR - ndc * (FAR - NEAR))
+    return np.where(window >= 1.0, 1.0e6, distance).astype(np.float32)
+
+
+def major_face(directions: np.ndarray) -> np.ndarray:
+    """Index into ``FACES`` of the face each direction (N, 3) from the light falls in."""
+    directions = np.asarray(directions, float)
+    axis = np.argmax(np.abs(directions), axis=1)
+    negative = directions[np.arange(len(directions)), axis] < 0
+    return 2 * axis + negative
+
+
+def atlas_shape(size: int) -> tuple[int, int]:
+    """(width, height) of the atlas in texels."""
+    return 3 * size, 2 * size
+
+
+def tile_viewport(face: int, size: int) -> tuple[int, int, int, int]:
+    """GL viewport ``(x, y, w, h)`` of a face's tile (GL rows: bottom first)."""
+    column, row = TILES[face]
+    return column * size, row * size, size, size
+
+
+def unfold_cross(atlas: np.ndarray, size: int) -> np.ndarray:
+    """The six faces' inner 90-degree parts laid out as a cross, shape (3n, 4n).
+
+    ``atlas`` is (2 * size, 3 * size) as GL stores it (bottom row first); the result
+    is top row first, for display, with NaN where the cross has no face::
+
+            +y
+        +x  +z  -x  -z
+            -y
+
+    Each face is shown as seen from the light looking along its axis (right-handed:
+    looking along +z, -x is on the right), so neighbouring tiles meet along the cube
+    edge they share.
+    """
+    border = border_texels(size)
+    inner = size - 2 * border
+    cross = np.full((3 * inner, 4 * inner), np.nan, np.float32)
+    places = {"+y": (0, 1), "+x": (1, 0), "+z": (1, 1), "-x": (1, 2), "-z": (1, 3), "-y": (2, 1)}
+    for face, name in enumerate(FACES):
+        column, row = TILES[face]
+        tile = atlas[row * size + border:(row + 1) * size - border, column * size + border:(column + 1) * size - border]
+        r, c = places[name]
+        cross[r * inner:(r + 1) * inner, c * inner:(c + 1) * inner] = np.flipud(tile)
+    return cross

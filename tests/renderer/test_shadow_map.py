@@ -1,0 +1,162 @@
+"""Shadow mapping: the cube faces' geometry without GL, then the map's verdict against
+rays cast to the light on the CPU, and the classic failures made visible."""
+import numpy as np
+import pytest
+
+from app.cli import main
+from renderer import cube_faces
+from renderer.camera import Camera, preset_camera
+from renderer.dump import load_dump
+from renderer.passes import frame_passes
+from renderer.raycast import boundary_mask, shadowed, unproject
+from renderer.scene import Scene
+from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+
+SIZE = (160, 120)
+PRECISION = 16
+LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
+HIGH = Camera(eye=(-6.0, 7.5, -5.0), target=(0.0, 2.0, 0.0))
+
+
+# -- the faces, without GL -------------------------------------------------------------
+def test_every_direction_lands_inside_the_90_degree_part_of_its_face():
+    light = np.array([0.3, 3.2, -0.4])
+    rng = np.random.default_rng(1)
+    directions = rng.normal(size=(2000, 3))
+    faces = cube_faces.major_face(directions)
+    size = 256
+    border = cube_faces.border_texels(size)
+    matrices = cube_faces.face_view_projections(light, size)
+    points = light + 5 * directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    for face in range(6):
+        chosen = points[faces == face]
+        clip = np.column_stack([chosen, np.ones(len(chosen))]) @ matrices[face].T
+        ndc = clip[:, :3] / clip[:, 3:]
+        texel = (ndc[:, :2] * 0.5 + 0.5) * size
+        assert np.all(clip[:, 3] > 0)
+        assert texel.min() >= border - 1e-6 and texel.max() <= size - border + 1e-6
+
+
+def test_the_lookup_axes_are_the_projection_the_faces_are_drawn_with():
+    light, size = np.array([1.0, 2.0, 3.0]), 128
+    matrices = cube_faces.face_view_projections(light, size)
+    right, up = cube_faces.face_axes(light, size)
+    rng = np.random.default_rng(2)
+    points = light + rng.normal(size=(300, 3)) * 4
+    d = points - light
+    for face in range(6):
+        mine = cube_faces.major_face(d) == face
+        clip = np.column_stack([points[mine], np.ones(mine.sum())]) @ matrices[face].T
+        major = np.abs(d[mine]).max(axis=1)
+        st = np.column_stack([d[mine] @ right[face], d[mine] @ up[face]]) * (cube_faces.focal(size) / major)[:, None]
+        np.testing.assert_allclose(st, clip[:, :2] / clip[:, 3:], atol=1e-9)
+        window = (clip[:, 2] / clip[:, 3]) * 0.5 + 0.5
+        np.testing.assert_allclose(cube_faces.linear_depth(window), major, rtol=1e-4)
+
+
+def test_unfolded_cross_places_the_six_inner_faces():
+    size = 64
+    atlas = np.zeros((2 * size, 3 * size), np.float32)
+    for face in range(6):
+        x, y, w, h = cube_faces.tile_viewport(face, size)
+        atlas[y:y + h, x:x + w] = face
+    cross = cube_faces.unfold_cross(atlas, size)
+    inner = size - 2 * cube_faces.border_texels(size)
+    assert cross.shape == (3 * inner, 4 * inner)
+    assert cross[inner // 2, inner + inner // 2] == cube_faces.FACES.index("+y")
+    assert [cross[inner + inner // 2, c * inner + inner // 2] for c in range(4)] == [0, 4, 1, 5]
+    assert np.isnan(cross[0, 0])
+
+
+def test_shadow_map_frame_is_six_depth_faces_then_the_lit_pass():
+    passes = frame_passes("shadowmap", set())
+    faces = [p for p in passes if p.target == "shadow map"]
+    assert [p.draws for p in faces] == [f"shadowmap_face:{k}" for k in range(6)]
+    assert all(p.depth_write and not p.color_write and p.cull == "none" and p.stencil_func is None for p in faces)
+    assert [p.name for p in passes[6:]] == ["lit (shadow map)", "light"]
+    assert all(p.stencil_func is None for p in passes)
+
+
+def test_bad_map_settings_are_refused():
+    for kwargs, message in ((dict(shadowmap_size=8), "16..4096"), (dict(pcf=4), "PCF kernel"),
+                            (dict(bias=float("nan")), "finite")):
+        with pytest.raises(ValueError, match=message):
+            RenderOptions("shadowmap", **kwargs)
+
+
+# -- the map against the ray cast ------------------------------------------------------
+@pytest.fixture(scope="module")
+def lab(gl_context):
+    renderer = ShadowRenderer(gl_context, SIZE)
+    yield Scene(PRECISION), renderer
+    renderer.release()
+
+
+def verdicts(frame):
+    """(map shadow, ray-cast truth, judged) over the geometry pixels of a frame."""
+    geometry = frame.depth < 1.0
+    truth = np.zeros_like(geometry)
+    truth[geometry] = shadowed(unproject(frame.depth, frame.view, frame.proj)[geometry], frame.light, frame.occluders)
+    return frame.shadow, truth, geometry
+
+
+def agreement(frame) -> float:
+    shadow, truth, geometry = verdicts(frame)
+    judged = geometry & ~boundary_mask(shadow) & ~boundary_mask(truth)
+    assert judged.mean() > 0.7
+    return float(np.mean(truth[judged] == shadow[judged]))
+
+
+def render(lab, t, camera, **options):
+    scene, renderer = lab
+    state = scene.at(t)
+    camera = preset_camera(camera, scene, state) if isinstance(camera, str) else camera
+    return renderer.render(state, camera, RenderOptions("shadowmap", **options))
+
+
+# The bar is 99% of the pixels off shadow boundaries (both the map's and the ray
+# cast's), not the volumes' 99.5%: a map of 1024 texels a face resolves the shadow's
+# outline to a texel, and the bias moves it a little (measured: >= 99.9% here).
+@pytest.mark.parametrize("t", (0.0, 2.5, 7.0))
+@pytest.mark.parametrize("camera", ["overview", "inside", LOW, HIGH], ids=["overview", "inside", "low", "high"])
+def test_shadow_map_agrees_with_ray_casting(lab, t, camera):
+    assert agreement(render(lab, t, camera)) >= 0.99
+
+
+def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
+    """Shadow acne: each surface compares with its own depth in the map, and loses half the time."""
+    def false_shadow(frame):
+        shadow, truth, geometry = verdicts(frame)
+        return np.mean(shadow[geometry & ~truth])
+    assert false_shadow(render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1)) > 0.05
+    assert false_shadow(render(lab, 2.5, "overview")) < 0.01
+
+
+def test_too_much_bias_detaches_the_shadows_peter_panning(lab):
+    def missed_shadow(frame):
+        shadow, truth, geometry = verdicts(frame)
+        return np.mean(~shadow[geometry & truth])
+    assert missed_shadow(render(lab, 2.5, LOW)) < 0.03
+    assert missed_shadow(render(lab, 2.5, LOW, bias=0.6)) > 0.1
+
+
+def test_a_coarse_map_agrees_less_than_a_fine_one(lab):
+    coarse, fine = (render(lab, 2.5, "overview", shadowmap_size=s, pcf=1) for s in (16, 1024))
+    assert agreement(coarse) < agreement(fine)
+
+
+def test_shadowmap_dump_keeps_the_contract(tmp_path, gl_context):
+    dump = tmp_path / "frame.npz"
+    status = main(["render", "--technique", "shadowmap", "--shadowmap-size", "512", "--bias", "0.02", "--pcf", "5",
+                   "--time", "2.5", "--size", "160x120", "--precision", "16", "--overlay", "shadowmap",
+                   "--out", str(tmp_path / "frame.png"), "--dump", str(dump)])
+    assert status == 0
+    fields = load_dump(dump)
+    assert (fields["technique"], fields["caps"]) == ("shadowmap", False)
+    assert not fields["stencil"].any()  # the map's verdict is in `shadow`, not in the stencil
+    geometry = fields["depth"] < 1
+    truth = shadowed(unproject(fields["depth"], fields["view"], fields["proj"])[geometry], fields["light"],
+                     fields["occluders"])
+    shadow = fields["shadow"][geometry]
+    judged = ~boundary_mask(fields["shadow"])[geometry]
+    assert np.mean(truth[judged] == shadow[judged]) >= 0.99

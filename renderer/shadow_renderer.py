@@ -23,7 +23,7 @@ from renderer.mesh import uv_sphere
 from renderer.passes import Pass, frame_passes
 from renderer.scene import SceneState
 from renderer.shadow_map import ShadowMap
-from renderer.shadow_volume import ShadowVolume, build_shadow_volume
+from renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
 
 OVERLAYS = ("silhouettes", "volumes", "stencil", "shadowmap")
 VOLUME_BUILDERS = ("cpu", "gpu")
@@ -131,6 +131,11 @@ class ShadowRenderer:
                                          fragment_shader=assets.read_text("shaders/scene.frag.glsl"))
         self.flat_program = ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
                                         fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self._gpu_program = ctx.program(vertex_shader=assets.read_text("shaders/volume.vert.glsl"),
+                                        geometry_shader=assets.read_text("shaders/volume.geom.glsl"),
+                                        fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self._primitives = ctx.query(primitives=True)
+        self._adjacency = None  # (topology key, kept meshes, index buffer, ranges)
         self.shadow_map: ShadowMap | None = None  # made on first use
         self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
         self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
@@ -204,7 +209,8 @@ class ShadowRenderer:
 
         methods = choose_methods(options.technique, state, camera, aspect)
         volumes = []
-        if methods:
+        gpu_volumes = bool(methods) and options.volumes == "gpu"
+        if methods and not gpu_volumes:
             for occluder in state.occluders:
                 capped = options.caps and methods[occluder.name] == "zfail"  # z-pass needs no caps
                 volumes.append(build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles,
@@ -214,6 +220,12 @@ class ShadowRenderer:
         passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp)
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
+        if gpu_volumes:
+            volume_vao, volume_ranges = self._gpu_volume_array(state)
+            self._gpu_program["u_view_proj"].write(view_proj.T.copy())
+            self._gpu_program["u_light"].value = tuple(state.light)
+            self._gpu_program["u_offset"].value = NEAR_CAP_OFFSET
+        gpu_triangles = 0
 
         if options.technique == "shadowmap":
             face_view_proj = self._prepare_shadow_map(state, options)
@@ -239,12 +251,19 @@ class ShadowRenderer:
             elif state_pass.draws == "scene":
                 self.scene_program["u_ambient_only"].value = int(state_pass.shading == "ambient")
                 scene_vao.render(moderngl.TRIANGLES, vertices=scene_count)
+            elif state_pass.draws.startswith("volumes:") and gpu_volumes:
+                wanted = state_pass.draws.split(":")[1]
+                with self._primitives:
+                    self._draw_gpu_volumes(volume_vao, volume_ranges, state, methods, options.caps, (0, 0, 0, 0), wanted=wanted)
+                gpu_triangles += self._primitives.primitives
             elif state_pass.draws.startswith("volumes:"):
                 wanted = state_pass.draws.split(":")[1]
                 self._set_flat(0.0, (0, 0, 0, 0))
                 for (first, sides, total), occluder in zip(volume_ranges, state.occluders):
                     if methods[occluder.name] == wanted:
                         volume_vao.render(moderngl.TRIANGLES, vertices=total if wanted == "zfail" else sides, first=first)
+            elif state_pass.draws == "volume_overlay" and gpu_volumes:
+                self._draw_gpu_volumes(volume_vao, volume_ranges, state, methods, options.caps, VOLUME_FRONT, VOLUME_BACK)
             elif state_pass.draws == "volume_overlay":
                 self._set_flat(0.0, VOLUME_FRONT, VOLUME_BACK)
                 volume_vao.render(moderngl.TRIANGLES, vertices=volume_ranges[-1][0] + volume_ranges[-1][2])
@@ -273,15 +292,64 @@ class ShadowRenderer:
         if "shadowmap" in options.overlays and options.technique == "shadowmap":
             shadow_map = cube_faces.unfold_cross(self.shadow_map.read(), self.shadow_map.size)
         frame_ms = (time.perf_counter() - started) * 1e3
+        if gpu_volumes:
+            # The GPU reports the triangles it made; every triangle of a capped mesh
+            # is a cap, near or far, so the rest are sides, two a silhouette edge.
+            capped = options.caps and "zfail" in methods.values()
+            caps = sum(o.mesh.triangle_count for o in state.occluders if options.caps and methods[o.name] == "zfail")
+            silhouette_edges, volume_triangles = (gpu_triangles - caps) // 2, gpu_triangles
+        else:
+            capped = any(v.near_cap_triangles for v in volumes)
+            silhouette_edges = sum(len(v.silhouette) for v in volumes)
+            volume_triangles = sum(len(v.triangles) for v in volumes)
         stats = FrameStats(
-            triangles=state.triangle_count,
-            silhouette_edges=sum(len(v.silhouette) for v in volumes),
-            volume_triangles=sum(len(v.triangles) for v in volumes),
+            triangles=state.triangle_count, silhouette_edges=silhouette_edges, volume_triangles=volume_triangles,
             methods=methods, build_ms=build_ms, frame_ms=frame_ms,
         )
         return Frame(color, depth, stencil, view, proj, state.light.copy(), state.occluder_triangles(),
-                     options.technique, any(v.near_cap_triangles for v in volumes), passes, stats, volumes,
+                     options.technique, capped, passes, stats, volumes,
                      shadow_map, options, light_share)
+
+    # -- GPU volumes ---------------------------------------------------------------------
+    def _gpu_volume_array(self, state: SceneState):
+        """The scene's vertices read as ``TRIANGLES_ADJACENCY`` over each occluder's mesh.
+
+        The adjacency index depends on the meshes' topology only, so it is made once and
+        kept while the scene's meshes stay the same; each frame only the vertices (which
+        the scene pass uploads anyway) change: no per-frame CPU work for the volumes.
+        """
+        key = (len(state.room.positions),) + tuple((id(o.mesh.triangles), len(o.mesh.positions)) for o in state.occluders)
+        if self._adjacency is None or self._adjacency[0] != key:
+            if self._adjacency is not None:
+                self._adjacency[2].release()
+            indices, ranges, base, first = [], [], len(state.room.positions), 0
+            for occluder in state.occluders:
+                index = adjacency_indices(occluder.mesh.triangles, occluder.connectivity).reshape(-1) + base
+                indices.append(index)
+                ranges.append((first, len(index)))
+                base += len(occluder.mesh.positions)
+                first += len(index)
+            buffer = self.ctx.buffer(np.concatenate(indices).astype(np.uint32))
+            kept = [o.mesh.triangles for o in state.occluders]  # keeps the ids in the key unique
+            self._adjacency = (key, kept, buffer, ranges)
+        scene_buffer = self._buffers["scene"]
+        cached = self._scene_arrays.get("gpu volumes")
+        if cached is None or cached[0] is not scene_buffer or cached[2] is not self._adjacency[2]:
+            if cached is not None:
+                cached[1].release()
+            vao = self.ctx.vertex_array(self._gpu_program, [(scene_buffer, "3f 28x", "in_position")],
+                                        index_buffer=self._adjacency[2], index_element_size=4)
+            self._scene_arrays["gpu volumes"] = (scene_buffer, vao, self._adjacency[2])
+        return self._scene_arrays["gpu volumes"][1], self._adjacency[3]
+
+    def _draw_gpu_volumes(self, vao, ranges, state, methods, caps, front, back=None, wanted=None) -> None:
+        self._gpu_program["u_front_color"].value = front
+        self._gpu_program["u_back_color"].value = back or front
+        for (first, count), occluder in zip(ranges, state.occluders):
+            method = methods[occluder.name]
+            if wanted is None or method == wanted:
+                self._gpu_program["u_caps"].value = int(caps and method == "zfail")
+                vao.render(moderngl.TRIANGLES_ADJACENCY, vertices=count, first=first)
 
     # -- the shadow map ------------------------------------------------------------------
     def _shadowmap_program(self, pcf: int) -> moderngl.Program:
@@ -348,8 +416,11 @@ class ShadowRenderer:
         vao.render(moderngl.LINES, vertices=len(points))
 
     def release(self) -> None:
-        for _, vao in self._scene_arrays.values():
-            vao.release()
+        for cached in self._scene_arrays.values():
+            cached[1].release()
+        if self._adjacency is not None:
+            self._adjacency[2].release()
+        self._gpu_program.release()
         for program in self._shadowmap_programs.values():
             program.release()
         if self.shadow_map is not None:

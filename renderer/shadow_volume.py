@@ -115,3 +115,26 @@ def build_shadow_volume(
         far_cap_triangles=int(np.count_nonzero(~facing)) if caps else 0,
         silhouette=np.stack([start[shown], end[shown]], 1),
     )
+
+
+def adjacency_indices(triangles: np.ndarray, connectivity: Connectivity) -> np.ndarray:
+    """Each triangle with its neighbours' far vertices, for ``GL_TRIANGLES_ADJACENCY``.
+
+    Returns (F, 6) int64: ``v0, n01, v1, n12, v2, n20`` where ``nij`` is the vertex of
+    the triangle across edge ``vi -> vj`` that is not on that edge. Across an edge with
+    no single neighbour (open, non-manifold or misoriented) it is the triangle's own
+    third vertex: the "neighbour" is then the triangle itself turned over, which faces
+    the other way, so the edge is a silhouette edge whenever its triangle is lit,
+    exactly as :func:`silhouette_half_edges` treats it.
+    """
+    triangles = np.asarray(triangles, np.int64)
+    twin = connectivity.twin.reshape(-1, 3)
+    faces = np.maximum(twin, 0) // 3
+    # The vertex of the twin's triangle not on the edge: the one before the twin's start.
+    opposite = triangles[faces, (np.maximum(twin, 0) % 3 + 2) % 3]
+    own_third = np.roll(triangles, -2, axis=1)  # for edge k (vk -> vk+1): vertex k + 2
+    neighbour = np.where(twin >= 0, opposite, own_third)
+    out = np.empty((len(triangles), 6), np.int64)
+    out[:, 0::2] = triangles
+    out[:, 1::2] = neighbour
+    return out

@@ -31,6 +31,8 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="torus tessellation: 2*N*N triangles a torus (default 24)")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
+    parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
+                        help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
     shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=1024, metavar="N",
                             help="texels a cube face (16..4096, default 1024)")
@@ -47,7 +49,8 @@ def render_options(args):
     from renderer.shadow_renderer import RenderOptions
 
     return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
-                         shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf)
+                         shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf,
+                         volumes=args.volumes)
 
 
 def register(commands) -> None:

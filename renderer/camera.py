@@ -32,17 +32,24 @@ def preset_camera(name: str, scene: Scene, state: SceneState) -> Camera:
 
     For ``inside`` the eye sits on the ray from the light through a point of the green
     torus' tube centre circle, beyond the tube: the segment from the eye to the light
-    crosses the solid tube, so the eye is inside that torus' shadow volume.
+    crosses the solid tube, so the eye is inside that torus' shadow volume. With a
+    mesh instead of the tori, the points are just inside the green copy's surface,
+    and an eye is taken only where a ray cast confirms it is in that copy's shadow.
     """
     if name == "overview":
         return Camera(eye=(6.2, 6.0, 6.8), target=(0.0, 2.0, 0.0))
     if name == "inside":
+        from renderer.raycast import shadowed
+
         light = state.light
-        for parameter in np.linspace(0, 2 * np.pi, 16, endpoint=False):
-            tube_point = scene.tube_centre_point(1, state.time, parameter)
+        green = state.occluders[1]
+        triangles = green.mesh.positions[green.mesh.triangles]
+        for tube_point in scene.inner_points(1, state.time, 16 if scene.mesh is None else 64):
             away = (tube_point - light) / np.linalg.norm(tube_point - light)
             eye = tube_point + 2.0 * away
-            if inside_room(eye, margin=0.3):
+            if not inside_room(eye, margin=0.3):
+                continue
+            if scene.mesh is None or shadowed(eye[None], light, triangles)[0]:
                 return Camera(eye=tuple(eye), target=tuple(light))
-        raise ValueError("no point of the room lies in the green torus' shadow at this time and light")
+        raise ValueError("no point of the room lies in the green caster's shadow at this time and light")
     raise ValueError(f"unknown camera preset {name!r}: use {', '.join(PRESETS)}")

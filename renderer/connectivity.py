@@ -105,3 +105,31 @@ def build_connectivity_pairwise(triangles: np.ndarray, deadline: float | None = 
         if len(match) == 1:
             twin[h], twin[match[0]] = match[0], h
     return twin
+
+
+def close_two_sided(mesh, connectivity: Connectivity):
+    """An open mesh made a closed, two-sided shell: each triangle and its turned-over copy.
+
+    The copy of triangle ``(a, b, c)`` is ``(a', c', b')`` on duplicated vertices with
+    opposite normals. Each edge keeps its twin on both sides; an edge with no single
+    neighbour (open, non-manifold or misoriented) is joined to the same edge of the
+    triangle's own copy. The result is closed, so its shadow volumes are closed and
+    z-fail counts right; and since one of each triangle pair always faces the light,
+    every dangling edge is a silhouette edge, as the thesis treats them, and an open
+    surface shadows from either side. Returns ``(Mesh, Connectivity)``.
+    """
+    from renderer.mesh import Mesh
+
+    count, faces = len(mesh.positions), len(mesh.triangles)
+    triangles = np.concatenate([mesh.triangles, mesh.triangles[:, [0, 2, 1]] + count])
+    positions = np.concatenate([mesh.positions, mesh.positions])
+    normals = np.concatenate([mesh.normals, -mesh.normals])
+    # Half-edge k of the copy of face f runs the reverse of the original's half-edge 2 - k.
+    original = np.arange(3 * faces)
+    reverse = 3 * (faces + original // 3) + (2 - original % 3)
+    twin = np.empty(6 * faces, np.int64)
+    old = connectivity.twin
+    has = old >= 0
+    twin[original] = np.where(has, old, reverse)
+    twin[reverse] = np.where(has, reverse[np.maximum(old, 0)], original)
+    return Mesh(positions, normals, triangles), Connectivity(twin, 0, 0, 0)

@@ -120,3 +120,69 @@ def welded_triangles(mesh: Mesh, decimals: int = 6) -> tuple[np.ndarray, np.ndar
     """
     unique, inverse = np.unique(np.round(mesh.positions, decimals), axis=0, return_inverse=True)
     return unique, inverse.reshape(-1)[mesh.triangles]
+
+
+def torus_knot(p: int = 2, q: int = 3, radius: float = 1.0, tube: float = 0.18, segments: int = 96,
+               sides: int = 10) -> Mesh:
+    """A closed (p, q) torus knot tube: ``2 * segments * sides`` triangles.
+
+    The centre line winds p times around the y axis and q times through the hole; the
+    tube is swept along it with a rotation-minimising frame, closed up at the end.
+    """
+    if np.gcd(p, q) != 1:
+        raise ValueError(f"a torus knot needs coprime p and q, got {p} and {q}")
+    s = np.arange(segments) * (2 * np.pi / segments)
+    r = radius * (0.6 + 0.4 * np.cos(q * s))
+    centre = np.stack([r * np.cos(p * s), radius * 0.4 * np.sin(q * s), r * np.sin(p * s)], axis=-1)
+    tangent = np.roll(centre, -1, axis=0) - np.roll(centre, 1, axis=0)
+    tangent /= np.linalg.norm(tangent, axis=1, keepdims=True)
+    # Frenet frames twist badly on a knot; a frame from a fixed up vector is enough at
+    # this scale because the knot's tangent is never vertical.
+    normal = np.cross(tangent, [0.0, 1.0, 0.0])
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    binormal = np.cross(tangent, normal)
+    angle = np.arange(sides) * (2 * np.pi / sides)
+    ring = np.cos(angle)[None, :, None] * normal[:, None] + np.sin(angle)[None, :, None] * binormal[:, None]
+    positions = (centre[:, None] + tube * ring).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(segments), np.arange(sides), indexing="ij")
+    i1, j1 = (i + 1) % segments, (j + 1) % sides
+    a, b, c, d = i * sides + j, i1 * sides + j, i1 * sides + j1, i * sides + j1
+    triangles = np.concatenate([np.stack([a, b, c], -1).reshape(-1, 3), np.stack([a, c, d], -1).reshape(-1, 3)])
+    mesh = Mesh(positions, ring.reshape(-1, 3), triangles.astype(np.int64))
+    return _outwards(mesh)
+
+
+def house(width: float = 2.0, depth: float = 1.6, wall: float = 1.2, roof: float = 0.9) -> Mesh:
+    """The thesis' little house: a box with a gable roof, closed, shared vertices (10, 16 triangles)."""
+    x, z = width / 2, depth / 2
+    positions = np.array([
+        [-x, 0, -z], [x, 0, -z], [x, 0, z], [-x, 0, z],  # floor 0-3
+        [-x, wall, -z], [x, wall, -z], [x, wall, z], [-x, wall, z],  # eaves 4-7
+        [-x, wall + roof, 0], [x, wall + roof, 0],  # ridge 8-9
+    ], float)
+    quads = [[0, 1, 2, 3], [0, 4, 5, 1], [1, 5, 9, 6, 2], [2, 6, 7, 3], [3, 7, 8, 4, 0], [4, 8, 9, 5], [6, 9, 8, 7]]
+    triangles = np.array([[q[0], q[i], q[i + 1]] for q in quads for i in range(1, len(q) - 1)], np.int64)
+    return _outwards(Mesh(positions - [0, (wall + roof) / 2, 0], np.zeros_like(positions) + [0, 1, 0], triangles))
+
+
+def open_box(size: float = 1.6) -> Mesh:
+    """A box without its lid: open along the four top edges (10 triangles)."""
+    positions, triangles = welded_triangles(box([-size / 2] * 3, [size / 2] * 3))
+    lid = np.all(np.isclose(positions[triangles][:, :, 1], size / 2), axis=1)
+    return _outwards(Mesh(positions, np.zeros_like(positions) + [0, 1, 0], triangles[~lid]))
+
+
+def _outwards(mesh: Mesh) -> Mesh:
+    """Flip the winding if the mesh's triangles face inwards, and give it smooth normals."""
+    centre = mesh.positions.mean(axis=0)
+    p0, p1, p2 = (mesh.positions[mesh.triangles[:, k]] - centre for k in range(3))
+    face = np.cross(p1 - p0, p2 - p0)
+    triangles = mesh.triangles
+    if np.einsum("ij,ij->", p0, np.cross(p1, p2)) < 0:  # negative signed volume: wound inwards
+        triangles = triangles[:, ::-1].copy()
+        face = -face
+    normals = np.zeros_like(mesh.positions)
+    for k in range(3):
+        np.add.at(normals, triangles[:, k], face)
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+    return Mesh(mesh.positions, normals, triangles)

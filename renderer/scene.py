@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from renderer.connectivity import Connectivity, build_connectivity
+from renderer.connectivity import Connectivity, build_connectivity, close_two_sided
 from renderer.mesh import Mesh, box, torus, transformed
 from renderer.transforms import rotation, translation
 
@@ -66,6 +66,7 @@ class SceneState:
     light: np.ndarray  # (3,)
     occluders: tuple[Occluder, ...]
     room: Mesh
+    mesh_health: str = ""  # one line on the casters' mesh, for the info text
 
     def occluder_triangles(self) -> np.ndarray:
         """World-space triangles of every caster, shape (M, 3, 3)."""
@@ -76,17 +77,66 @@ class SceneState:
         return sum(o.mesh.triangle_count for o in self.occluders) + self.room.triangle_count
 
 
-class Scene:
-    """The demo's meshes, built once for a tessellation ``precision``."""
+@dataclass(frozen=True)
+class MeshHealth:
+    """What connectivity says about a caster mesh as loaded."""
 
-    def __init__(self, precision: int = DEFAULT_PRECISION):
+    name: str
+    triangles: int
+    open_edges: int
+    nonmanifold_edges: int
+    misoriented_edges: int
+    two_sided: bool  # made a closed two-sided shell for its shadows
+
+    @property
+    def closed(self) -> bool:
+        return self.open_edges == self.nonmanifold_edges == self.misoriented_edges == 0
+
+    def line(self) -> str:
+        state = "closed" if self.closed else ("made two-sided for its shadows" if self.two_sided
+                                               else "single-sided: its volumes are open, z-fail miscounts")
+        return (f"mesh: {self.name}, {self.triangles} triangles, {self.open_edges} open edges, "
+                f"{self.nonmanifold_edges} non-manifold edges ({state})")
+
+
+def normalised(mesh: Mesh, radius: float) -> Mesh:
+    """``mesh`` centred on its bounding box and scaled so it fits a sphere of ``radius``."""
+    lower, upper = mesh.positions.min(axis=0), mesh.positions.max(axis=0)
+    centred = mesh.positions - (lower + upper) / 2
+    scale = radius / max(np.linalg.norm(centred, axis=1).max(), 1e-12)
+    return Mesh(centred * scale, mesh.normals, mesh.triangles)
+
+
+class Scene:
+    """The demo's meshes, built once for a tessellation ``precision``.
+
+    With ``mesh`` (a :class:`Mesh`, e.g. from ``renderer.obj.load_obj``) four copies of
+    it replace the tori, each scaled to its torus' bounding sphere and moving as that
+    torus does. An open mesh is made a closed two-sided shell for its shadows
+    (``close_two_sided``) unless ``single_sided``, which keeps it as it is to show why
+    z-fail needs closed volumes.
+    """
+
+    def __init__(self, precision: int = DEFAULT_PRECISION, mesh: Mesh | None = None, mesh_name: str = "mesh",
+                 single_sided: bool = False):
         if precision < 3:
             raise ValueError(f"torus precision must be at least 3, got {precision}")
         self.precision = precision
         self.room = box(ROOM_LOWER, ROOM_UPPER, inward=True)
-        self._tori = [torus(spec.ring_radius, spec.tube_radius, precision) for spec in TORI]
-        # All tori share one grid topology, so one connectivity serves them all.
-        self._connectivity = build_connectivity(self._tori[0].triangles)
+        self.mesh = mesh
+        self.health = None
+        if mesh is None:
+            self._tori = [torus(spec.ring_radius, spec.tube_radius, precision) for spec in TORI]
+            # All tori share one grid topology, so one connectivity serves them all.
+            self._connectivity = build_connectivity(self._tori[0].triangles)
+            return
+        connectivity = build_connectivity(mesh.triangles)
+        self.health = MeshHealth(mesh_name, mesh.triangle_count, connectivity.open_edges, connectivity.nonmanifold_edges,
+                                 connectivity.misoriented_edges, two_sided=not connectivity.closed and not single_sided)
+        if self.health.two_sided:
+            mesh, connectivity = close_two_sided(mesh, connectivity)
+        self._tori = [normalised(mesh, spec.ring_radius + spec.tube_radius) for spec in TORI]
+        self._connectivity = connectivity
 
     def model_matrix(self, spec: TorusSpec, t: float) -> np.ndarray:
         angle = spec.orbit_phase + spec.orbit_speed * t
@@ -102,13 +152,28 @@ class Scene:
                 Occluder(spec.name, transformed(mesh, model), self._connectivity, spec.color,
                          model[:3, 3].copy(), spec.ring_radius + spec.tube_radius)
             )
-        return SceneState(float(t), light.copy(), tuple(occluders), self.room)
+        return SceneState(float(t), light.copy(), tuple(occluders), self.room,
+                          self.health.line() if self.health else "")
 
     def tube_centre_point(self, index: int, t: float, parameter: float) -> np.ndarray:
         """World position of the point at angle ``parameter`` on torus ``index``'s tube centre circle."""
         spec = TORI[index]
         local = [spec.ring_radius * np.cos(parameter), 0.0, spec.ring_radius * np.sin(parameter), 1.0]
         return (self.model_matrix(spec, t) @ local)[:3]
+
+    def inner_points(self, index: int, t: float, count: int = 16) -> np.ndarray:
+        """World points just inside caster ``index``'s surface, shape (count, 3).
+
+        For the tori, points of the tube's centre circle; for a mesh, vertices moved a
+        little against their normals (inside a closed mesh, behind an open one).
+        """
+        if self.mesh is None:
+            return np.array([self.tube_centre_point(index, t, a) for a in np.linspace(0, 2 * np.pi, count, endpoint=False)])
+        spec, mesh = TORI[index], self._tori[index]
+        picks = np.linspace(0, len(mesh.positions) // (2 if self.health.two_sided else 1) - 1, count).astype(int)
+        local = mesh.positions[picks] - 0.02 * (spec.ring_radius + spec.tube_radius) * mesh.normals[picks]
+        model = self.model_matrix(spec, t)
+        return local @ model[:3, :3].T + model[:3, 3]
 
 
 def inside_room(point, margin: float = 0.0) -> bool:

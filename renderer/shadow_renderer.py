@@ -99,6 +99,7 @@ class Frame:
     shadow_map: np.ndarray | None = field(repr=False, default=None)  # (3n, 4n) float32 unfolded cube, if asked
     options: RenderOptions | None = None
     light_share: np.ndarray | None = field(repr=False, default=None)  # (H, W) uint8, shadowmap: 255 lit, 0 shadowed
+    mesh_health: str = ""  # the casters' mesh, as SceneState reports it
 
     @property
     def shadow(self) -> np.ndarray:
@@ -308,7 +309,7 @@ class ShadowRenderer:
         )
         return Frame(color, depth, stencil, view, proj, state.light.copy(), state.occluder_triangles(),
                      options.technique, capped, passes, stats, volumes,
-                     shadow_map, options, light_share)
+                     shadow_map, options, light_share, state.mesh_health)
 
     # -- GPU volumes ---------------------------------------------------------------------
     def _gpu_volume_array(self, state: SceneState):

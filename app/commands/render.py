@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 from app.commands import arguments
 from renderer.passes import TECHNIQUES
@@ -29,6 +30,10 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--light", type=arguments.vector3, metavar="X,Y,Z", help="light position (default 0,3.2,0)")
     parser.add_argument("--precision", type=arguments.positive_int, default=24, metavar="N",
                         help="torus tessellation: 2*N*N triangles a torus (default 24)")
+    parser.add_argument("--mesh", metavar="PATH.obj",
+                        help="four copies of this Wavefront OBJ mesh replace the tori (welded, scaled to fit)")
+    parser.add_argument("--single-sided", action="store_true",
+                        help="keep an open mesh as it is: its volumes are then open and z-fail miscounts")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
     parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
@@ -71,7 +76,12 @@ def scene_and_camera(args):
 
     if args.precision < 3:
         raise ValueError(f"--precision must be at least 3, got {args.precision}")
-    scene = Scene(args.precision)
+    mesh = None
+    if args.mesh:
+        from renderer.obj import load_obj
+
+        mesh = load_obj(args.mesh)
+    scene = Scene(args.precision, mesh=mesh, mesh_name=os.path.basename(args.mesh or ""), single_sided=args.single_sided)
     state = scene.at(args.time, args.light)
     camera = preset_camera(args.preset, scene, state)
     if args.camera is not None or args.target is not None:

@@ -1,0 +1,110 @@
+"""A small Wavefront OBJ reader and writer for the lab's meshes.
+
+Reads what a triangle-mesh caster needs: ``v`` lines and ``f`` lines (polygons
+split into fans; ``v``, ``v/vt``, ``v//vn`` and ``v/vt/vn`` forms; negative indices
+count back from the last vertex). Texture coordinates, normals, groups, materials
+and smoothing are accepted and ignored: normals are recomputed after welding.
+Vertices at the same position are welded into one, so a mesh exported with split
+corners still has its connectivity. Any other problem is a ``ValueError`` naming
+the file and the line.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from renderer.mesh import Mesh
+
+IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
+           "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
+WELD_DECIMALS = 6
+
+
+def load_obj(path) -> Mesh:
+    """Read ``path`` as a triangle mesh with welded positions and area-weighted normals."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8", errors="strict")
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such mesh file") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text OBJ file (not UTF-8)") from None
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the mesh ({exc.strerror or exc})") from None
+    return parse_obj(text, str(path))
+
+
+def parse_obj(text: str, name: str = "<obj>") -> Mesh:
+    positions: list[tuple[float, float, float]] = []
+    faces: list[list[int]] = []
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        keyword, *fields = line.split()
+        where = f"{name}:{number}"
+        if keyword == "v":
+            if len(fields) not in (3, 4, 6, 7):  # x y z [w] or x y z r g b
+                raise ValueError(f"{where}: a vertex needs 3 coordinates, got {len(fields)}")
+            try:
+                vertex = tuple(float(f) for f in fields[:3])
+            except ValueError:
+                raise ValueError(f"{where}: vertex coordinates must be numbers, got {' '.join(fields[:3])!r}") from None
+            if not all(np.isfinite(vertex)):
+                raise ValueError(f"{where}: vertex coordinates must be finite")
+            positions.append(vertex)
+        elif keyword == "f":
+            if len(fields) < 3:
+                raise ValueError(f"{where}: a face needs at least 3 vertices, got {len(fields)}")
+            faces.append([_vertex_index(f, len(positions), where) for f in fields])
+        elif keyword not in IGNORED:
+            raise ValueError(f"{where}: unknown OBJ statement {keyword!r}")
+    if not faces:
+        raise ValueError(f"{name}: no faces (is it an OBJ mesh?)")
+    triangles = np.array([[face[0], face[i], face[i + 1]] for face in faces for i in range(1, len(face) - 1)], np.int64)
+    return mesh_from_triangles(np.array(positions, np.float64), triangles, name)
+
+
+def _vertex_index(field: str, count: int, where: str) -> int:
+    text = field.split("/", 1)[0]
+    try:
+        index = int(text)
+    except ValueError:
+        raise ValueError(f"{where}: face vertex {field!r} is not an index") from None
+    if index == 0 or index > count or index < -count:
+        raise ValueError(f"{where}: face vertex {index} does not exist (the file has {count} vertices so far)")
+    return index - 1 if index > 0 else count + index
+
+
+def mesh_from_triangles(positions: np.ndarray, triangles: np.ndarray, name: str = "mesh") -> Mesh:
+    """Weld equal positions, drop triangles that collapse, and compute smooth normals."""
+    unique, inverse = np.unique(np.round(positions, WELD_DECIMALS), axis=0, return_inverse=True)
+    triangles = inverse.reshape(-1)[triangles]
+    degenerate = (triangles[:, 0] == triangles[:, 1]) | (triangles[:, 1] == triangles[:, 2]) | (triangles[:, 0] == triangles[:, 2])
+    triangles = triangles[~degenerate]
+    if not len(triangles):
+        raise ValueError(f"{name}: every face is degenerate")
+    used, triangles = np.unique(triangles, return_inverse=True)
+    triangles = triangles.reshape(-1, 3)
+    unique = unique[used]
+    return Mesh(unique, vertex_normals(unique, triangles), triangles.astype(np.int64))
+
+
+def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals, unit length (a vertex on no face gets +y)."""
+    p0, p1, p2 = (positions[triangles[:, k]] for k in range(3))
+    face = np.cross(p1 - p0, p2 - p0)
+    normals = np.zeros_like(positions)
+    for k in range(3):
+        np.add.at(normals, triangles[:, k], face)
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    return np.where(length > 1e-12, normals / np.maximum(length, 1e-12), [0.0, 1.0, 0.0])
+
+
+def write_obj(path, mesh: Mesh, comment: str = "") -> None:
+    """Write positions and triangles (1-based), with an optional comment header."""
+    lines = [f"# {line}" for line in comment.splitlines()]
+    lines += [f"v {x:.6f} {y:.6f} {z:.6f}" for x, y, z in mesh.positions]
+    lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in mesh.triangles]
+    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")

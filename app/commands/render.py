@@ -66,6 +66,9 @@ def register(commands) -> None:
     parser.add_argument("--out", type=arguments.writable_file, required=True, help="PNG to write")
     parser.add_argument("--dump", type=arguments.writable_file, help="also write the frame's buffers and matrices (.npz)")
     parser.add_argument("--no-info", dest="info", action="store_false", help="leave out the on-image text")
+    parser.add_argument("--compare", action="store_true",
+                        help="shadow volumes (the --technique, z-fail if it is not one) beside the shadow map, "
+                             "disagreements in magenta; the PNG is twice as wide")
     parser.set_defaults(run=run)
 
 
@@ -96,9 +99,19 @@ def run(args) -> int:
     from renderer.files import write_png
     from renderer.shadow_renderer import ShadowRenderer
 
+    if args.compare and args.dump:
+        raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
     _, state, camera = scene_and_camera(args)
     options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
+    if args.compare:
+        from renderer.compare import compare, compose_comparison
+
+        comparison = compare(renderer, state, camera, options)
+        write_png(args.out, compose_comparison(comparison, args.overlay, info=args.info))
+        print(f"shadow volumes and shadow map disagree on {comparison.disagreement:.2%} of the geometry pixels")
+        renderer.release()
+        return 0
     frame = renderer.render(state, camera, options)
     image = compose(frame, args.overlay, info=args.info)
     write_png(args.out, image)

@@ -1,0 +1,59 @@
+"""Shadow volumes and the shadow map on the same frame, and where they disagree.
+
+The GUI and ``visilab render --compare`` both call :func:`compare` then
+:func:`compose_comparison`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from renderer.annotate import compose, draw_info
+from renderer.passes import VOLUME_TECHNIQUES
+from renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+
+DISAGREE_RGB = (255, 0, 255)
+
+
+@dataclass
+class Comparison:
+    volumes: Frame
+    shadow_map: Frame
+    disagree: np.ndarray  # (H, W) bool: geometry pixels where the two shadow masks differ
+
+    @property
+    def disagreement(self) -> float:
+        """Share of the geometry pixels where the two techniques disagree."""
+        geometry = self.volumes.depth < 1.0
+        return float(self.disagree[geometry].mean()) if geometry.any() else 0.0
+
+
+def compare(renderer: ShadowRenderer, state, camera, options: RenderOptions = RenderOptions()) -> Comparison:
+    """Render ``state`` twice, by volumes (``options.technique`` if it is one, else z-fail)
+    and by the shadow map (``options``' map settings), and mark where their masks differ."""
+    technique = options.technique if options.technique in VOLUME_TECHNIQUES else "zfail"
+    volumes = renderer.render(state, camera, replace(options, technique=technique))
+    shadow_map = renderer.render(state, camera, replace(options, technique="shadowmap"))
+    disagree = (volumes.shadow != shadow_map.shadow) & (volumes.depth < 1.0)
+    return Comparison(volumes, shadow_map, disagree)
+
+
+def mark(image: np.ndarray, mask: np.ndarray, opacity: float = 0.85) -> np.ndarray:
+    out = image.copy()
+    out[mask] = (opacity * np.array(DISAGREE_RGB) + (1 - opacity) * out[mask]).astype(np.uint8)
+    return out
+
+
+def compose_comparison(comparison: Comparison, overlays=frozenset(), info: bool = True,
+                       difference: bool = True) -> np.ndarray:
+    """Side by side, volumes | shadow map, (H, 2W, 3) uint8, disagreements in magenta."""
+    left = compose(comparison.volumes, overlays, info=info)
+    right = compose(comparison.shadow_map, overlays, info=info)
+    if difference:
+        left, right = mark(left, comparison.disagree), mark(right, comparison.disagree)
+        height = left.shape[0]
+        note = [f"magenta: the two disagree on {comparison.disagreement:.2%} of the geometry pixels"]
+        right = np.vstack([right[:height - 24], draw_info(right[height - 24:], note)])[:height]
+    divider = np.full((left.shape[0], 2, 3), 255, np.uint8)
+    return np.hstack([left, divider, right])

@@ -1,4 +1,4 @@
-"""The rendering lab's benchmark: frame time per technique, volume building, connectivity.
+"""The rendering lab's benchmark: frame time per technique, volume building, fill, connectivity.
 
 Techniques are measured round-robin (one frame of each in turn), so the noise of a
 shared machine falls on all of them alike, and their ratios can be compared.
@@ -23,25 +23,45 @@ PAIRWISE_LIMIT_S = 10.0
 
 
 def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, precision: int = 24) -> dict:
-    """Median frame and volume-build milliseconds per technique, animated over ``frames`` frames."""
+    """Median frame and volume-build milliseconds per technique, animated over ``frames`` frames.
+
+    Every technique is measured with the CPU volume builder (``frame_ms``), the volume
+    techniques again with the GPU one (``frame_ms_gpu_volumes``), round-robin. Per
+    frame also: the CPU builder's time (``build_ms``), the geometry shader's time with
+    the rasteriser off (``volume_build_ms["gpu"]``), and the fragments the volume
+    passes rasterise (``fill_pixels``).
+    """
     scene = Scene(precision)
     renderer = ShadowRenderer(ctx, size)
-    frame_ms = {t: [] for t in TECHNIQUES}
-    build_ms = {t: [] for t in TECHNIQUES}
+    runs = [(t, "cpu") for t in TECHNIQUES] + [(t, "gpu") for t in VOLUME_TECHNIQUES]
+    frame_ms = {run: [] for run in runs}
+    build_ms = {t: [] for t in VOLUME_TECHNIQUES}
+    gpu_build_ms, fill = [], {t: [] for t in VOLUME_TECHNIQUES}
     try:
         for index in tqdm(range(warmup + frames), desc=f"frames at {size[0]}x{size[1]}", unit="frame", leave=False):
             state = scene.at(index / 30)
             camera = preset_camera("overview", scene, state)
-            for technique in TECHNIQUES:
-                frame = renderer.render(state, camera, RenderOptions(technique), read="none")
+            for technique, volumes in runs:
+                frame = renderer.render(state, camera, RenderOptions(technique, volumes=volumes), read="none")
                 if index >= warmup:
-                    frame_ms[technique].append(frame.stats.frame_ms)
-                    build_ms[technique].append(frame.stats.build_ms)
+                    frame_ms[technique, volumes].append(frame.stats.frame_ms)
+                    if volumes == "cpu" and technique in build_ms:
+                        build_ms[technique].append(frame.stats.build_ms)
+            if index >= warmup:
+                gpu_build_ms.append(renderer.gpu_volume_build_ms(state))
+                if (index - warmup) % 10 == 0:  # the fill changes slowly; every tenth frame is plenty
+                    for technique in VOLUME_TECHNIQUES:
+                        fill[technique].append(renderer.volume_fill(state, camera, RenderOptions(technique)))
     finally:
         renderer.release()
+    median = statistics.median
     return {
-        "frame_ms": {t: statistics.median(v) for t, v in frame_ms.items()},
-        "build_ms": {t: statistics.median(v) for t, v in build_ms.items() if t in VOLUME_TECHNIQUES},
+        "frame_ms": {t: median(frame_ms[t, "cpu"]) for t in TECHNIQUES},
+        "frame_ms_gpu_volumes": {t: median(frame_ms[t, "gpu"]) for t in VOLUME_TECHNIQUES},
+        "build_ms": {t: median(v) for t, v in build_ms.items()},
+        "volume_build_ms": {"cpu": median(build_ms["zfail"]), "gpu": median(gpu_build_ms)},
+        "fill_pixels": {t: int(median(v)) for t, v in fill.items()},
+        "shadowmap": {"size": RenderOptions().shadowmap_size, "pcf": RenderOptions().pcf},
     }
 
 
@@ -80,18 +100,37 @@ def run(ctx, size=(800, 600), frames: int = 120) -> dict:
     results.update(connectivity_times())
     none = results["frame_ms"]["none"]
     results["ratios"] = {t: results["frame_ms"][t] / none for t in TECHNIQUES}
+    results["ratios_gpu_volumes"] = {t: ms / none for t, ms in results["frame_ms_gpu_volumes"].items()}
     results["renderer"] = ctx.info["GL_RENDERER"]
     return results
 
 
 def table(results: dict) -> str:
+    pixels = results["size"][0] * results["size"][1]
+    gpu = results.get("frame_ms_gpu_volumes", {})
     lines = [f"frame time at {results['size'][0]}x{results['size'][1]}, median of {results['frames']} frames "
              f"({results['renderer']})",
-             f"{'technique':<10}{'frame ms':>10}{'x none':>8}{'volumes ms':>12}"]
+             f"{'technique':<10}{'frame ms':>10}{'x none':>8}{'volumes ms':>12}{'gpu vol. ms':>13}{'x none':>8}"
+             f"{'fill px':>11}{'x screen':>10}"]
     for technique in results["frame_ms"]:
         build = results["build_ms"].get(technique)
-        lines.append(f"{technique:<10}{results['frame_ms'][technique]:>10.2f}{results['ratios'][technique]:>8.2f}"
-                     f"{'' if build is None else f'{build:.2f}':>12}")
+        fill = results.get("fill_pixels", {}).get(technique)
+        row = (f"{technique:<10}{results['frame_ms'][technique]:>10.2f}{results['ratios'][technique]:>8.2f}"
+               f"{'' if build is None else f'{build:.2f}':>12}")
+        if technique in gpu:
+            row += f"{gpu[technique]:>13.2f}{results['ratios_gpu_volumes'][technique]:>8.2f}"
+        else:
+            row += f"{'':>13}{'':>8}"
+        if fill is not None:
+            row += f"{fill:>11,}{fill / pixels:>10.2f}"
+        lines.append(row)
+    if "volume_build_ms" in results:
+        built = results["volume_build_ms"]
+        lines += ["", f"volume building per frame (every caster, z-fail with caps): CPU numpy {built['cpu']:.2f} ms, "
+                      f"GPU geometry shader {built['gpu']:.2f} ms (rasteriser off)"]
+    if "shadowmap" in results:
+        lines.append(f"shadow map: {results['shadowmap']['size']} texels a face, PCF {results['shadowmap']['pcf']}x"
+                     f"{results['shadowmap']['pcf']}")
     lines += ["", "connectivity build", f"{'triangles':>10}{'hashing s':>12}{'pairwise s':>14}"]
     for key, seconds in results["connectivity_s"].items():
         pairwise = results["connectivity_pairwise_s"].get(key)
@@ -102,7 +141,9 @@ def table(results: dict) -> str:
     lines += ["", "targets:",
               f"  zfail <= 4x none: {ratios['zfail']:.2f}x {'ok' if ratios['zfail'] <= 4 else 'MISSED'}",
               f"  auto <= zfail: {ratios['auto']:.2f}x vs {ratios['zfail']:.2f}x "
-              f"{'ok' if ratios['auto'] <= ratios['zfail'] else 'MISSED'}",
-              f"  connectivity of {int(largest):,} triangles <= 2 s: {results['connectivity_s'][largest]:.3f} s "
-              f"{'ok' if results['connectivity_s'][largest] <= 2 else 'MISSED'}"]
+              f"{'ok' if ratios['auto'] <= ratios['zfail'] else 'MISSED'}"]
+    if "shadowmap" in ratios:
+        lines.append(f"  shadowmap <= 2x none: {ratios['shadowmap']:.2f}x {'ok' if ratios['shadowmap'] <= 2 else 'MISSED'}")
+    lines.append(f"  connectivity of {int(largest):,} triangles <= 2 s: {results['connectivity_s'][largest]:.3f} s "
+                 f"{'ok' if results['connectivity_s'][largest] <= 2 else 'MISSED'}")
     return "\n".join(lines)

@@ -4,8 +4,9 @@ Why an atlas and not ``ctx.depth_texture_cube``: ModernGL cannot attach one face
 a cube texture to a framebuffer (it would take raw GL outside the stencil module);
 six viewports into one depth texture need nothing but ModernGL. The faces are drawn
 depth only (no colour attachment, an empty fragment stage), the cheapest thing a
-rasteriser can do, which matters on llvmpipe. The lookup turns the stored window
-depth back into the distance along the face's axis, so the bias is in metres. The
+rasteriser can do, which matters on llvmpipe. The bias is a distance in metres
+along the face's axis; the lookup turns the biased distance into the face's window
+depth and lets the texture unit compare (and, for PCF, filter) it. The
 face geometry (matrices, tiles, the unfolded cross) is in ``renderer.cube_faces``.
 """
 from __future__ import annotations
@@ -34,10 +35,14 @@ class ShadowMap:
             return
         self._release_targets()
         self.texture = self.ctx.depth_texture(cube_faces.atlas_shape(size))
-        self.texture.compare_func = ""  # read depths with texelFetch, compare in the shader
-        self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
         self.texture.repeat_x = self.texture.repeat_y = False
         self.fbo = self.ctx.framebuffer(depth_attachment=self.texture)
+        # The lookup's samplers compare in the texture unit (GL_LEQUAL): nearest is one
+        # texel's verdict, linear a bilinear 2x2 PCF per tap.
+        self.samplers = {
+            name: self.ctx.sampler(texture=self.texture, filter=(mode, mode), compare_func="<=",
+                                   repeat_x=False, repeat_y=False)
+            for name, mode in (("nearest", moderngl.NEAREST), ("linear", moderngl.LINEAR))}
         self.size = size
 
     def clear(self) -> None:
@@ -58,7 +63,16 @@ class ShadowMap:
         window = np.frombuffer(self.texture.read(), np.float32).reshape(height, width)
         return cube_faces.linear_depth(window)
 
+    def bind(self, pcf: int, location: int = 0) -> None:
+        """Bind the map for the lookup, with the sampler that kernel needs."""
+        self.samplers["nearest" if pcf == 1 else "linear"].use(location)
+
+    def unbind(self, location: int = 0) -> None:
+        self.samplers["nearest"].clear(location)
+
     def _release_targets(self) -> None:
+        for sampler in getattr(self, "samplers", {}).values():
+            sampler.release()
         for thing in (self.fbo, self.texture):
             if thing is not None:
                 thing.release()

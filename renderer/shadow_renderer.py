@@ -139,6 +139,7 @@ class ShadowRenderer:
         self._adjacency = None  # (topology key, kept meshes, index buffer, ranges)
         self.shadow_map: ShadowMap | None = None  # made on first use
         self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
+        self._faces_cache = None  # ((light, size), matrices, right axes, up axes)
         self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
         self._buffers: dict[str, moderngl.Buffer] = {}
         self._arrays: dict[str, moderngl.VertexArray] = {}
@@ -247,8 +248,9 @@ class ShadowRenderer:
                 program = self._shadowmap_program(options.pcf)
                 program["u_view_proj"].write(view_proj.T.copy())
                 program["u_eye"].value = tuple(camera.eye)
-                self.shadow_map.texture.use(0)
+                self.shadow_map.bind(options.pcf, 0)
                 self._scene_arrays_for(program).render(moderngl.TRIANGLES, vertices=scene_count)
+                self.shadow_map.unbind(0)
             elif state_pass.draws == "scene":
                 self.scene_program["u_ambient_only"].value = int(state_pass.shading == "ambient")
                 scene_vao.render(moderngl.TRIANGLES, vertices=scene_count)
@@ -368,8 +370,11 @@ class ShadowRenderer:
             self.shadow_map = ShadowMap(self.ctx, options.shadowmap_size)
         self.shadow_map.resize(options.shadowmap_size)
         size = self.shadow_map.size
-        face_view_proj = cube_faces.face_view_projections(state.light, size)
-        right, up = cube_faces.face_axes(state.light, size)
+        key = (tuple(state.light), size)
+        if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
+            self._faces_cache = (key, cube_faces.face_view_projections(state.light, size),
+                                 *cube_faces.face_axes(state.light, size))
+        _, face_view_proj, right, up = self._faces_cache
         program = self._shadowmap_program(options.pcf)
         program["u_light"].value = tuple(state.light)
         program["u_map"].value = 0
@@ -397,6 +402,53 @@ class ShadowRenderer:
                                         index_element_size=4)
             cached = self._scene_arrays[program.glo] = (buffer, vao)
         return cached[1]
+
+    # -- measurements for the benchmark ----------------------------------------------------
+    def volume_fill(self, state: SceneState, camera: Camera, options: RenderOptions) -> int:
+        """Fragments the volume pass(es) of this frame rasterise (depth test off: all of them).
+
+        The fill rate is what shadow volumes cost: their sides and caps are large and
+        drawn into every pixel they cover, whatever is in front. 0 for none/shadowmap.
+        """
+        aspect = self.size[0] / self.size[1]
+        methods = choose_methods(options.technique, state, camera, aspect)
+        if not methods:
+            return 0
+        view_proj = (camera.projection(aspect, options.depth_clamp) @ camera.view()).astype(np.float32)
+        volumes = [build_shadow_volume(o.mesh.positions, o.mesh.triangles, o.connectivity, state.light,
+                                       caps=options.caps and methods[o.name] == "zfail") for o in state.occluders]
+        vao, ranges = self._upload_volumes(volumes)
+        self.target.clear(BACKGROUND)
+        gl_stencil.apply(self.ctx, self.target.fbo, Pass("fill", "volumes", "count the volumes' fragments",
+                                                         color_write=False, depth_write=False, depth_func="always",
+                                                         cull="none", depth_clamp=options.depth_clamp))
+        self.flat_program["u_view_proj"].write(view_proj.T.copy())
+        self._set_flat(0.0, (0, 0, 0, 0))
+        query = self.ctx.query(samples=True)
+        with query:
+            for (first, sides, total), occluder in zip(ranges, state.occluders):
+                vao.render(moderngl.TRIANGLES, vertices=total if methods[occluder.name] == "zfail" else sides, first=first)
+        gl_stencil.reset(self.ctx)
+        return int(query.samples)
+
+    def gpu_volume_build_ms(self, state: SceneState, caps: bool = True) -> float:
+        """Milliseconds the geometry shader takes to build every occluder's volume with
+        the rasteriser off (the building alone, no fill): wall time to ``ctx.finish()``;
+        llvmpipe's time queries answer 0 or 2**32 ns here, so they are not used."""
+        self._upload_scene(state)
+        vao, ranges = self._gpu_volume_array(state)
+        self._gpu_program["u_view_proj"].write(np.eye(4, dtype=np.float32).tobytes())
+        self._gpu_program["u_light"].value = tuple(state.light)
+        self._gpu_program["u_offset"].value = NEAR_CAP_OFFSET
+        self.ctx.enable_only(moderngl.RASTERIZER_DISCARD)
+        self.ctx.finish()
+        started = time.perf_counter()
+        self._draw_gpu_volumes(vao, ranges, state, {o.name: "zfail" if caps else "zpass" for o in state.occluders},
+                               caps, (0, 0, 0, 0))
+        self.ctx.finish()
+        wall_ms = (time.perf_counter() - started) * 1e3
+        self.ctx.enable_only(moderngl.NOTHING)
+        return wall_ms
 
     def _set_flat(self, depth_bias: float, front, back=None) -> None:
         self.flat_program["u_depth_bias"].value = depth_bias

@@ -3,9 +3,13 @@
 // alpha channel keeps the share of light the map lets through (1 lit, 0 shadowed),
 // which is read back as the frame's shadow mask. PCF_RADIUS is set when the program
 // is built (one program per kernel), so the taps' loop unrolls.
+// The depth comparison is the texture unit's own (sampler2DShadow, GL_LEQUAL): with
+// nearest filtering one tap is one texel's verdict (PCF off); with linear filtering
+// each tap is already a bilinear 2x2 PCF, so a KxK kernel takes (K - 1)^2 taps at
+// half-texel offsets instead of K^2 fetches.
 uniform vec3 u_light;
 uniform vec3 u_eye;
-uniform sampler2D u_map;       // depth atlas: six tiles of u_map_size texels, 3 x 2
+uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, 3 x 2
 uniform vec3 u_face_right[6];  // each face's camera axes (rows of its view matrix)
 uniform vec3 u_face_up[6];
 uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
@@ -23,10 +27,10 @@ out vec4 f_color;
 const float AMBIENT = 0.2;
 const ivec2 TILES[6] = ivec2[6](ivec2(0, 0), ivec2(1, 0), ivec2(2, 0), ivec2(0, 1), ivec2(1, 1), ivec2(2, 1));
 
-// Window depth in a face back to the distance along that face's axis.
-float linear_depth(float window) {
-    float ndc = 2.0 * window - 1.0;
-    return 2.0 * u_far * u_near / (u_far + u_near - ndc * (u_far - u_near));
+// The window depth a face's projection gives a point at this distance along its axis.
+float window_depth(float distance) {
+    float ndc = (u_far + u_near) / (u_far - u_near) - 2.0 * u_far * u_near / ((u_far - u_near) * distance);
+    return 0.5 * ndc + 0.5;
 }
 
 // Share of the PCF taps around this point that the map says are shadowed.
@@ -39,25 +43,32 @@ float shadow_factor() {
     else if (a.y >= a.z) { face = d.y >= 0.0 ? 2 : 3; major = a.y; }
     else { face = d.z >= 0.0 ? 4 : 5; major = a.z; }
     vec2 st = vec2(dot(d, u_face_right[face]), dot(d, u_face_up[face])) * (u_focal / major);
-    ivec2 texel = clamp(ivec2(floor((st * 0.5 + 0.5) * float(u_map_size))), ivec2(0), ivec2(u_map_size - 1));
-    ivec2 origin = TILES[face] * u_map_size;
+    vec2 origin = vec2(TILES[face] * u_map_size);
+    vec2 atlas = vec2(3 * u_map_size, 2 * u_map_size);
+    vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
+    vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
 
     // Slope-scaled bias: where the light grazes a surface one texel spans a long run
-    // of distances. The geometric normal comes from the derivatives, so it is the
-    // triangle's own whatever the shading normals are.
-    vec3 n = normalize(cross(dFdx(v_position), dFdy(v_position)));
+    // of distances. The shading normal stands for the surface's slope (the triangle's
+    // own, from dFdx/dFdy, costs a third of this pass on llvmpipe).
+    vec3 n = normalize(v_normal);
     float cosine = clamp(abs(dot(n, d)) / length(d), 0.05, 1.0);
     float tangent = sqrt(1.0 - cosine * cosine) / cosine;
     float receiver = major - u_bias - u_slope_bias * major * u_texel_angle * tangent * float(1 + PCF_RADIUS);
+    float reference = window_depth(max(receiver, u_near));
 
-    float shadowed = 0.0;
-    for (int dy = -PCF_RADIUS; dy <= PCF_RADIUS; ++dy) {
-        for (int dx = -PCF_RADIUS; dx <= PCF_RADIUS; ++dx) {
-            ivec2 tap = clamp(texel + ivec2(dx, dy), ivec2(0), ivec2(u_map_size - 1));
-            shadowed += receiver > linear_depth(texelFetch(u_map, origin + tap, 0).r) ? 1.0 : 0.0;
+#if PCF_RADIUS == 0
+    return 1.0 - texture(u_map, vec3(clamp(texel, lowest, highest) / atlas, reference));
+#else
+    float lit = 0.0;
+    for (int dy = 0; dy < 2 * PCF_RADIUS; ++dy) {
+        for (int dx = 0; dx < 2 * PCF_RADIUS; ++dx) {
+            vec2 tap = texel + vec2(float(dx - PCF_RADIUS) + 0.5, float(dy - PCF_RADIUS) + 0.5);
+            lit += texture(u_map, vec3(clamp(tap, lowest, highest) / atlas, reference));
         }
     }
-    return shadowed / float((2 * PCF_RADIUS + 1) * (2 * PCF_RADIUS + 1));
+    return 1.0 - lit / float(4 * PCF_RADIUS * PCF_RADIUS);
+#endif
 }
 
 void main() {

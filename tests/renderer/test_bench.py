@@ -8,6 +8,10 @@ def test_frame_times_cover_every_technique(gl_context):
     assert set(results["frame_ms"]) == set(TECHNIQUES)
     assert set(results["build_ms"]) == set(VOLUME_TECHNIQUES)
     assert all(ms > 0 for ms in results["frame_ms"].values())
+    assert set(results["frame_ms_gpu_volumes"]) == set(VOLUME_TECHNIQUES)
+    assert set(results["volume_build_ms"]) == {"cpu", "gpu"} and results["volume_build_ms"]["gpu"] > 0
+    assert set(results["fill_pixels"]) == set(VOLUME_TECHNIQUES)
+    assert results["fill_pixels"]["zfail"] >= results["fill_pixels"]["zpass"] > 0  # caps add fill
 
 
 def test_pairwise_connectivity_stops_at_its_limit_and_is_estimated():
@@ -25,7 +29,14 @@ def test_table_reports_the_targets():
                "connectivity_pairwise_s": {"1058": 0.01, "1002528": None},
                "connectivity_pairwise_estimate_s": {}}
     results["ratios"] = {t: results["frame_ms"][t] / 2.0 for t in TECHNIQUES}
+    results.update(frame_ms_gpu_volumes={"zpass": 4.0, "zfail": 5.0, "auto": 6.0},
+                   ratios_gpu_volumes={"zpass": 2.0, "zfail": 2.5, "auto": 3.0},
+                   volume_build_ms={"cpu": 1.5, "gpu": 0.5}, fill_pixels={"zpass": 480000, "zfail": 960000, "auto": 480000},
+                   shadowmap={"size": 1024, "pcf": 3})
     text = bench.table(results)
+    assert "shadowmap <= 2x none: 1.50x ok" in text
+    assert "CPU numpy 1.50 ms, GPU geometry shader 0.50 ms" in text
+    assert "960,000      2.00" in text
     assert "zfail <= 4x none: 3.00x ok" in text
     assert "auto <= zfail: 3.50x vs 3.00x MISSED" in text
     assert "1,002,528 triangles <= 2 s: 2.500 s MISSED" in text

@@ -76,7 +76,7 @@ def volume_pass(method: str, depth_clamp: bool) -> Pass:
 
 
 def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str] = frozenset(),
-                 depth_clamp: bool = False) -> list[Pass]:
+                 depth_clamp: bool = False, map_room: bool = False) -> list[Pass]:
     """The passes of one frame.
 
     ``methods_used`` is the set of counting methods some occluder uses this frame
@@ -87,7 +87,7 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
     if technique == "none":
         passes = [Pass("lit scene", "scene", "draw the scene fully lit, no shadows")]
     elif technique == "shadowmap":
-        passes = shadow_map_passes()
+        passes = shadow_map_passes(map_room)
     else:
         passes = [Pass("ambient", "scene", "lay down depth and the ambient colour everywhere", shading="ambient")]
         passes += [volume_pass(method, depth_clamp) for method in ("zpass", "zfail") if method in methods_used]
@@ -105,15 +105,20 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
     return passes
 
 
-def shadow_map_passes() -> list[Pass]:
+def shadow_map_passes(map_room: bool = False) -> list[Pass]:
     """Shadow mapping for a point light: six depth-only views from the light, then the eye's.
+
+    The faces draw the casters only, unless ``map_room``: the room is convex around the
+    light, so it can never shadow anything in it, and leaving it out of the map saves
+    most of the map's fill (and its walls' acne; ``map_room`` puts both back).
 
     The lit pass also writes the share of light the map lets through into the colour's
     alpha; that is read back as the frame's shadow mask (the map's verdict, not the
     stencil's, which this technique leaves at 0).
     """
     faces = [Pass(f"shadow map {name}", f"shadowmap_face:{k}",
-                  f"from the light looking along {name}: keep the depth of the nearest surface in that face's tile",
+                  f"from the light looking along {name}: keep the depth of the nearest "
+                  f"{'surface' if map_room else 'caster'} in that face's tile",
                   target="shadow map", color_write=False, cull="none", shading="depth")
              for k, name in enumerate(CUBE_FACES)]
     return faces + [

@@ -56,6 +56,7 @@ class Occluder:
     color: tuple[float, float, float]
     centre: np.ndarray  # (3,)
     bounding_radius: float
+    shell: bool = False  # a zero-thickness two-sided shell (an open mesh closed by close_two_sided)
 
 
 @dataclass(frozen=True)
@@ -150,7 +151,8 @@ class Scene:
             model = self.model_matrix(spec, t)
             occluders.append(
                 Occluder(spec.name, transformed(mesh, model), self._connectivity, spec.color,
-                         model[:3, 3].copy(), spec.ring_radius + spec.tube_radius)
+                         model[:3, 3].copy(), spec.ring_radius + spec.tube_radius,
+                         shell=bool(self.health and self.health.two_sided))
             )
         return SceneState(float(t), light.copy(), tuple(occluders), self.room,
                           self.health.line() if self.health else "")

@@ -44,6 +44,8 @@ class RenderOptions:
     bias : constant depth bias of the shadow-map test, metres
     slope_bias : slope-scaled bias, in texel sizes times tan(angle of incidence)
     pcf : side of the PCF kernel in texels (1: off, 3, 5 or 7)
+    map_room : draw the room into the shadow map too (only the casters otherwise: the
+        room, convex around the light, cannot shadow itself; with it, its walls show acne)
     volumes : who builds the shadow volumes, "cpu" (numpy) or "gpu" (geometry shader)
     """
 
@@ -55,6 +57,7 @@ class RenderOptions:
     bias: float = 0.01
     slope_bias: float = 1.0
     pcf: int = 3
+    map_room: bool = False
     volumes: str = "cpu"
 
     def __post_init__(self):
@@ -111,14 +114,20 @@ class Frame:
 
 
 def choose_methods(technique: str, state: SceneState, camera: Camera, aspect: float) -> dict:
-    """Counting method per occluder: fixed for zpass/zfail, per occluder for auto."""
+    """Counting method per occluder: fixed for zpass/zfail, per occluder for auto.
+
+    auto also takes z-fail for a two-sided shell: z-pass leaves out the near cap,
+    which is right only where the cap is hidden inside a solid caster; a shell of no
+    thickness shows its back, and the cap (nudged away from the light) lies in front
+    of it."""
     if technique in ("zpass", "zfail"):
         return {o.name: technique for o in state.occluders}
     if technique in ("none", "shadowmap"):
         return {}
     corners = near_plane_corners(camera.view(), camera.fov_y, aspect, camera.near)
     planes = near_clip_volume_planes(corners, state.light)
-    return {o.name: "zfail" if needs_zfail(o.centre, o.bounding_radius, planes) else "zpass" for o in state.occluders}
+    return {o.name: "zfail" if o.shell or needs_zfail(o.centre, o.bounding_radius, planes) else "zpass"
+            for o in state.occluders}
 
 
 class ShadowRenderer:
@@ -219,7 +228,8 @@ class ShadowRenderer:
                                                    occluder.connectivity, state.light, caps=capped))
         build_ms = (time.perf_counter() - started) * 1e3
 
-        passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp)
+        passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp,
+                              map_room=options.map_room)
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
         if gpu_volumes:
@@ -241,7 +251,9 @@ class ShadowRenderer:
                 face = int(state_pass.draws.split(":")[1])
                 self.shadow_map.select_face(face, face_view_proj)
                 gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
-                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count)
+                skip = 0 if options.map_room else 3 * state.room.triangle_count  # the room's indices come first
+                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count - skip,
+                                                                       first=skip)
                 continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
@@ -359,7 +371,7 @@ class ShadowRenderer:
         program = self._shadowmap_programs.get(pcf)
         if program is None:
             source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
-                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n", 1)
+                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n{cube_faces.glsl_face_coords()}", 1)
             program = self._shadowmap_programs[pcf] = self.ctx.program(
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
@@ -378,8 +390,6 @@ class ShadowRenderer:
         program = self._shadowmap_program(options.pcf)
         program["u_light"].value = tuple(state.light)
         program["u_map"].value = 0
-        program["u_face_right"].write(right.astype(np.float32).tobytes())
-        program["u_face_up"].write(up.astype(np.float32).tobytes())
         program["u_focal"].value = cube_faces.focal(size)
         program["u_map_size"].value = size
         program["u_texel_angle"].value = 2.0 / (size - 2 * cube_faces.border_texels(size))

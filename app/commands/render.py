@@ -45,6 +45,9 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                             help="constant depth bias in metres (default 0.01; 0 shows shadow acne)")
     shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=1.0, metavar="S",
                             help="slope-scaled bias in texels x tan(incidence) (default 1; 0 shows acne at grazing light)")
+    shadow_map.add_argument("--map-room", action="store_true",
+                            help="draw the room into the map too (by default only the casters: the room cannot shadow "
+                                 "itself); its walls then show acne without bias")
     shadow_map.add_argument("--pcf", type=int, choices=PCF_KERNELS, default=3, metavar="K",
                             help="percentage-closer filtering over KxK texels: 1 (off), 3, 5 or 7 (default 3)")
 
@@ -55,7 +58,7 @@ def render_options(args):
 
     return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
                          shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf,
-                         volumes=args.volumes)
+                         map_room=args.map_room, volumes=args.volumes)
 
 
 def register(commands) -> None:

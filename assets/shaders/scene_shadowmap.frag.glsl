@@ -10,8 +10,10 @@
 uniform vec3 u_light;
 uniform vec3 u_eye;
 uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, 3 x 2
-uniform vec3 u_face_right[6];  // each face's camera axes (rows of its view matrix)
-uniform vec3 u_face_up[6];
+// FACE_COORDS(d, a, face, st) is set when the program is built: it picks the face of
+// direction d (a = abs(d)) and projects d on that face's right and up axes, with the
+// axes written in as constants (they do not depend on the light), which saves
+// llvmpipe the per-pixel indexing of uniform arrays.
 uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
 uniform int u_map_size;        // texels a tile side
 uniform float u_texel_angle;   // 2 / texels over the 90-degree face: a texel's size at unit distance
@@ -25,7 +27,6 @@ in vec4 v_color;
 out vec4 f_color;
 
 const float AMBIENT = 0.2;
-const ivec2 TILES[6] = ivec2[6](ivec2(0, 0), ivec2(1, 0), ivec2(2, 0), ivec2(0, 1), ivec2(1, 1), ivec2(2, 1));
 
 // The window depth a face's projection gives a point at this distance along its axis.
 float window_depth(float distance) {
@@ -38,12 +39,11 @@ float shadow_factor() {
     vec3 d = v_position - u_light;
     vec3 a = abs(d);
     int face;
-    float major;
-    if (a.x >= a.y && a.x >= a.z) { face = d.x >= 0.0 ? 0 : 1; major = a.x; }
-    else if (a.y >= a.z) { face = d.y >= 0.0 ? 2 : 3; major = a.y; }
-    else { face = d.z >= 0.0 ? 4 : 5; major = a.z; }
-    vec2 st = vec2(dot(d, u_face_right[face]), dot(d, u_face_up[face])) * (u_focal / major);
-    vec2 origin = vec2(TILES[face] * u_map_size);
+    vec2 st;
+    FACE_COORDS(d, a, face, st)
+    float major = max(a.x, max(a.y, a.z));
+    st *= u_focal / major;
+    vec2 origin = vec2(float(face % 3), float(face / 3)) * float(u_map_size);
     vec2 atlas = vec2(3 * u_map_size, 2 * u_map_size);
     vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
     vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;

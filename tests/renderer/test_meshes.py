@@ -155,6 +155,17 @@ def test_an_open_mesh_kept_single_sided_breaks_zfail(renderer):
         assert agreement(renderer.render(state, preset_camera("overview", closed, state), RenderOptions("zfail"))) >= 0.995
 
 
+def test_auto_counts_a_two_sided_shell_with_zfail_where_zpass_would_miscount(renderer):
+    """z-pass leaves out the near cap, hidden inside a solid caster; a shell of no thickness shows its back."""
+    scene = scene_of("open_box")
+    state = scene.at(0.0)
+    camera = preset_camera("overview", scene, state)  # high above the light: outside every volume
+    assert not shadowed(np.array([camera.eye]), state.light, state.occluder_triangles())[0]
+    assert agreement(renderer.render(state, camera, RenderOptions("zpass"))) < 0.995
+    frame = renderer.render(state, camera, RenderOptions("auto"))
+    assert set(frame.stats.methods.values()) == {"zfail"} and agreement(frame) >= 0.995
+
+
 def test_mesh_health_is_in_the_info_text(renderer):
     from renderer.annotate import info_lines
 

@@ -9,7 +9,7 @@ from renderer.camera import Camera, preset_camera
 from renderer.dump import load_dump
 from renderer.passes import frame_passes
 from renderer.raycast import boundary_mask, shadowed, unproject
-from renderer.scene import Scene
+from renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
 from renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 SIZE = (160, 120)
@@ -69,6 +69,8 @@ def test_unfolded_cross_places_the_six_inner_faces():
 
 
 def test_shadow_map_frame_is_six_depth_faces_then_the_lit_pass():
+    assert "caster" in frame_passes("shadowmap", set())[0].purpose
+    assert "surface" in frame_passes("shadowmap", set(), map_room=True)[0].purpose
     passes = frame_passes("shadowmap", set())
     faces = [p for p in passes if p.target == "shadow map"]
     assert [p.draws for p in faces] == [f"shadowmap_face:{k}" for k in range(6)]
@@ -124,12 +126,22 @@ def test_shadow_map_agrees_with_ray_casting(lab, t, camera):
 
 
 def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
-    """Shadow acne: each surface compares with its own depth in the map, and loses half the time."""
-    def false_shadow(frame):
+    """Shadow acne: each surface compares with its own depth in the map, and loses half the time.
+
+    With the room in the map the floor and walls show it; by default only the casters
+    are in the map, and the acne is on the tori alone."""
+    def false_shadow(frame, where=None):
         shadow, truth, geometry = verdicts(frame)
-        return np.mean(shadow[geometry & ~truth])
-    assert false_shadow(render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1)) > 0.05
-    assert false_shadow(render(lab, 2.5, "overview")) < 0.01
+        judged = geometry & ~truth & (True if where is None else where)
+        return np.mean(shadow[judged])
+    assert false_shadow(render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1, map_room=True)) > 0.05
+    assert false_shadow(render(lab, 2.5, "overview", map_room=True)) < 0.01
+    unbiased = render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1)
+    points = unproject(unbiased.depth, unbiased.view, unbiased.proj)
+    room = np.any(np.abs(points - ROOM_LOWER) < 0.02, axis=-1) | np.any(np.abs(points - ROOM_UPPER) < 0.02, axis=-1)
+    tori = (unbiased.depth < 1) & ~room
+    assert false_shadow(unbiased, tori) > 0.05
+    assert false_shadow(render(lab, 2.5, "overview"), tori) < 0.02
 
 
 def test_too_much_bias_detaches_the_shadows_peter_panning(lab):

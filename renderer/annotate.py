@@ -91,7 +91,7 @@ def shadow_map_image(cross: np.ndarray) -> np.ndarray:
     return image
 
 
-def inset_shadow_map(image: np.ndarray, cross: np.ndarray, share: float = 0.42) -> np.ndarray:
+def inset_shadow_map(image: np.ndarray, cross: np.ndarray, share: float = 0.34) -> np.ndarray:
     """Put the unfolded shadow map in the bottom-left corner, ``share`` of the width."""
     out = image.copy()
     height, width = out.shape[:2]

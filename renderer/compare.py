@@ -47,13 +47,18 @@ def mark(image: np.ndarray, mask: np.ndarray, opacity: float = 0.85) -> np.ndarr
 
 def compose_comparison(comparison: Comparison, overlays=frozenset(), info: bool = True,
                        difference: bool = True) -> np.ndarray:
-    """Side by side, volumes | shadow map, (H, 2W, 3) uint8, disagreements in magenta."""
+    """Side by side, volumes | shadow map, (H, 2W + 2, 3) uint8, disagreements in magenta.
+
+    With ``info`` a strip below both says how much they disagree ((H + strip) rows)."""
     left = compose(comparison.volumes, overlays, info=info)
     right = compose(comparison.shadow_map, overlays, info=info)
     if difference:
         left, right = mark(left, comparison.disagree), mark(right, comparison.disagree)
-        height = left.shape[0]
-        note = [f"magenta: the two disagree on {comparison.disagreement:.2%} of the geometry pixels"]
-        right = np.vstack([right[:height - 24], draw_info(right[height - 24:], note)])[:height]
     divider = np.full((left.shape[0], 2, 3), 255, np.uint8)
-    return np.hstack([left, divider, right])
+    image = np.hstack([left, divider, right])
+    if info:
+        strip = np.full((max(18, image.shape[0] // 16), image.shape[1], 3), 40, np.uint8)
+        note = (f"left: shadow volumes ({comparison.volumes.technique}), right: shadow map"
+                + (f"; magenta: they disagree on {comparison.disagreement:.2%} of the geometry pixels" if difference else ""))
+        image = np.vstack([image, draw_info(strip, [note])])
+    return image

@@ -19,6 +19,16 @@ from renderer.mesh import Mesh
 IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
            "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
 WELD_DECIMALS = 6
+SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made by tools/make_meshes.py
+
+
+def shipped_mesh_path(name: str):
+    """Path of one of the lab's own meshes (for a GUI's mesh choice)."""
+    import assets
+
+    if name not in SHIPPED_MESHES:
+        raise ValueError(f"unknown shipped mesh {name!r}: use {', '.join(SHIPPED_MESHES)}")
+    return assets.path(f"meshes/{name}.obj")
 
 
 def load_obj(path) -> Mesh:

@@ -34,7 +34,8 @@ def test_compare_marks_exactly_where_the_masks_differ(gl_context):
 def test_render_compare_writes_the_side_by_side_picture(tmp_path, capsys, gl_context):
     out = tmp_path / "compare.png"
     assert main(["render", "--compare", "--size", "96x64", "--precision", "8", "--out", str(out)]) == 0
-    assert read_png(out).shape == (64, 2 * 96 + 2, 3)
+    image = read_png(out)
+    assert image.shape[1] == 2 * 96 + 2 and image.shape[0] > 64  # the note's strip below
     assert "disagree on" in capsys.readouterr().out
     assert main(["render", "--compare", "--size", "16x16", "--out", str(out), "--dump", str(tmp_path / "d.npz")]) == 2
     assert "--dump saves one frame" in capsys.readouterr().err

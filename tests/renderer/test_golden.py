@@ -26,6 +26,8 @@ CASES = {
     "inside_zpass_stencil": (2.5, "inside", RenderOptions("zpass", overlays=frozenset({"stencil"}))),
     "inside_zfail": (2.5, "inside", RenderOptions("zfail")),
     "overview_auto_nocaps": (4.0, "overview", RenderOptions("auto", caps=False)),
+    "overview_shadowmap_overlay": (1.0, "overview", RenderOptions("shadowmap", overlays=frozenset({"shadowmap"}))),
+    "overview_shadowmap_acne": (1.0, "overview", RenderOptions("shadowmap", bias=0.0, slope_bias=0.0, pcf=1, map_room=True)),
 }
 
 

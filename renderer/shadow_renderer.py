@@ -388,14 +388,12 @@ class ShadowRenderer:
                                  *cube_faces.face_axes(state.light, size))
         _, face_view_proj, right, up = self._faces_cache
         program = self._shadowmap_program(options.pcf)
-        program["u_light"].value = tuple(state.light)
-        program["u_map"].value = 0
-        program["u_focal"].value = cube_faces.focal(size)
-        program["u_map_size"].value = size
-        program["u_texel_angle"].value = 2.0 / (size - 2 * cube_faces.border_texels(size))
-        program["u_near"].value, program["u_far"].value = cube_faces.NEAR, cube_faces.FAR
-        program["u_bias"].value = options.bias
-        program["u_slope_bias"].value = options.slope_bias
+        uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
+                    "u_texel_angle": 2.0 / (size - 2 * cube_faces.border_texels(size)), "u_near": cube_faces.NEAR,
+                    "u_far": cube_faces.FAR, "u_bias": options.bias, "u_slope_bias": options.slope_bias}
+        for name, value in uniforms.items():
+            if name in program:  # a kernel's program may not use them all
+                program[name].value = value
         self.shadow_map.clear()
         return face_view_proj
 

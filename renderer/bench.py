@@ -20,6 +20,8 @@ from renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0
+# Shadow-map settings measured beside the default one: (texels a face, PCF kernel).
+SHADOWMAP_SWEEP = ((256, 3), (512, 3), (1024, 1), (2048, 3))
 
 
 def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, precision: int = 24) -> dict:
@@ -33,7 +35,8 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
     """
     scene = Scene(precision)
     renderer = ShadowRenderer(ctx, size)
-    runs = [(t, "cpu") for t in TECHNIQUES] + [(t, "gpu") for t in VOLUME_TECHNIQUES]
+    runs = [(t, "cpu") for t in TECHNIQUES] + [(t, "gpu") for t in VOLUME_TECHNIQUES] + \
+        [("shadowmap", sweep) for sweep in SHADOWMAP_SWEEP]
     frame_ms = {run: [] for run in runs}
     build_ms = {t: [] for t in VOLUME_TECHNIQUES}
     gpu_build_ms, fill = [], {t: [] for t in VOLUME_TECHNIQUES}
@@ -42,7 +45,11 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
             state = scene.at(index / 30)
             camera = preset_camera("overview", scene, state)
             for technique, volumes in runs:
-                frame = renderer.render(state, camera, RenderOptions(technique, volumes=volumes), read="none")
+                if isinstance(volumes, tuple):  # a shadow-map setting of the sweep
+                    options = RenderOptions(technique, shadowmap_size=volumes[0], pcf=volumes[1])
+                else:
+                    options = RenderOptions(technique, volumes=volumes)
+                frame = renderer.render(state, camera, options, read="none")
                 if index >= warmup:
                     frame_ms[technique, volumes].append(frame.stats.frame_ms)
                     if volumes == "cpu" and technique in build_ms:
@@ -58,6 +65,8 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
     return {
         "frame_ms": {t: median(frame_ms[t, "cpu"]) for t in TECHNIQUES},
         "frame_ms_gpu_volumes": {t: median(frame_ms[t, "gpu"]) for t in VOLUME_TECHNIQUES},
+        "frame_ms_shadowmap": {f"{size}/pcf{pcf}": median(frame_ms["shadowmap", (size, pcf)])
+                               for size, pcf in SHADOWMAP_SWEEP},
         "build_ms": {t: median(v) for t, v in build_ms.items()},
         "volume_build_ms": {"cpu": median(build_ms["zfail"]), "gpu": median(gpu_build_ms)},
         "fill_pixels": {t: int(median(v)) for t, v in fill.items()},
@@ -101,6 +110,7 @@ def run(ctx, size=(800, 600), frames: int = 120) -> dict:
     none = results["frame_ms"]["none"]
     results["ratios"] = {t: results["frame_ms"][t] / none for t in TECHNIQUES}
     results["ratios_gpu_volumes"] = {t: ms / none for t, ms in results["frame_ms_gpu_volumes"].items()}
+    results["ratios_shadowmap"] = {key: ms / none for key, ms in results["frame_ms_shadowmap"].items()}
     results["renderer"] = ctx.info["GL_RENDERER"]
     return results
 
@@ -131,6 +141,10 @@ def table(results: dict) -> str:
     if "shadowmap" in results:
         lines.append(f"shadow map: {results['shadowmap']['size']} texels a face, PCF {results['shadowmap']['pcf']}x"
                      f"{results['shadowmap']['pcf']}")
+    if "frame_ms_shadowmap" in results:
+        lines += ["", f"{'shadow map':<14}{'frame ms':>10}{'x none':>8}"]
+        for key, ms in results["frame_ms_shadowmap"].items():
+            lines.append(f"{key:<14}{ms:>10.2f}{results['ratios_shadowmap'][key]:>8.2f}")
     lines += ["", "connectivity build", f"{'triangles':>10}{'hashing s':>12}{'pairwise s':>14}"]
     for key, seconds in results["connectivity_s"].items():
         pairwise = results["connectivity_pairwise_s"].get(key)

@@ -148,7 +148,7 @@ class ShadowRenderer:
         self._adjacency = None  # (topology key, kept meshes, index buffer, ranges)
         self.shadow_map: ShadowMap | None = None  # made on first use
         self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
-        self._faces_cache = None  # ((light, size), matrices, right axes, up axes)
+        self._faces_cache = None  # ((light, size), the faces' matrices)
         self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
         self._buffers: dict[str, moderngl.Buffer] = {}
         self._arrays: dict[str, moderngl.VertexArray] = {}
@@ -384,9 +384,8 @@ class ShadowRenderer:
         size = self.shadow_map.size
         key = (tuple(state.light), size)
         if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
-            self._faces_cache = (key, cube_faces.face_view_projections(state.light, size),
-                                 *cube_faces.face_axes(state.light, size))
-        _, face_view_proj, right, up = self._faces_cache
+            self._faces_cache = (key, cube_faces.face_view_projections(state.light, size))
+        face_view_proj = self._faces_cache[1]
         program = self._shadowmap_program(options.pcf)
         uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
                     "u_texel_angle": 2.0 / (size - 2 * cube_faces.border_texels(size)), "u_near": cube_faces.NEAR,

@@ -11,6 +11,7 @@ def test_frame_times_cover_every_technique(gl_context):
     assert set(results["frame_ms_gpu_volumes"]) == set(VOLUME_TECHNIQUES)
     assert set(results["volume_build_ms"]) == {"cpu", "gpu"} and results["volume_build_ms"]["gpu"] > 0
     assert set(results["fill_pixels"]) == set(VOLUME_TECHNIQUES)
+    assert set(results["frame_ms_shadowmap"]) == {f"{size}/pcf{pcf}" for size, pcf in bench.SHADOWMAP_SWEEP}
     assert results["fill_pixels"]["zfail"] >= results["fill_pixels"]["zpass"] > 0  # caps add fill
 
 
@@ -32,11 +33,13 @@ def test_table_reports_the_targets():
     results.update(frame_ms_gpu_volumes={"zpass": 4.0, "zfail": 5.0, "auto": 6.0},
                    ratios_gpu_volumes={"zpass": 2.0, "zfail": 2.5, "auto": 3.0},
                    volume_build_ms={"cpu": 1.5, "gpu": 0.5}, fill_pixels={"zpass": 480000, "zfail": 960000, "auto": 480000},
-                   shadowmap={"size": 1024, "pcf": 3})
+                   shadowmap={"size": 1024, "pcf": 3}, frame_ms_shadowmap={"256/pcf3": 2.5},
+                   ratios_shadowmap={"256/pcf3": 1.25})
     text = bench.table(results)
     assert "shadowmap <= 2x none: 1.50x ok" in text
     assert "CPU numpy 1.50 ms, GPU geometry shader 0.50 ms" in text
     assert "960,000      2.00" in text
+    assert "256/pcf3            2.50    1.25" in text
     assert "zfail <= 4x none: 3.00x ok" in text
     assert "auto <= zfail: 3.50x vs 3.00x MISSED" in text
     assert "1,002,528 triangles <= 2 s: 2.500 s MISSED" in text

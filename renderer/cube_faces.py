@@ -24,7 +24,8 @@ from renderer.transforms import look_at, perspective
 FACES = ("+x", "-x", "+y", "-y", "+z", "-z")
 _DIRECTIONS = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], float)
 _UPS = np.array([[0, 1, 0], [0, 1, 0], [0, 0, -1], [0, 0, 1], [0, 1, 0], [0, 1, 0]], float)
-TILES = ((0, 0), (1, 0), (2, 0), (0, 1), (1, 1), (2, 1))
+COLUMNS = 3  # tiles a row of the atlas: 3 x 2
+TILES = tuple((face % COLUMNS, face // COLUMNS) for face in range(6))
 NEAR = 0.02
 FAR = 100.0
 MIN_SIZE, MAX_SIZE = 16, 4096
@@ -103,7 +104,7 @@ def major_face(directions: np.ndarray) -> np.ndarray:
 
 def atlas_shape(size: int) -> tuple[int, int]:
     """(width, height) of the atlas in texels."""
-    return 3 * size, 2 * size
+    return COLUMNS * size, (6 // COLUMNS) * size
 
 
 def tile_viewport(face: int, size: int) -> tuple[int, int, int, int]:

@@ -371,7 +371,8 @@ class ShadowRenderer:
         program = self._shadowmap_programs.get(pcf)
         if program is None:
             source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
-                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n{cube_faces.glsl_face_coords()}", 1)
+                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n"
+                f"{cube_faces.glsl_face_coords()}", 1)
             program = self._shadowmap_programs[pcf] = self.ctx.program(
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program

@@ -9,7 +9,7 @@
 // half-texel offsets instead of K^2 fetches.
 uniform vec3 u_light;
 uniform vec3 u_eye;
-uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, 3 x 2
+uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, ATLAS_COLUMNS a row
 // FACE_COORDS(d, a, face, st) is set when the program is built: it picks the face of
 // direction d (a = abs(d)) and projects d on that face's right and up axes, with the
 // axes written in as constants (they do not depend on the light), which saves
@@ -43,8 +43,8 @@ float shadow_factor() {
     FACE_COORDS(d, a, face, st)
     float major = max(a.x, max(a.y, a.z));
     st *= u_focal / major;
-    vec2 origin = vec2(float(face % 3), float(face / 3)) * float(u_map_size);
-    vec2 atlas = vec2(3 * u_map_size, 2 * u_map_size);
+    vec2 origin = vec2(float(face % ATLAS_COLUMNS), float(face / ATLAS_COLUMNS)) * float(u_map_size);
+    vec2 atlas = vec2(ATLAS_COLUMNS * u_map_size, (6 / ATLAS_COLUMNS) * u_map_size);
     vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
     vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
 

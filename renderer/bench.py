@@ -21,7 +21,7 @@ from renderer.shadow_renderer import RenderOptions, ShadowRenderer
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0
 # Shadow-map settings measured beside the default one: (texels a face, PCF kernel).
-SHADOWMAP_SWEEP = ((256, 3), (512, 3), (1024, 1))
+SHADOWMAP_SWEEP = ((256, 3), (512, 1), (512, 3), (1024, 1))
 
 
 def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, precision: int = 24) -> dict:
@@ -35,6 +35,9 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
     """
     scene = Scene(precision)
     renderer = ShadowRenderer(ctx, size)
+    # One renderer per shadow-map setting of the sweep: a renderer reallocates its map
+    # when the size changes, and that must not be timed as part of a frame.
+    sweep_renderers = {sweep: ShadowRenderer(ctx, size) for sweep in SHADOWMAP_SWEEP}
     runs = [(t, "cpu") for t in TECHNIQUES] + [(t, "gpu") for t in VOLUME_TECHNIQUES] + \
         [("shadowmap", sweep) for sweep in SHADOWMAP_SWEEP]
     frame_ms = {run: [] for run in runs}
@@ -47,9 +50,9 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
             for technique, volumes in runs:
                 if isinstance(volumes, tuple):  # a shadow-map setting of the sweep
                     options = RenderOptions(technique, shadowmap_size=volumes[0], pcf=volumes[1])
+                    frame = sweep_renderers[volumes].render(state, camera, options, read="none")
                 else:
-                    options = RenderOptions(technique, volumes=volumes)
-                frame = renderer.render(state, camera, options, read="none")
+                    frame = renderer.render(state, camera, RenderOptions(technique, volumes=volumes), read="none")
                 if index >= warmup:
                     frame_ms[technique, volumes].append(frame.stats.frame_ms)
                     if volumes == "cpu" and technique in build_ms:
@@ -61,6 +64,8 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
                         fill[technique].append(renderer.volume_fill(state, camera, RenderOptions(technique)))
     finally:
         renderer.release()
+        for other in sweep_renderers.values():
+            other.release()
     median = statistics.median
     return {
         "frame_ms": {t: median(frame_ms[t, "cpu"]) for t in TECHNIQUES},
@@ -157,7 +162,11 @@ def table(results: dict) -> str:
               f"  auto <= zfail: {ratios['auto']:.2f}x vs {ratios['zfail']:.2f}x "
               f"{'ok' if ratios['auto'] <= ratios['zfail'] else 'MISSED'}"]
     if "shadowmap" in ratios:
-        lines.append(f"  shadowmap <= 2x none: {ratios['shadowmap']:.2f}x {'ok' if ratios['shadowmap'] <= 2 else 'MISSED'}")
+        line = f"  shadowmap <= 2x none: {ratios['shadowmap']:.2f}x {'ok' if ratios['shadowmap'] <= 2 else 'MISSED'}"
+        meeting = [key for key, ratio in results.get("ratios_shadowmap", {}).items() if ratio <= 2]
+        if ratios["shadowmap"] > 2 and meeting:
+            line += f" at the default map (met at {', '.join(meeting)})"
+        lines.append(line)
     lines.append(f"  connectivity of {int(largest):,} triangles <= 2 s: {results['connectivity_s'][largest]:.3f} s "
                  f"{'ok' if results['connectivity_s'][largest] <= 2 else 'MISSED'}")
     return "\n".join(lines)

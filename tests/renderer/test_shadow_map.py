@@ -172,3 +172,19 @@ def test_shadowmap_dump_keeps_the_contract(tmp_path, gl_context):
     shadow = fields["shadow"][geometry]
     judged = ~boundary_mask(fields["shadow"])[geometry]
     assert np.mean(truth[judged] == shadow[judged]) >= 0.99
+
+
+def test_changing_the_map_settings_between_frames_leaves_no_gl_error(ctx):
+    """The GUI changes the size and kernel live: the map is reallocated, programs made per kernel."""
+    renderer = ShadowRenderer(ctx, (64, 48))
+    scene = Scene(8)
+    state = scene.at(0.5)
+    camera = preset_camera("overview", scene, state)
+    try:
+        masks = [renderer.render(state, camera, RenderOptions("shadowmap", shadowmap_size=size, pcf=pcf)).shadow
+                 for size, pcf in ((64, 1), (256, 5), (64, 1), (128, 7), (256, 3))]
+        renderer.render(state, camera, RenderOptions("zfail", volumes="gpu"))
+    finally:
+        renderer.release()
+    assert np.array_equal(masks[0], masks[2])  # the same settings give the same verdict after a resize
+    assert renderer.shadow_map is not None

@@ -120,9 +120,14 @@ def camera_of(scene, state, camera):
     return preset_camera(camera, scene, state) if isinstance(camera, str) else camera
 
 
-@pytest.mark.parametrize("name", ["house", "knot", "open_box"])
-@pytest.mark.parametrize("t", (0.0, 7.0))
-@pytest.mark.parametrize("camera", ["overview", "inside", LOW], ids=["overview", "inside", "low"])
+# Every camera and two times for the small meshes; the knot's 7,680 triangles make the
+# ray cast slow, so it gets one frame from outside and one from inside its shadow.
+MESH_FRAMES = [(name, t, camera) for name in ("house", "open_box") for t in (0.0, 7.0)
+               for camera in ("overview", "inside", LOW)] + [("knot", 0.0, "overview"), ("knot", 7.0, "inside")]
+
+
+@pytest.mark.parametrize("name, t, camera", MESH_FRAMES,
+                         ids=[f"{n}-{t}-{c if isinstance(c, str) else 'low'}" for n, t, c in MESH_FRAMES])
 def test_zfail_and_the_shadow_map_agree_with_ray_casting_on_every_mesh(renderer, name, t, camera):
     scene = scene_of(name)
     state = scene.at(t)

@@ -1,9 +1,11 @@
 """Draws the rendering lab's frame on the shared context: the GL side of the lab.
 
-The frame is the thesis' one: an ambient pass that lays down depth, the shadow
-volumes counted into the stencil with colour and depth writes off, then the lit
-pass where the stencil is 0. Which passes run is decided by ``renderer.passes``;
-this module only builds GPU buffers and executes the list.
+The volume frame is the thesis' one: an ambient pass that lays down depth, the
+shadow volumes counted into the stencil with colour and depth writes off, then the
+lit pass where the stencil is 0. The shadow-map frame draws the scene six times
+from the light into the map, then once from the eye, and writes the map's verdict
+into the stencil. Which passes run is decided by ``renderer.passes``; this module
+only builds GPU buffers and executes the list.
 """
 from __future__ import annotations
 
@@ -14,15 +16,18 @@ import moderngl
 import numpy as np
 
 import assets
-from renderer import gl_stencil
+from renderer import cube_faces, gl_stencil
 from renderer.camera import Camera
 from renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
 from renderer.mesh import uv_sphere
 from renderer.passes import Pass, frame_passes
 from renderer.scene import SceneState
-from renderer.shadow_volume import ShadowVolume, build_shadow_volume
+from renderer.shadow_map import ShadowMap
+from renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
 
-OVERLAYS = ("silhouettes", "volumes", "stencil")
+OVERLAYS = ("silhouettes", "volumes", "stencil", "shadowmap")
+VOLUME_BUILDERS = ("cpu", "gpu")
+PCF_KERNELS = (1, 3, 5, 7)
 BACKGROUND = (0.02, 0.02, 0.03, 1.0)
 ROOM_COLOR = (0.78, 0.76, 0.72, 1.0)  # alpha 1: the room shows the checker
 VOLUME_FRONT = (1.0, 0.75, 0.2, 0.16)
@@ -33,15 +38,39 @@ LIGHT_COLOR = (1.0, 0.95, 0.7, 1.0)
 
 @dataclass(frozen=True)
 class RenderOptions:
+    """What a frame shows and how its shadows are made.
+
+    shadowmap_size : texels a cube face of the shadow map (16..4096)
+    bias : constant depth bias of the shadow-map test, metres
+    slope_bias : slope-scaled bias, in texel sizes times tan(angle of incidence)
+    pcf : side of the PCF kernel in texels (1: off, 3, 5 or 7)
+    map_room : draw the room into the shadow map too (only the casters otherwise: the
+        room, convex around the light, cannot shadow itself; with it, its walls show acne)
+    volumes : who builds the shadow volumes, "cpu" (numpy) or "gpu" (geometry shader)
+    """
+
     technique: str = "zfail"
     caps: bool = True
     overlays: frozenset = frozenset()
     depth_clamp: bool = False
+    shadowmap_size: int = 1024
+    bias: float = 0.01
+    slope_bias: float = 1.0
+    pcf: int = 3
+    map_room: bool = False
+    volumes: str = "cpu"
 
     def __post_init__(self):
         unknown = set(self.overlays) - set(OVERLAYS)
         if unknown:
             raise ValueError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
+        cube_faces.check_size(self.shadowmap_size)
+        if self.pcf not in PCF_KERNELS:
+            raise ValueError(f"PCF kernel must be one of {', '.join(map(str, PCF_KERNELS))} texels, got {self.pcf}")
+        if self.volumes not in VOLUME_BUILDERS:
+            raise ValueError(f"unknown volume builder {self.volumes!r}: use cpu or gpu")
+        if not (abs(self.bias) < float("inf") and abs(self.slope_bias) < float("inf")):
+            raise ValueError("the shadow-map biases must be finite numbers")
 
 
 @dataclass
@@ -70,22 +99,35 @@ class Frame:
     passes: list[Pass]
     stats: FrameStats
     volumes: list[ShadowVolume] = field(repr=False, default_factory=list)
+    shadow_map: np.ndarray | None = field(repr=False, default=None)  # (3n, 4n) float32 unfolded cube, if asked
+    options: RenderOptions | None = None
+    light_share: np.ndarray | None = field(repr=False, default=None)  # (H, W) uint8, shadowmap: 255 lit, 0 shadowed
+    mesh_health: str = ""  # the casters' mesh, as SceneState reports it
 
     @property
     def shadow(self) -> np.ndarray:
-        """(H, W) bool: geometry pixels the lit pass refused (stencil count not 0)."""
+        """(H, W) bool: geometry pixels in shadow. Volumes: the lit pass refused them
+        (stencil count not 0). Shadow map: most of their PCF taps were shadowed."""
+        if self.technique == "shadowmap":
+            return (self.depth < 1.0) & (self.light_share < 128)
         return (self.depth < 1.0) & (self.stencil != 0)
 
 
 def choose_methods(technique: str, state: SceneState, camera: Camera, aspect: float) -> dict:
-    """Counting method per occluder: fixed for zpass/zfail, per occluder for auto."""
+    """Counting method per occluder: fixed for zpass/zfail, per occluder for auto.
+
+    auto also takes z-fail for a two-sided shell: z-pass leaves out the near cap,
+    which is right only where the cap is hidden inside a solid caster; a shell of no
+    thickness shows its back, and the cap (nudged away from the light) lies in front
+    of it."""
     if technique in ("zpass", "zfail"):
         return {o.name: technique for o in state.occluders}
-    if technique == "none":
+    if technique in ("none", "shadowmap"):
         return {}
     corners = near_plane_corners(camera.view(), camera.fov_y, aspect, camera.near)
     planes = near_clip_volume_planes(corners, state.light)
-    return {o.name: "zfail" if needs_zfail(o.centre, o.bounding_radius, planes) else "zpass" for o in state.occluders}
+    return {o.name: "zfail" if o.shell or needs_zfail(o.centre, o.bounding_radius, planes) else "zpass"
+            for o in state.occluders}
 
 
 class ShadowRenderer:
@@ -99,6 +141,15 @@ class ShadowRenderer:
                                          fragment_shader=assets.read_text("shaders/scene.frag.glsl"))
         self.flat_program = ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
                                         fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self._gpu_program = ctx.program(vertex_shader=assets.read_text("shaders/volume.vert.glsl"),
+                                        geometry_shader=assets.read_text("shaders/volume.geom.glsl"),
+                                        fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+        self._primitives = ctx.query(primitives=True)
+        self._adjacency = None  # (topology key, kept meshes, index buffer, ranges)
+        self.shadow_map: ShadowMap | None = None  # made on first use
+        self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
+        self._faces_cache = None  # ((light, size), the faces' matrices)
+        self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
         self._buffers: dict[str, moderngl.Buffer] = {}
         self._arrays: dict[str, moderngl.VertexArray] = {}
         marker = uv_sphere(0.12, 8)
@@ -172,33 +223,65 @@ class ShadowRenderer:
 
         methods = choose_methods(options.technique, state, camera, aspect)
         volumes = []
-        if methods:
+        gpu_volumes = bool(methods) and options.volumes == "gpu"
+        if methods and not gpu_volumes:
             for occluder in state.occluders:
                 capped = options.caps and methods[occluder.name] == "zfail"  # z-pass needs no caps
                 volumes.append(build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles,
                                                    occluder.connectivity, state.light, caps=capped))
         build_ms = (time.perf_counter() - started) * 1e3
 
-        passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp)
+        passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp,
+                              map_room=options.map_room)
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
+        if gpu_volumes:
+            volume_vao, volume_ranges = self._gpu_volume_array(state)
+            self._gpu_program["u_view_proj"].write(view_proj.T.copy())
+            self._gpu_program["u_light"].value = tuple(state.light)
+            self._gpu_program["u_offset"].value = NEAR_CAP_OFFSET
+        gpu_triangles = 0
 
+        if options.technique == "shadowmap":
+            face_view_proj = self._prepare_shadow_map(state, options)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
         self.scene_program["u_eye"].value = tuple(camera.eye)
         self.flat_program["u_view_proj"].write(view_proj.T.copy())
         for state_pass in passes:
+            if state_pass.target == "shadow map":
+                face = int(state_pass.draws.split(":")[1])
+                self.shadow_map.select_face(face, face_view_proj)
+                gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
+                skip = 0 if options.map_room else 3 * state.room.triangle_count  # the room's indices come first
+                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count - skip,
+                                                                       first=skip)
+                continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
-            if state_pass.draws == "scene":
+            if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
+                program = self._shadowmap_program(options.pcf)
+                program["u_view_proj"].write(view_proj.T.copy())
+                program["u_eye"].value = tuple(camera.eye)
+                self.shadow_map.bind(options.pcf, 0)
+                self._scene_arrays_for(program).render(moderngl.TRIANGLES, vertices=scene_count)
+                self.shadow_map.unbind(0)
+            elif state_pass.draws == "scene":
                 self.scene_program["u_ambient_only"].value = int(state_pass.shading == "ambient")
                 scene_vao.render(moderngl.TRIANGLES, vertices=scene_count)
+            elif state_pass.draws.startswith("volumes:") and gpu_volumes:
+                wanted = state_pass.draws.split(":")[1]
+                with self._primitives:
+                    self._draw_gpu_volumes(volume_vao, volume_ranges, state, methods, options.caps, (0, 0, 0, 0), wanted=wanted)
+                gpu_triangles += self._primitives.primitives
             elif state_pass.draws.startswith("volumes:"):
                 wanted = state_pass.draws.split(":")[1]
                 self._set_flat(0.0, (0, 0, 0, 0))
                 for (first, sides, total), occluder in zip(volume_ranges, state.occluders):
                     if methods[occluder.name] == wanted:
                         volume_vao.render(moderngl.TRIANGLES, vertices=total if wanted == "zfail" else sides, first=first)
+            elif state_pass.draws == "volume_overlay" and gpu_volumes:
+                self._draw_gpu_volumes(volume_vao, volume_ranges, state, methods, options.caps, VOLUME_FRONT, VOLUME_BACK)
             elif state_pass.draws == "volume_overlay":
                 self._set_flat(0.0, VOLUME_FRONT, VOLUME_BACK)
                 volume_vao.render(moderngl.TRIANGLES, vertices=volume_ranges[-1][0] + volume_ranges[-1][2])
@@ -212,24 +295,172 @@ class ShadowRenderer:
 
         # No pass after the volumes writes depth or stencil, so both read back as the
         # volume pass left them. The one flip to top-row-first happens here.
-        color = depth = stencil = None
+        color = depth = stencil = light_share = None
         if read == "none":
             self.ctx.finish()
+        elif options.technique == "shadowmap":
+            rgba = np.flipud(self.target.read_rgba())
+            color, light_share = np.ascontiguousarray(rgba[..., :3]), np.ascontiguousarray(rgba[..., 3])
         else:
             color = np.flipud(self.target.read_color())
         if read == "all":
             depth = np.flipud(self.target.read_depth())
             stencil = np.flipud(self.target.read_stencil())
+        shadow_map = None
+        if "shadowmap" in options.overlays and options.technique == "shadowmap":
+            shadow_map = cube_faces.unfold_cross(self.shadow_map.read(), self.shadow_map.size)
         caller_framebuffer.use()
         frame_ms = (time.perf_counter() - started) * 1e3
+        if gpu_volumes:
+            # The GPU reports the triangles it made; every triangle of a capped mesh
+            # is a cap, near or far, so the rest are sides, two a silhouette edge.
+            capped = options.caps and "zfail" in methods.values()
+            caps = sum(o.mesh.triangle_count for o in state.occluders if options.caps and methods[o.name] == "zfail")
+            silhouette_edges, volume_triangles = (gpu_triangles - caps) // 2, gpu_triangles
+        else:
+            capped = any(v.near_cap_triangles for v in volumes)
+            silhouette_edges = sum(len(v.silhouette) for v in volumes)
+            volume_triangles = sum(len(v.triangles) for v in volumes)
         stats = FrameStats(
-            triangles=state.triangle_count,
-            silhouette_edges=sum(len(v.silhouette) for v in volumes),
-            volume_triangles=sum(len(v.triangles) for v in volumes),
+            triangles=state.triangle_count, silhouette_edges=silhouette_edges, volume_triangles=volume_triangles,
             methods=methods, build_ms=build_ms, frame_ms=frame_ms,
         )
         return Frame(color, depth, stencil, view, proj, state.light.copy(), state.occluder_triangles(),
-                     options.technique, any(v.near_cap_triangles for v in volumes), passes, stats, volumes)
+                     options.technique, capped, passes, stats, volumes,
+                     shadow_map, options, light_share, state.mesh_health)
+
+    # -- GPU volumes ---------------------------------------------------------------------
+    def _gpu_volume_array(self, state: SceneState):
+        """The scene's vertices read as ``TRIANGLES_ADJACENCY`` over each occluder's mesh.
+
+        The adjacency index depends on the meshes' topology only, so it is made once and
+        kept while the scene's meshes stay the same; each frame only the vertices (which
+        the scene pass uploads anyway) change: no per-frame CPU work for the volumes.
+        """
+        key = (len(state.room.positions),) + tuple((id(o.mesh.triangles), len(o.mesh.positions)) for o in state.occluders)
+        if self._adjacency is None or self._adjacency[0] != key:
+            if self._adjacency is not None:
+                self._adjacency[2].release()
+            indices, ranges, base, first = [], [], len(state.room.positions), 0
+            for occluder in state.occluders:
+                index = adjacency_indices(occluder.mesh.triangles, occluder.connectivity).reshape(-1) + base
+                indices.append(index)
+                ranges.append((first, len(index)))
+                base += len(occluder.mesh.positions)
+                first += len(index)
+            buffer = self.ctx.buffer(np.concatenate(indices).astype(np.uint32))
+            kept = [o.mesh.triangles for o in state.occluders]  # keeps the ids in the key unique
+            self._adjacency = (key, kept, buffer, ranges)
+        scene_buffer = self._buffers["scene"]
+        cached = self._scene_arrays.get("gpu volumes")
+        if cached is None or cached[0] is not scene_buffer or cached[2] is not self._adjacency[2]:
+            if cached is not None:
+                cached[1].release()
+            vao = self.ctx.vertex_array(self._gpu_program, [(scene_buffer, "3f 28x", "in_position")],
+                                        index_buffer=self._adjacency[2], index_element_size=4)
+            self._scene_arrays["gpu volumes"] = (scene_buffer, vao, self._adjacency[2])
+        return self._scene_arrays["gpu volumes"][1], self._adjacency[3]
+
+    def _draw_gpu_volumes(self, vao, ranges, state, methods, caps, front, back=None, wanted=None) -> None:
+        self._gpu_program["u_front_color"].value = front
+        self._gpu_program["u_back_color"].value = back or front
+        for (first, count), occluder in zip(ranges, state.occluders):
+            method = methods[occluder.name]
+            if wanted is None or method == wanted:
+                self._gpu_program["u_caps"].value = int(caps and method == "zfail")
+                vao.render(moderngl.TRIANGLES_ADJACENCY, vertices=count, first=first)
+
+    # -- the shadow map ------------------------------------------------------------------
+    def _shadowmap_program(self, pcf: int) -> moderngl.Program:
+        program = self._shadowmap_programs.get(pcf)
+        if program is None:
+            source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
+                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n"
+                f"{cube_faces.glsl_face_coords()}", 1)
+            program = self._shadowmap_programs[pcf] = self.ctx.program(
+                vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
+        return program
+
+    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> np.ndarray:
+        """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices."""
+        if self.shadow_map is None:
+            self.shadow_map = ShadowMap(self.ctx, options.shadowmap_size)
+        self.shadow_map.resize(options.shadowmap_size)
+        size = self.shadow_map.size
+        key = (tuple(state.light), size)
+        if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
+            self._faces_cache = (key, cube_faces.face_view_projections(state.light, size))
+        face_view_proj = self._faces_cache[1]
+        program = self._shadowmap_program(options.pcf)
+        uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
+                    "u_texel_angle": 2.0 / (size - 2 * cube_faces.border_texels(size)), "u_near": cube_faces.NEAR,
+                    "u_far": cube_faces.FAR, "u_bias": options.bias, "u_slope_bias": options.slope_bias}
+        for name, value in uniforms.items():
+            if name in program:  # a kernel's program may not use them all
+                program[name].value = value
+        self.shadow_map.clear()
+        return face_view_proj
+
+    def _scene_arrays_for(self, program: moderngl.Program) -> moderngl.VertexArray:
+        """A vertex array over the scene's current buffers for another program than the scene's."""
+        buffer = self._buffers["scene"]
+        cached = self._scene_arrays.get(program.glo)
+        if cached is None or cached[0] is not buffer:
+            if cached is not None:
+                cached[1].release()
+            layout = (("3f 3f 4f", "in_position", "in_normal", "in_color") if program.get("in_normal", None) is not None
+                      else ("3f 28x", "in_position"))
+            vao = self.ctx.vertex_array(program, [(buffer, *layout)], index_buffer=self._buffers["scene/index"],
+                                        index_element_size=4)
+            cached = self._scene_arrays[program.glo] = (buffer, vao)
+        return cached[1]
+
+    # -- measurements for the benchmark ----------------------------------------------------
+    def volume_fill(self, state: SceneState, camera: Camera, options: RenderOptions) -> int:
+        """Fragments the volume pass(es) of this frame rasterise (depth test off: all of them).
+
+        The fill rate is what shadow volumes cost: their sides and caps are large and
+        drawn into every pixel they cover, whatever is in front. 0 for none/shadowmap.
+        """
+        aspect = self.size[0] / self.size[1]
+        methods = choose_methods(options.technique, state, camera, aspect)
+        if not methods:
+            return 0
+        view_proj = (camera.projection(aspect, options.depth_clamp) @ camera.view()).astype(np.float32)
+        volumes = [build_shadow_volume(o.mesh.positions, o.mesh.triangles, o.connectivity, state.light,
+                                       caps=options.caps and methods[o.name] == "zfail") for o in state.occluders]
+        vao, ranges = self._upload_volumes(volumes)
+        self.target.clear(BACKGROUND)
+        gl_stencil.apply(self.ctx, self.target.fbo, Pass("fill", "volumes", "count the volumes' fragments",
+                                                         color_write=False, depth_write=False, depth_func="always",
+                                                         cull="none", depth_clamp=options.depth_clamp))
+        self.flat_program["u_view_proj"].write(view_proj.T.copy())
+        self._set_flat(0.0, (0, 0, 0, 0))
+        query = self.ctx.query(samples=True)
+        with query:
+            for (first, sides, total), occluder in zip(ranges, state.occluders):
+                vao.render(moderngl.TRIANGLES, vertices=total if methods[occluder.name] == "zfail" else sides, first=first)
+        gl_stencil.reset(self.ctx)
+        return int(query.samples)
+
+    def gpu_volume_build_ms(self, state: SceneState, caps: bool = True) -> float:
+        """Milliseconds the geometry shader takes to build every occluder's volume with
+        the rasteriser off (the building alone, no fill): wall time to ``ctx.finish()``;
+        llvmpipe's time queries answer 0 or 2**32 ns here, so they are not used."""
+        self._upload_scene(state)
+        vao, ranges = self._gpu_volume_array(state)
+        self._gpu_program["u_view_proj"].write(np.eye(4, dtype=np.float32).tobytes())
+        self._gpu_program["u_light"].value = tuple(state.light)
+        self._gpu_program["u_offset"].value = NEAR_CAP_OFFSET
+        self.ctx.enable_only(moderngl.RASTERIZER_DISCARD)
+        self.ctx.finish()
+        started = time.perf_counter()
+        self._draw_gpu_volumes(vao, ranges, state, {o.name: "zfail" if caps else "zpass" for o in state.occluders},
+                               caps, (0, 0, 0, 0))
+        self.ctx.finish()
+        wall_ms = (time.perf_counter() - started) * 1e3
+        self.ctx.enable_only(moderngl.NOTHING)
+        return wall_ms
 
     def _set_flat(self, depth_bias: float, front, back=None) -> None:
         self.flat_program["u_depth_bias"].value = depth_bias
@@ -250,6 +481,15 @@ class ShadowRenderer:
         vao.render(moderngl.LINES, vertices=len(points))
 
     def release(self) -> None:
+        for cached in self._scene_arrays.values():
+            cached[1].release()
+        if self._adjacency is not None:
+            self._adjacency[2].release()
+        self._gpu_program.release()
+        for program in self._shadowmap_programs.values():
+            program.release()
+        if self.shadow_map is not None:
+            self.shadow_map.release()
         for vao in self._arrays.values():
             vao.release()
         for buffer in self._buffers.values():

@@ -2,11 +2,12 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 from app.commands import arguments
 from renderer.passes import TECHNIQUES
 from renderer.camera import PRESETS
-from renderer.shadow_renderer import OVERLAYS
+from renderer.shadow_renderer import OVERLAYS, PCF_KERNELS
 
 
 def overlay_list(text: str) -> frozenset:
@@ -29,8 +30,35 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--light", type=arguments.vector3, metavar="X,Y,Z", help="light position (default 0,3.2,0)")
     parser.add_argument("--precision", type=arguments.positive_int, default=24, metavar="N",
                         help="torus tessellation: 2*N*N triangles a torus (default 24)")
+    parser.add_argument("--mesh", metavar="PATH.obj",
+                        help="four copies of this Wavefront OBJ mesh replace the tori (welded, scaled to fit)")
+    parser.add_argument("--single-sided", action="store_true",
+                        help="keep an open mesh as it is: its volumes are then open and z-fail miscounts")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
+    parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
+                        help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
+    shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
+    shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=1024, metavar="N",
+                            help="texels a cube face (16..4096, default 1024)")
+    shadow_map.add_argument("--bias", type=arguments.finite_float, default=0.01, metavar="B",
+                            help="constant depth bias in metres (default 0.01; 0 shows shadow acne)")
+    shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=1.0, metavar="S",
+                            help="slope-scaled bias in texels x tan(incidence) (default 1; 0 shows acne at grazing light)")
+    shadow_map.add_argument("--map-room", action="store_true",
+                            help="draw the room into the map too (by default only the casters: the room cannot shadow "
+                                 "itself); its walls then show acne without bias")
+    shadow_map.add_argument("--pcf", type=int, choices=PCF_KERNELS, default=3, metavar="K",
+                            help="percentage-closer filtering over KxK texels: 1 (off), 3, 5 or 7 (default 3)")
+
+
+def render_options(args):
+    """The ``RenderOptions`` the shared scene options describe."""
+    from renderer.shadow_renderer import RenderOptions
+
+    return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
+                         shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf,
+                         map_room=args.map_room, volumes=args.volumes)
 
 
 def register(commands) -> None:
@@ -41,6 +69,9 @@ def register(commands) -> None:
     parser.add_argument("--out", type=arguments.writable_file, required=True, help="PNG to write")
     parser.add_argument("--dump", type=arguments.writable_file, help="also write the frame's buffers and matrices (.npz)")
     parser.add_argument("--no-info", dest="info", action="store_false", help="leave out the on-image text")
+    parser.add_argument("--compare", action="store_true",
+                        help="shadow volumes (the --technique, z-fail if it is not one) beside the shadow map, "
+                             "disagreements in magenta; the PNG is twice as wide")
     parser.set_defaults(run=run)
 
 
@@ -51,7 +82,12 @@ def scene_and_camera(args):
 
     if args.precision < 3:
         raise ValueError(f"--precision must be at least 3, got {args.precision}")
-    scene = Scene(args.precision)
+    mesh = None
+    if args.mesh:
+        from renderer.obj import load_obj
+
+        mesh = load_obj(args.mesh)
+    scene = Scene(args.precision, mesh=mesh, mesh_name=os.path.basename(args.mesh or ""), single_sided=args.single_sided)
     state = scene.at(args.time, args.light)
     camera = preset_camera(args.preset, scene, state)
     if args.camera is not None or args.target is not None:
@@ -64,11 +100,21 @@ def run(args) -> int:
     from renderer.context import shared_context
     from renderer.dump import write_dump
     from renderer.files import write_png
-    from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+    from renderer.shadow_renderer import ShadowRenderer
 
+    if args.compare and args.dump:
+        raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
     _, state, camera = scene_and_camera(args)
-    options = RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp)
+    options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
+    if args.compare:
+        from renderer.compare import compare, compose_comparison
+
+        comparison = compare(renderer, state, camera, options)
+        write_png(args.out, compose_comparison(comparison, args.overlay, info=args.info))
+        print(f"shadow volumes and shadow map disagree on {comparison.disagreement:.2%} of the geometry pixels")
+        renderer.release()
+        return 0
     frame = renderer.render(state, camera, options)
     image = compose(frame, args.overlay, info=args.info)
     write_png(args.out, image)

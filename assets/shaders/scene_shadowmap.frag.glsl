@@ -1,0 +1,90 @@
+#version 330
+// The lit pass of the shadow-map technique. The lighting is scene.frag.glsl's; the
+// alpha channel keeps the share of light the map lets through (1 lit, 0 shadowed),
+// which is read back as the frame's shadow mask. PCF_RADIUS is set when the program
+// is built (one program per kernel), so the taps' loop unrolls.
+// The depth comparison is the texture unit's own (sampler2DShadow, GL_LEQUAL): with
+// nearest filtering one tap is one texel's verdict (PCF off); with linear filtering
+// each tap is already a bilinear 2x2 PCF, so a KxK kernel takes (K - 1)^2 taps at
+// half-texel offsets instead of K^2 fetches.
+uniform vec3 u_light;
+uniform vec3 u_eye;
+uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, ATLAS_COLUMNS a row
+// FACE_COORDS(d, a, face, st) is set when the program is built: it picks the face of
+// direction d (a = abs(d)) and projects d on that face's right and up axes, with the
+// axes written in as constants (they do not depend on the light), which saves
+// llvmpipe the per-pixel indexing of uniform arrays.
+uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
+uniform int u_map_size;        // texels a tile side
+uniform float u_texel_angle;   // 2 / texels over the 90-degree face: a texel's size at unit distance
+uniform float u_near;
+uniform float u_far;
+uniform float u_bias;          // constant bias, metres
+uniform float u_slope_bias;    // times a texel's world size times tan(angle of incidence)
+in vec3 v_position;
+in vec3 v_normal;
+in vec4 v_color;
+out vec4 f_color;
+
+const float AMBIENT = 0.2;
+
+// The window depth a face's projection gives a point at this distance along its axis.
+float window_depth(float distance) {
+    float ndc = (u_far + u_near) / (u_far - u_near) - 2.0 * u_far * u_near / ((u_far - u_near) * distance);
+    return 0.5 * ndc + 0.5;
+}
+
+// Share of the PCF taps around this point that the map says are shadowed.
+float shadow_factor() {
+    vec3 d = v_position - u_light;
+    vec3 a = abs(d);
+    int face;
+    vec2 st;
+    FACE_COORDS(d, a, face, st)
+    float major = max(a.x, max(a.y, a.z));
+    st *= u_focal / major;
+    vec2 origin = vec2(float(face % ATLAS_COLUMNS), float(face / ATLAS_COLUMNS)) * float(u_map_size);
+    vec2 atlas = vec2(ATLAS_COLUMNS * u_map_size, (6 / ATLAS_COLUMNS) * u_map_size);
+    vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
+    vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
+
+    // Slope-scaled bias: where the light grazes a surface one texel spans a long run
+    // of distances. The shading normal stands for the surface's slope (the triangle's
+    // own, from dFdx/dFdy, costs a third of this pass on llvmpipe).
+    vec3 n = normalize(v_normal);
+    float cosine = clamp(abs(dot(n, d)) / length(d), 0.05, 1.0);
+    float tangent = sqrt(1.0 - cosine * cosine) / cosine;
+    float receiver = major - u_bias - u_slope_bias * major * u_texel_angle * tangent * float(1 + PCF_RADIUS);
+    float reference = window_depth(max(receiver, u_near));
+
+#if PCF_RADIUS == 0
+    return 1.0 - texture(u_map, vec3(clamp(texel, lowest, highest) / atlas, reference));
+#else
+    float lit = 0.0;
+    for (int dy = 0; dy < 2 * PCF_RADIUS; ++dy) {
+        for (int dx = 0; dx < 2 * PCF_RADIUS; ++dx) {
+            vec2 tap = texel + vec2(float(dx - PCF_RADIUS) + 0.5, float(dy - PCF_RADIUS) + 0.5);
+            lit += texture(u_map, vec3(clamp(tap, lowest, highest) / atlas, reference));
+        }
+    }
+    return 1.0 - lit / float(4 * PCF_RADIUS * PCF_RADIUS);
+#endif
+}
+
+void main() {
+    float shadow = shadow_factor();
+    vec3 base = v_color.rgb;
+    vec3 cell = floor(v_position + 0.5);
+    float checker = mod(cell.x + cell.y + cell.z, 2.0);
+    base *= 1.0 - 0.18 * v_color.a * checker;
+
+    vec3 ambient = AMBIENT * base;
+    vec3 n = normalize(v_normal);
+    vec3 to_light = u_light - v_position;
+    vec3 l = normalize(to_light);
+    float diffuse = max(dot(n, l), 0.0);
+    vec3 h = normalize(l + normalize(u_eye - v_position));
+    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 48.0) : 0.0;
+    float attenuation = 1.0 / (1.0 + 0.008 * dot(to_light, to_light));
+    f_color = vec4(ambient + (1.0 - shadow) * attenuation * (0.9 * diffuse * base + 0.35 * vec3(specular)), 1.0 - shadow);
+}

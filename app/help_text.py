@@ -8,8 +8,21 @@ RENDER_HELP = {
         "z-fail (Carmack's reverse): count the faces behind the pixel instead, from infinity;\n"
         "        robust with the eye inside, but the volumes must be closed (capped).\n"
         "auto: z-pass per occluder unless its shadow may reach the near plane, as production engines do.\n"
-        "none: no shadows, the reference for speed."
+        "none: no shadows, the reference for speed.\n"
+        "shadow map: render the distances from the light into a cube map, then compare each pixel's own distance\n"
+        "        with it; no geometry work, but resolution-bound (aliasing) and needing a bias (acne vs peter-panning)."
     ),
+    "gpu_volumes": "Build the volumes in a geometry shader over TRIANGLES_ADJACENCY: each triangle sees its three\n"
+                   "neighbours, so it can find its silhouette edges and extrude them on the GPU, with no CPU work a frame.",
+    "compare": "Shadow volumes (left) and the shadow map (right) of the same frame; pixels where they disagree in magenta.",
+    "map_size": "Texels along a side of each cube face: fewer make blocky, aliased shadow edges.",
+    "bias": "Constant depth bias: too little and lit surfaces shadow themselves (acne, stripes);\n"
+            "too much and shadows detach from their casters (peter-panning).",
+    "slope_bias": "Bias that grows with the angle between the surface and the light, where acne is worst.",
+    "pcf": "Percentage-closer filtering: average the map test over a k x k block of texels for softer, less aliased edges.",
+    "mesh": "The shadow casters: the four tori, or a shipped mesh (a closed house, a knot, an open box)\n"
+            "following their motion. Open meshes show why z-fail needs closed volumes.",
+    "shadowmap": "The shadow map itself, as an unfolded cube of distances from the light.",
     "caps": (
         "Close each volume: the light-facing triangles as the near cap, the others pushed to infinity as the far cap.\n"
         "z-fail counts from infinity, so an open volume miscounts; z-pass never needs caps."

@@ -13,6 +13,8 @@ import numpy as np
 
 from renderer.annotate import compose
 from renderer.camera import Camera, preset_camera
+from renderer.compare import compare, compose_comparison
+from renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
 from renderer.passes import TECHNIQUES, Pass
 from renderer.scene import DEFAULT_LIGHT, Scene
 from renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
@@ -55,14 +57,27 @@ class RenderLab:
     speed: float = 1.0
     paused: bool = False
     light: np.ndarray = field(default_factory=lambda: DEFAULT_LIGHT.copy())
+    shadowmap_size: int = 1024
+    bias: float = 0.01
+    slope_bias: float = 1.0
+    pcf: int = 3
+    volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
+    mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
+    compare: bool = False  # shadow volumes and the shadow map side by side
     preset: str | None = "overview"  # None once the user has moved the camera
     orbit: Orbit | None = None
     frame_ms: deque = field(default_factory=lambda: deque(maxlen=FRAME_HISTORY))
 
     def __post_init__(self):
-        self._scene = Scene(self.precision)
+        self._scene = self._make_scene()
         self._renderer: ShadowRenderer | None = None
         self.last_frame: Frame | None = None
+        self.disagreement: float | None = None  # in compare mode: share of pixels the techniques disagree on
+
+    def _make_scene(self) -> Scene:
+        if self.mesh == "tori":
+            return Scene(self.precision)
+        return Scene(self.precision, mesh=load_obj(shipped_mesh_path(self.mesh)), mesh_name=self.mesh)
 
     # -- what the controls do ------------------------------------------------------------
     def advance(self, dt: float) -> None:
@@ -84,7 +99,13 @@ class RenderLab:
     def set_precision(self, precision: int) -> None:
         if precision != self.precision:
             self.precision = precision
-            self._scene = Scene(precision)
+            self._scene = self._make_scene()
+
+    def set_mesh(self, name: str) -> None:
+        if name != "tori" and name not in SHIPPED_MESHES:
+            raise ValueError(f"unknown mesh {name!r}: use tori or {', '.join(SHIPPED_MESHES)}")
+        self.mesh = name
+        self._scene = self._make_scene()
 
     def set_preset(self, name: str) -> None:
         preset_camera(name, self._scene, self._scene.at(self.time, self.light))  # refuse an unknown name now
@@ -117,20 +138,36 @@ class RenderLab:
         return preset_camera(self.preset, self._scene, self._scene.at(self.time, self.light))
 
     def options(self) -> RenderOptions:
-        return RenderOptions(self.technique, self.caps, frozenset(self.overlays))
+        return RenderOptions(self.technique, self.caps, frozenset(self.overlays), shadowmap_size=self.shadowmap_size,
+                             bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes)
 
     def render(self, ctx) -> np.ndarray:
         """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""
+        if self.compare:
+            return self._render_comparison(ctx)
+        self.disagreement = None
         frame = self.render_frame(ctx, read="all" if "stencil" in self.overlays else "color")
         return compose(frame, self.overlays, info=False)
 
-    def render_frame(self, ctx, read: str) -> Frame:
-        """Render the current state into the lab's framebuffer (see ``show_on``)."""
-        if self._renderer is None or self._renderer.size != self.size:
+    def _render_comparison(self, ctx) -> np.ndarray:
+        """Volumes | shadow map, each half as wide, their disagreement in magenta."""
+        renderer = self._renderer_of((self.size[0] // 2 - 1, self.size[1]), ctx)
+        comparison = compare(renderer, self._scene.at(self.time, self.light), self.camera(), self.options())
+        self.last_frame, self.disagreement = comparison.volumes, comparison.disagreement
+        self.frame_ms.append(comparison.volumes.stats.frame_ms + comparison.shadow_map.stats.frame_ms)
+        return compose_comparison(comparison, self.overlays, info=False)
+
+    def _renderer_of(self, size, ctx) -> ShadowRenderer:
+        if self._renderer is None or self._renderer.size != size:
             if self._renderer is not None:
                 self._renderer.release()
-            self._renderer = ShadowRenderer(ctx, self.size)
-        frame = self._renderer.render(self._scene.at(self.time, self.light), self.camera(), self.options(), read=read)
+            self._renderer = ShadowRenderer(ctx, size)
+        return self._renderer
+
+    def render_frame(self, ctx, read: str) -> Frame:
+        """Render the current state into the lab's framebuffer (see ``show_on``)."""
+        renderer = self._renderer_of(self.size, ctx)
+        frame = renderer.render(self._scene.at(self.time, self.light), self.camera(), self.options(), read=read)
         self.last_frame = frame
         self.frame_ms.append(frame.stats.frame_ms)
         return frame

@@ -6,9 +6,10 @@ import numpy as np
 
 from app.help_text import RENDER_HELP
 from app.render_lab import RenderLab
+from renderer.obj import SHIPPED_MESHES
 from renderer.passes import TECHNIQUES
 
-TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none"}
+TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
 CONTROLS_WIDTH = 230
 SLIDER_WIDTH = 120
 
@@ -67,10 +68,24 @@ class RenderPanel:
         with_help(dpg.add_radio_button([TECHNIQUE_LABELS[t] for t in TECHNIQUES], default_value=TECHNIQUE_LABELS[lab.technique],
                                        callback=lambda s, v: lab.set_technique(_technique_from_label(v))), "technique")
         with_help(dpg.add_checkbox(label="caps", default_value=lab.caps, callback=lambda s, v: setattr(lab, "caps", v)), "caps")
+        with_help(dpg.add_checkbox(label="volumes on the GPU", default_value=lab.volumes == "gpu",
+                                   callback=lambda s, v: setattr(lab, "volumes", "gpu" if v else "cpu")), "gpu_volumes")
+        with_help(dpg.add_checkbox(label="compare with shadow map", default_value=lab.compare,
+                                   callback=lambda s, v: setattr(lab, "compare", v)), "compare")
+        with dpg.tree_node(label="shadow map", default_open=False):
+            with_help(dpg.add_combo(["256", "512", "1024", "2048"], label="texels", width=SLIDER_WIDTH,
+                                    default_value=str(lab.shadowmap_size),
+                                    callback=lambda s, v: setattr(lab, "shadowmap_size", int(v))), "map_size")
+            with_help(dpg.add_slider_float(label="bias", width=SLIDER_WIDTH, default_value=lab.bias, min_value=0.0,
+                                           max_value=0.2, callback=lambda s, v: setattr(lab, "bias", v)), "bias")
+            with_help(dpg.add_slider_float(label="slope", width=SLIDER_WIDTH, default_value=lab.slope_bias, min_value=0.0,
+                                           max_value=4.0, callback=lambda s, v: setattr(lab, "slope_bias", v)), "slope_bias")
+            with_help(dpg.add_combo(["1", "3", "5", "7"], label="PCF", width=SLIDER_WIDTH, default_value=str(lab.pcf),
+                                    callback=lambda s, v: setattr(lab, "pcf", int(v))), "pcf")
         dpg.add_separator()
         dpg.add_text("Show")
-        for name in ("silhouettes", "volumes", "stencil"):
-            label = {"stencil": "stencil counts"}.get(name, name)
+        for name in ("silhouettes", "volumes", "stencil", "shadowmap"):
+            label = {"stencil": "stencil counts", "shadowmap": "the shadow map"}.get(name, name)
             with_help(dpg.add_checkbox(label=label, default_value=name in lab.overlays,
                                        callback=lambda s, v, n=name: lab.toggle_overlay(n, v)), name)
         dpg.add_separator()
@@ -83,6 +98,8 @@ class RenderPanel:
                                        callback=lambda s, v: lab.move_light(position=[lab.light[0], v, lab.light[2]])), "light")
         with_help(dpg.add_slider_int(label="precision", width=SLIDER_WIDTH, default_value=lab.precision, min_value=3, max_value=96,
                                      callback=lambda s, v: lab.set_precision(v)), "precision")
+        with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=SLIDER_WIDTH, default_value=lab.mesh,
+                                callback=lambda s, v: lab.set_mesh(v)), "mesh")
         dpg.add_separator()
         dpg.add_text("Camera")
         with dpg.group(horizontal=True):
@@ -121,9 +138,15 @@ class RenderPanel:
         self._poll_drag()
         self.lab.advance(dt)
         dpg.set_value(self.texture, rgba_float(self.lab.render(ctx)))
-        stats = self.lab.last_frame.stats
-        dpg.set_value(self.counts, f"t {self.lab.time:.2f} s  {stats.triangles} triangles\n"
-                                   f"{stats.silhouette_edges} silhouette edges  frame {stats.frame_ms:.1f} ms")
+        frame = self.lab.last_frame
+        stats = frame.stats
+        lines = [f"t {self.lab.time:.2f} s  {stats.triangles} triangles",
+                 f"{stats.silhouette_edges} silhouette edges  frame {stats.frame_ms:.1f} ms"]
+        if frame.mesh_health:
+            lines.append(frame.mesh_health)
+        if self.lab.disagreement is not None:
+            lines.append(f"volumes and map disagree on {100 * self.lab.disagreement:.2f}% of pixels (magenta)")
+        dpg.set_value(self.counts, "\n".join(lines))
         history = list(self.lab.frame_ms)
         dpg.set_value(self.series, [list(range(len(history))), history])
         dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)

@@ -449,6 +449,7 @@ class ShadowRenderer:
         llvmpipe's time queries answer 0 or 2**32 ns here, so they are not used."""
         self._upload_scene(state)
         vao, ranges = self._gpu_volume_array(state)
+        self.target.fbo.use()  # a complete framebuffer, though nothing reaches it
         self._gpu_program["u_view_proj"].write(np.eye(4, dtype=np.float32).tobytes())
         self._gpu_program["u_light"].value = tuple(state.light)
         self._gpu_program["u_offset"].value = NEAR_CAP_OFFSET

@@ -21,7 +21,8 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation", "plot_pr"]
+__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation", "plot_pr",
+           "format_side_by_side"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
 
@@ -184,6 +185,23 @@ def format_table(table: list[dict]) -> str:
         r = "-" if row["recall"] is None else f"{100 * row['recall']:.2f}%"
         p = "-" if row["precision"] is None else f"{100 * row['precision']:.2f}%"
         lines.append(f"{row['threshold']:>6.2f} {r:>8} {p:>9} {row['tp']:>5} {row['fp']:>5} {row['fn']:>5}")
+    return "\n".join(lines)
+
+
+def format_side_by_side(evaluations: dict) -> str:
+    """Several methods' tables in one, recall / precision per method as in the paper's Table 2,
+    then each method's recall at 100% precision, area under the curve and top-1."""
+    labels = list(evaluations)
+    lines = [f"{'theta':>6}" + "".join(f" {label + ' recall / precision':>30}" for label in labels)]
+    tables = [evaluations[label].table for label in labels]
+    for rows in zip(*tables):
+        cells = ["-" if r["recall"] is None or r["precision"] is None
+                 else f"{100 * r['recall']:.2f}% / {100 * r['precision']:.2f}%" for r in rows]
+        lines.append(f"{rows[0]['threshold']:>6.2f}" + "".join(f" {cell:>30}" for cell in cells))
+    for name, key in (("recall at 100% precision", "recall_at_100_precision"), ("area under the PR curve", "auc"),
+                      ("top-1 correct", "top1")):
+        lines.append(f"{name:<26}" + "".join(f" {labels[i]} {getattr(evaluations[labels[i]], key):.4f}"
+                                             for i in range(len(labels))))
     return "\n".join(lines)
 
 

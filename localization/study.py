@@ -24,7 +24,7 @@ from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_fr
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
 
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
-STUDY_VERSION = 1
+STUDY_VERSION = 2
 DEFAULT_STUDY = "default-study"
 DEFAULT_TRAINING = {"n_words": 1000, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"
@@ -35,7 +35,8 @@ CHUNK = 24  # images per progress step
 class MethodResults:
     """One method's model and its answer for every query frame.
 
-    posteriors : ndarray of shape (Q, N + 1), float32: the N places, then the new place
+    posteriors : ndarray of shape (Q, N + 1), float64: the N places, then the new place (float32 would
+        round the confident answers to 1.0 and tie them)
     """
 
     localizer: FabMapLocalizer
@@ -98,7 +99,7 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         progress(f"training {method}", step, len(localizers))
         localizer.fit(map_traversal, frames=map_frames)
         results, _ = localizer.localize_batch([], frames=query_frames)
-        methods[method] = MethodResults(localizer, np.array([r.posterior for r in results], np.float32))
+        methods[method] = MethodResults(localizer, np.array([r.posterior for r in results], np.float64))
     progress("done", 1, 1)
     return Study(map_traversal, queries, map_frames.gist, methods)
 

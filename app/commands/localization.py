@@ -41,9 +41,12 @@ def _tolerance(text: str) -> float:
 def register(subparsers) -> None:
     train = subparsers.add_parser(
         "train", help="learn a FAB-MAP / FAB-MAP* model from a map traversal folder",
-        description="Learn the vocabulary, Chow-Liu tree and map of places from the images of MAP_DIR.")
-    train.add_argument("map_dir", metavar="MAP_DIR", help="folder of map images (see README: Traversal format)")
-    train.add_argument("--out", required=True, type=writable_file, metavar="MODEL", help="model file to write (.npz)")
+        description="Learn the vocabulary, Chow-Liu tree and map of places from the images of MAP_DIR. "
+                    "Without MAP_DIR: render the built-in synthetic library and train the default FAB-MAP and "
+                    "FAB-MAP* models on it, once, into the user's cache.")
+    train.add_argument("map_dir", metavar="MAP_DIR", nargs="?",
+                       help="folder of map images (see README: Traversal format); default: the built-in library")
+    train.add_argument("--out", type=writable_file, metavar="MODEL", help="model file to write (.npz), with MAP_DIR")
     train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
                        help="fabmap: all frames; fabmap-star: distinct frames only (default)")
     train.add_argument("--gist-threshold", type=_gist_threshold, default="auto", metavar="X|auto",
@@ -74,9 +77,12 @@ def register(subparsers) -> None:
 
     evaluate = subparsers.add_parser(
         "evaluate", help="precision/recall of a model on a query folder with ground truth",
-        description="Localise QUERY_DIR and compare with its poses.csv or matches.csv (the paper's TP/FP/FN).")
-    evaluate.add_argument("model", metavar="MODEL", help="model file from visilab train")
-    evaluate.add_argument("query_dir", metavar="QUERY_DIR", help="folder of query images with poses.csv or matches.csv")
+        description="Localise QUERY_DIR and compare with its poses.csv or matches.csv (the paper's TP/FP/FN). "
+                    "Without MODEL and QUERY_DIR: both default models on the built-in library's query run, "
+                    "side by side (the paper's Table 2).")
+    evaluate.add_argument("model", metavar="MODEL", nargs="?", help="model file from visilab train")
+    evaluate.add_argument("query_dir", metavar="QUERY_DIR", nargs="?",
+                          help="folder of query images with poses.csv or matches.csv")
     evaluate.add_argument("--tolerance", type=_tolerance, default=0.4, metavar="METRES",
                           help="a place within this distance of the query is correct (poses; default 0.4)")
     evaluate.add_argument("--thresholds", type=_thresholds, default=None, metavar="LIST",
@@ -111,8 +117,28 @@ def _quiet_bad_images():
         yield
 
 
+def _default_study(no_progress: bool):
+    """The built-in library and both default models, built once into the cache."""
+    from app.commands.progress import staged_progress
+    from localization.study import ensure_default_study
+
+    with staged_progress() as progress:
+        return ensure_default_study(None if no_progress else progress)
+
+
 def run_train(args) -> int:
     from localization import FabMapLocalizer, load_traversal, save_model
+
+    if args.map_dir is None:
+        if args.out:
+            raise ValueError("--out needs MAP_DIR; without it the default models go to the cache")
+        study, folder = _default_study(args.no_progress)
+        for method, results in study.methods.items():
+            print(f"{folder / (method + '.npz')}: {method}, {len(results.localizer.place_names_)} places "
+                  f"from {len(study.map)} frames of the built-in library")
+        return 0
+    if not args.out:
+        raise ValueError("--out MODEL is required with MAP_DIR")
 
     traversal = load_traversal(args.map_dir)
     localizer = FabMapLocalizer(method=args.method, n_words=args.words, features=args.features,
@@ -167,10 +193,39 @@ def run_localize(args) -> int:
     return 0
 
 
+def run_evaluate_default(args) -> int:
+    """Both default models on the built-in query run: the paper's Table 2 for this data."""
+    from localization import plot_pr, summarize
+    from localization._atomic import write_text
+    from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
+
+    study, _ = _default_study(args.no_progress)
+    evaluations = {}
+    for method, results in study.methods.items():
+        correct, in_map = study.correctness(method, args.tolerance)
+        evaluations[method] = summarize(results.best_probability, correct, in_map, args.thresholds or DEFAULT_THRESHOLDS)
+    labels = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
+    print(f"built-in library, {len(study.queries)} queries, tolerance {args.tolerance:g} m "
+          f"(places: {', '.join(f'{labels[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
+    print(format_side_by_side({labels[m]: e for m, e in evaluations.items()}))
+    if args.json:
+        payload = {m: e.as_dict(method=m, tolerance=args.tolerance, query_dir="built-in library")
+                   for m, e in evaluations.items()}
+        write_text(args.json, json.dumps(payload, indent=2) + "\n")
+    if args.plot:
+        plot_pr({labels[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+    return 0
+
+
 def run_evaluate(args) -> int:
     from localization import correctness, plot_pr, summarize
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_table
+
+    if args.model is None:
+        return run_evaluate_default(args)
+    if args.query_dir is None:
+        raise ValueError("QUERY_DIR is needed with MODEL")
 
     localizer, queries = _localize(args)
     if not queries.has_truth:

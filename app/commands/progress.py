@@ -30,3 +30,26 @@ def progress_bar(desc: str, unit: str = "frame"):
     finally:
         if bar is not None:
             bar.close()
+
+
+@contextlib.contextmanager
+def staged_progress(unit: str = "step"):
+    """One tqdm bar per stage behind a ``progress(stage, done, total)`` callback."""
+    from tqdm import tqdm
+
+    bar, current = None, None
+
+    def update(stage: str, done: int, total: int) -> None:
+        nonlocal bar, current
+        if stage != current:
+            if bar is not None:
+                bar.close()
+            bar, current = tqdm(total=total, desc=stage, unit=unit, file=sys.stderr, dynamic_ncols=True), stage
+        bar.total = total
+        bar.update(done - bar.n)
+
+    try:
+        yield update
+    finally:
+        if bar is not None:
+            bar.close()

@@ -1,0 +1,67 @@
+"""The built-in default: library rendered and both models trained once into the cache,
+loaded afterwards, rebuilt after an interrupted build; train/evaluate use it without data."""
+import pytest
+
+from app.cli import main
+from localization import study as study_module
+from localization.synthetic import SynthConfig
+from localization.synthetic import cache as cache_module
+
+TINY = SynthConfig(seed=5, frames=30, size=(160, 120))
+
+
+@pytest.fixture
+def tiny_default(tmp_path, monkeypatch, gl_context):
+    monkeypatch.setenv("VISILAB_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(cache_module, "DEFAULT_CONFIG", TINY)
+    monkeypatch.setattr(study_module, "DEFAULT_TRAINING", dict(study_module.DEFAULT_TRAINING, n_words=200))
+    return tmp_path / "cache"
+
+
+def test_default_study_is_built_once_then_loaded(tiny_default, monkeypatch):
+    stages = []
+    study, folder = study_module.ensure_default_study(lambda stage, done, total: stages.append(stage))
+    assert {"rendering the built-in library", "map features and GIST", "training fabmap-star"} <= set(stages)
+    assert (folder / "fabmap.npz").exists() and (folder / "fabmap-star.npz").exists()
+    monkeypatch.setattr(study_module, "build_study", lambda *a, **k: pytest.fail("rebuilt a complete cache"))
+    again, _ = study_module.ensure_default_study()
+    assert again.queries.names == study.queries.names
+    assert (again.methods["fabmap"].posteriors == study.methods["fabmap"].posteriors).all()
+
+
+def test_an_interrupted_build_is_never_loaded_and_is_rebuilt(tiny_default, monkeypatch):
+    real_build = study_module.build_study
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(study_module, "build_study", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        study_module.ensure_default_study()
+    assert not (tiny_default / study_module.DEFAULT_STUDY).exists()
+    monkeypatch.setattr(study_module, "build_study", real_build)
+    study, folder = study_module.ensure_default_study()
+    assert (folder / study_module.RESULTS_FILE).exists() and len(study.queries) == 30
+
+
+def test_train_and_evaluate_without_data_use_the_default(tiny_default, capsys, tmp_path):
+    assert main(["train", "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "fabmap.npz: fabmap, 30 places" in out and "fabmap-star.npz: fabmap-star" in out
+    assert main(["evaluate", "--no-progress", "--json", str(tmp_path / "m.json")]) == 0
+    out = capsys.readouterr().out
+    assert "FAB-MAP recall / precision" in out and "FAB-MAP* recall / precision" in out
+    assert len([line for line in out.splitlines() if line.strip().startswith("0.")]) == 9
+
+
+def test_train_without_data_refuses_an_out_file(capsys):
+    assert main(["train", "--out", "x.npz"]) == 2
+    assert "--out needs MAP_DIR" in capsys.readouterr().err
+
+
+def test_a_corrupt_study_file_is_refused_with_its_name(tiny_default):
+    _, folder = study_module.ensure_default_study()
+    (folder / study_module.RESULTS_FILE).write_bytes(b"not an archive")
+    dataset = cache_module.default_dataset_path()
+    with pytest.raises(ValueError, match="results.npz: not a visilab study"):
+        study_module.load_study(folder, dataset)

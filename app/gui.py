@@ -33,6 +33,7 @@ class GuiOptions:
     frames: int = 30
     font_scale: float = 1.0
     data: str | None = None  # the localisation lab's dataset folder; None: the built-in library
+    play: bool = False  # start stepping through the query run
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
 
 
@@ -81,6 +82,7 @@ def _run(options: GuiOptions, started: float) -> int:
                 with dpg.child_window(width=panel_width, border=False) as localize_area:
                     dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
                 localize_lab = LocalizeLab()
+                localize_lab.playing = options.play
                 panels["localize"] = LocalizePanel(localize_lab, localize_area, registry, panel_width)
                 localize_lab.load(options.data)
     dpg.set_primary_window("main", True)

@@ -5,6 +5,10 @@ import contextlib
 import os
 import tempfile
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+FILE_MODE = 0o666 & ~_UMASK  # what open() would give; mkstemp's own 0600 would hide results from others
+
 
 @contextlib.contextmanager
 def atomic_path(path, suffix: str = ""):
@@ -17,6 +21,7 @@ def atomic_path(path, suffix: str = ""):
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=suffix + ".tmp", dir=folder)
     os.close(fd)
+    os.chmod(tmp, FILE_MODE)
     try:
         yield tmp
         os.replace(tmp, path)
@@ -31,3 +36,10 @@ def write_text(path, text: str) -> None:
     with atomic_path(path) as tmp:
         with open(tmp, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
+
+
+def write_bytes(path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            fh.write(data)

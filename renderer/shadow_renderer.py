@@ -215,7 +215,9 @@ class ShadowRenderer:
         started = time.perf_counter()
         # The GUI's or another lab's framebuffer is given back at the end (ModernGL's scopes
         # restore whatever was bound last, so it must never be ours once we are gone).
-        caller_framebuffer = self.ctx.fbo or gl_stencil.default_framebuffer(self.ctx)
+        caller_framebuffer = self.ctx.fbo
+        if not isinstance(caller_framebuffer, moderngl.Framebuffer):  # none yet, or released since (ModernGL
+            caller_framebuffer = gl_stencil.default_framebuffer(self.ctx)  # swaps in an InvalidObject)
         width, height = self.size
         aspect = width / height
         view, proj = camera.view(), camera.projection(aspect, options.depth_clamp)

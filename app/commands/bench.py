@@ -15,7 +15,8 @@ def register(commands) -> None:
     render.add_argument("--frames", type=arguments.positive_int, default=120, help="frames measured per technique")
     render.add_argument("--size", type=arguments.size, default=(800, 600), metavar="WxH")
     render.set_defaults(run=run_render)
-    gui = benches.add_parser("gui", help="frames per second of the whole study app, and time to its first frame")
+    gui = benches.add_parser("gui", help="frames per second of the whole study app (both labs live: the tori turning, "
+                                         "the query run playing), and time to its first frame")
     gui.add_argument("--json", type=arguments.writable_file, metavar="PATH", help="also write the results as JSON")
     gui.add_argument("--frames", type=arguments.positive_int, default=150, help="frames to run")
     gui.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH")
@@ -58,7 +59,7 @@ def run_gui(args) -> int:
         shot = Path(folder) / "gui.png"
         launched = time.time()
         result = subprocess.run([sys.executable, "-m", "app.cli", "gui", "--size", f"{args.size[0]}x{args.size[1]}",
-                                 "--frames", str(args.frames), "--screenshot", str(shot)],
+                                 "--frames", str(args.frames), "--screenshot", str(shot), "--play"],
                                 env=dict(os.environ, DISPLAY=name), capture_output=True, text=True)
         if result.returncode != 0:
             raise OSError(f"the app failed: {result.stderr.strip().splitlines()[-1] if result.stderr.strip() else result.returncode}")

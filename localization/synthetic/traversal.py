@@ -11,6 +11,8 @@ complete, so an interrupted run never leaves a folder that looks finished.
 """
 from __future__ import annotations
 
+from .._atomic import write_bytes
+
 import csv
 import io
 import json
@@ -201,15 +203,7 @@ def render_poses(config: SynthConfig, traversal: str, poses) -> list[np.ndarray]
 
 
 def atomic_write_bytes(path, data: bytes) -> None:
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        with open(tmp, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    write_bytes(path, data)
 
 
 def atomic_write_text(path, text: str) -> None:

@@ -14,22 +14,10 @@ import sys
 
 @contextlib.contextmanager
 def progress_bar(desc: str, unit: str = "frame"):
-    from tqdm import tqdm
-
-    bar = None
-
-    def update(done: int, total: int) -> None:
-        nonlocal bar
-        if bar is None:  # opened on the first report: nothing is drawn when nothing needs doing
-            bar = tqdm(total=total, desc=desc, unit=unit, file=sys.stderr, dynamic_ncols=True)
-        bar.total = total
-        bar.update(done - bar.n)
-
-    try:
-        yield update
-    finally:
-        if bar is not None:
-            bar.close()
+    """One bar behind a ``progress(done, total)`` callback, opened on its first report
+    (nothing is drawn when nothing needs doing)."""
+    with staged_progress(unit) as update:
+        yield lambda done, total: update(desc, done, total)
 
 
 @contextlib.contextmanager

@@ -101,6 +101,8 @@ def _run(options: GuiOptions, started: float) -> int:
         clock["last"] = now
         ctx.screen.use()
         dpg.render_dearpygui_frame()
+        if "first_frame_s" not in clock:
+            clock["first_frame_s"], clock["first_frame_at"] = time.perf_counter() - started, time.time()
 
     def on_resize() -> None:
         size = dpg.get_viewport_client_width(), dpg.get_viewport_client_height()
@@ -111,8 +113,7 @@ def _run(options: GuiOptions, started: float) -> int:
 
     pending = []
     dpg.set_viewport_resize_callback(lambda: pending.append(True))
-    first_frame_s = first_frame_at = fps_started = None
-    counted = 0
+    fps_started, counted = None, 0
     while dpg.is_dearpygui_running():
         if pending:  # resize between frames, not inside Dear PyGui's callback
             pending.clear()
@@ -120,9 +121,6 @@ def _run(options: GuiOptions, started: float) -> int:
         if localize_panel:  # GL work of the localisation lab, with the window kept alive
             localize_panel.lab.run_main_thread_work(tick)
         tick()
-        if first_frame_s is None:
-            first_frame_s, fps_started = time.perf_counter() - started, time.perf_counter()
-            first_frame_at = time.time()  # wall clock, for a launcher timing the whole start-up
         # A screenshot waits for the localisation lab's data (or its error), then counts frames.
         settled = not (localize_panel and localize_panel.lab.busy) or time.perf_counter() - started > options.wait_s
         if settled and not counted:
@@ -132,7 +130,8 @@ def _run(options: GuiOptions, started: float) -> int:
             break
     fps = counted / (time.perf_counter() - fps_started) if counted else 0.0
     if options.screenshot:
-        _write_screenshot(options.screenshot, panels, first_frame_s, first_frame_at, fps)
+        # first_frame_at is wall-clock time, for a launcher timing the whole start-up
+        _write_screenshot(options.screenshot, panels, clock["first_frame_s"], clock["first_frame_at"], fps)
     if render_panel:
         render_panel.lab.release()
     return 0

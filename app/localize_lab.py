@@ -95,7 +95,7 @@ class LocalizeLab:
     def _render_default_library(self, pump) -> None:
         def progress(done, total):
             self._report("rendering the built-in library", done, total)
-            if done % 8 == 0:
+            if done % 4 == 0:  # a frame of the window every few library frames: it stays alive
                 pump()
         try:
             ensure_default_dataset(progress)

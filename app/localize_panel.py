@@ -116,7 +116,7 @@ class LocalizePanel:
                     dpg.set_axis_limits(pr_x, 0, 1.02)
                     with dpg.plot_axis(dpg.mvYAxis, label="precision") as self.pr_y:
                         self.pr_lines = {m: dpg.add_line_series([], [], label=METHOD_LABELS[m]) for m in METHODS}
-                        self.pr_points = {m: dpg.add_scatter_series([], [], label=f"at theta_FABMAP") for m in METHODS}
+                        self.pr_points = {m: dpg.add_scatter_series([], [], label="at theta_FABMAP") for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.group() as table_group:

@@ -13,19 +13,18 @@ import sys
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
-from pathlib import Path
 
 import cv2
 import numpy as np
 from tqdm import tqdm
 
-from .chow_liu import ChowLiuTree, learn_chow_liu
+from .chow_liu import learn_chow_liu
 from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
 from .features import FeatureExtractor
 from .gist import IMAGE_SIZE, gist_descriptors
-from .vocabulary import Vocabulary, learn_vocabulary, presence_matrix
+from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["METHODS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning"]
 

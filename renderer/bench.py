@@ -8,7 +8,6 @@ from __future__ import annotations
 import statistics
 import time
 
-import numpy as np
 from tqdm import tqdm
 
 from renderer.camera import preset_camera

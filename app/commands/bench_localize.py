@@ -5,7 +5,6 @@ The lead wires ``register_bench`` into ``visilab bench``; until then run it with
 """
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from pathlib import Path

@@ -1,5 +1,4 @@
 """``visilab window`` as a user runs it, on the test display."""
-import numpy as np
 
 from renderer.files import read_png
 

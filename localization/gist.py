@@ -93,6 +93,50 @@ def _prefilter_gaussian(n: int) -> np.ndarray:
     return g
 
 
+# The prefilter's Gaussian exp(-k**2 / s1**2) (s1**2 = 23.1 bins**2) is below 1e-11 beyond
+# 24 bins: the low-pass keeps frequencies |kx|, |ky| <= 24 only, to far below float32
+# rounding.
+PREFILTER_BANDS = 24
+
+
+@functools.lru_cache(maxsize=4)
+def _prefilter_basis(n: int):
+    """Real Fourier basis (n, 2K+1) and outer weights of the separable circular low-pass.
+
+    The 2-D low-pass of the reference (FFT, multiply by ``_prefilter_gaussian``, inverse
+    FFT) is ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian
+    ``g_k = exp(-k**2 / s1**2)``; ``C = B diag(w) B.T`` with ``B`` the columns 1,
+    cos(2 pi k x / n), sin(2 pi k x / n) for k = 1..K and ``w = (1, 2 g_k, 2 g_k) / n``.
+    """
+    s1 = FC_PREFILTER / math.sqrt(math.log(2.0))
+    x = np.arange(n, dtype=np.float64)[:, None]
+    k = np.arange(1, PREFILTER_BANDS + 1, dtype=np.float64)
+    basis = np.concatenate([np.ones((n, 1)), np.cos(2 * np.pi * x * k / n), np.sin(2 * np.pi * x * k / n)], axis=1)
+    gk = np.exp(-(k**2) / s1**2)
+    w = np.concatenate([[1.0], 2 * gk, 2 * gk]) / n
+    weights = np.outer(w, w)
+    basis.setflags(write=False)
+    weights.setflags(write=False)
+    return basis, weights
+
+
+def _lowpass(x: np.ndarray) -> np.ndarray:
+    """``ifft2(fft2(x) * _prefilter_gaussian(n)).real`` of (B, n, n) float64, by matmuls.
+
+    ``B @ ((B.T @ x @ B) * weights) @ B.T`` per image, written as four 2-D products
+    over the whole batch (each image's transposes folded in), so that BLAS gets a few
+    large products instead of many small ones.
+    """
+    basis, weights = _prefilter_basis(x.shape[1])
+    b, n, _ = x.shape
+    k = basis.shape[1]
+    u = (x.reshape(b * n, n) @ basis).reshape(b, n, k)  # x B
+    v = (u.transpose(0, 2, 1).reshape(b * k, n) @ basis).reshape(b, k, k)  # (B.T x B).T
+    v *= weights  # symmetric weights: v = t.T, t = (B.T x B) * weights
+    p = (v.reshape(b * k, k) @ basis.T).reshape(b, k, n)  # t.T B.T
+    return (p.transpose(0, 2, 1).reshape(b * n, k) @ basis.T).reshape(b, n, n)  # B t B.T
+
+
 def _to_grey(image: np.ndarray) -> np.ndarray:
     image = np.asarray(image)
     if image.ndim == 3 and image.shape[2] in (3, 4):
@@ -115,18 +159,18 @@ def _to_grey(image: np.ndarray) -> np.ndarray:
 
 
 def _prefilter(batch: np.ndarray) -> np.ndarray:
-    """Whitening and local contrast normalisation of (B, 256, 256) images."""
+    """Whitening and local contrast normalisation of (B, 256, 256) images.
+
+    In float64 (the low-pass as two band-limited matmuls, :func:`_lowpass`); returns
+    float32. Within 2e-6 of a float64 FFT evaluation (values up to about 10).
+    """
     w = 5
-    img = np.log1p(batch.astype(np.float32))
-    img = np.pad(img, ((0, 0), (w, w), (w, w)), mode="symmetric")
-    n = img.shape[1]  # 266, even
-    gf = _prefilter_gaussian(n)[:, : n // 2 + 1]
-    axes = (1, 2)
-    low = scipy.fft.irfft2(scipy.fft.rfft2(img, axes=axes, workers=-1) * gf, s=(n, n), axes=axes, workers=-1)
-    out = img - low
-    local = scipy.fft.irfft2(scipy.fft.rfft2(out**2, axes=axes, workers=-1) * gf, s=(n, n), axes=axes, workers=-1)
+    img = np.log1p(batch.astype(np.float32)).astype(np.float64)
+    img = np.pad(img, ((0, 0), (w, w), (w, w)), mode="symmetric")  # 266 x 266
+    out = img - _lowpass(img)
+    local = _lowpass(out**2)
     out = out / (0.2 + np.sqrt(np.abs(local)))
-    return out[:, w:-w, w:-w]
+    return out[:, w:-w, w:-w].astype(np.float32)
 
 
 @functools.lru_cache(maxsize=4)

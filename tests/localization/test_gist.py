@@ -126,6 +126,30 @@ def test_fast_gabor_stage_equals_plain_inverse_ffts():
         np.testing.assert_allclose(fast[f], expected, rtol=2e-3, atol=1e-5)
 
 
+def test_decimated_gabor_stage_without_decimation_is_the_exact_stage():
+    """Step 1 everywhere: the folding and phase machinery alone, no sampling approximation."""
+    rng = np.random.default_rng(7)
+    pre = gist_module._prefilter(np.stack([gist_module._to_grey(rng.random((256, 256)) * 255) for _ in range(2)]))
+    np.testing.assert_allclose(gist_module._gist_of_prefiltered_decimated(pre, (1, 1, 1, 1)),
+                               gist_module._gist_of_prefiltered(pre), rtol=1e-4, atol=1e-7)
+
+
+def test_default_fast_path_stays_close_to_the_exact_reference():
+    """Decimated sampling (the default) vs every pixel (exact=True): measured bounds, with margin.
+
+    On the Gardens Point and RTAB-Map frames the descriptors move by at most 1.2% of their
+    norm; on these synthetic scenes by less.
+    """
+    from helpers import scene
+
+    images = [scene(seed, size=(320, 240)) for seed in range(6)] + [np.random.default_rng(8).random((256, 256)) * 255]
+    fast, exact = gist_descriptors(images), gist_descriptors(images, exact=True)
+    relative = np.linalg.norm(fast - exact, axis=1) / np.linalg.norm(exact, axis=1)
+    assert relative.max() < 0.02
+    assert np.abs(fast - exact).max() < 0.02 * exact.max()
+    np.testing.assert_allclose(gist_descriptor(images[0], exact=True), exact[0], rtol=1e-5, atol=1e-7)
+
+
 def test_rejects_bad_images():
     with pytest.raises(ValueError, match="shape"):
         gist_descriptor(np.zeros((4, 4, 2)))

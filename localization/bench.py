@@ -58,9 +58,15 @@ def synthetic_observations(n: int, k: int, words_per_image: int, rng: np.random.
 
 
 def bench_gist(images: list[np.ndarray]) -> dict:
-    gist_descriptors(images[:2])  # warm the filter-bank cache
-    _, seconds = _timed(gist_descriptors, images)
-    return {"images": len(images), "seconds": seconds, "ms_per_image": 1000 * seconds / len(images)}
+    """The default (decimated) GIST, and the exact reference path for comparison."""
+    gist_descriptors(images[:2])  # warm the filter-bank caches
+    gist_descriptors(images[:2], exact=True)
+    fast, seconds = _timed(gist_descriptors, images)
+    exact, exact_seconds = _timed(gist_descriptors, images, exact=True)
+    change = np.linalg.norm(fast - exact, axis=1) / np.maximum(np.linalg.norm(exact, axis=1), 1e-30)
+    return {"images": len(images), "seconds": seconds, "ms_per_image": 1000 * seconds / len(images),
+            "exact_ms_per_image": 1000 * exact_seconds / len(images),
+            "max_relative_change_vs_exact": float(change.max())}
 
 
 def bench_chow_liu(k: int, n: int, rng) -> tuple[dict, object, np.ndarray]:
@@ -171,7 +177,9 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False,
                           "numpy": np.__version__}, "targets": TARGETS, "openfabmap_peer": OPENFABMAP_PEER}
     images = [rng.random((540, 960)) * 255 for _ in range(8 if quick else 64)]
     report["gist_synthetic"] = bench_gist(images)
-    _say(log, f"GIST: {report['gist_synthetic']['ms_per_image']:.2f} ms an image (batch of {len(images)}, 960x540)")
+    gs = report["gist_synthetic"]
+    _say(log, f"GIST: {gs['ms_per_image']:.2f} ms an image (batch of {len(images)}, 960x540; exact path "
+              f"{gs['exact_ms_per_image']:.2f} ms, descriptors within {100 * gs['max_relative_change_vs_exact']:.2f}% of it)")
     sizes = [(500, 100)] if quick else [(2600, 200), (5000, 200), (10000, 200)]
     report["chow_liu"], trees = [], {}
     for k, n in sizes:

@@ -109,7 +109,7 @@ PREFILTER_BANDS = 24
 
 @functools.lru_cache(maxsize=4)
 def _prefilter_basis(n: int):
-    """Real Fourier basis (n, 2K+1) and outer weights of the separable circular low-pass.
+    """Real Fourier basis (n, 2K+1) and outer weights (float32) of the separable circular low-pass.
 
     The 2-D low-pass of the reference (FFT, multiply by ``_prefilter_gaussian``, inverse
     FFT) is ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian
@@ -122,27 +122,33 @@ def _prefilter_basis(n: int):
     basis = np.concatenate([np.ones((n, 1)), np.cos(2 * np.pi * x * k / n), np.sin(2 * np.pi * x * k / n)], axis=1)
     gk = np.exp(-(k**2) / s1**2)
     w = np.concatenate([[1.0], 2 * gk, 2 * gk]) / n
-    weights = np.outer(w, w)
+    weights = np.outer(w, w).astype(np.float32)
+    basis = basis.astype(np.float32)
     basis.setflags(write=False)
     weights.setflags(write=False)
     return basis, weights
 
 
 def _lowpass(x: np.ndarray) -> np.ndarray:
-    """``ifft2(fft2(x) * _prefilter_gaussian(n)).real`` of (B, n, n) float64, by matmuls.
+    """``ifft2(fft2(x) * _prefilter_gaussian(n)).real`` of (B, n, n) float32, by matmuls.
 
     ``B @ ((B.T @ x @ B) * weights) @ B.T`` per image, written as four 2-D products
     over the whole batch (each image's transposes folded in), so that BLAS gets a few
-    large products instead of many small ones.
+    large products instead of many small ones. The Gaussian passes the mean unchanged
+    (``g_0 = 1``): it is taken out first, so that float32 rounds the variations only.
     """
     basis, weights = _prefilter_basis(x.shape[1])
     b, n, _ = x.shape
     k = basis.shape[1]
+    mean = x.mean(axis=(1, 2), keepdims=True, dtype=np.float64).astype(np.float32)
+    x = x - mean
     u = (x.reshape(b * n, n) @ basis).reshape(b, n, k)  # x B
     v = (u.transpose(0, 2, 1).reshape(b * k, n) @ basis).reshape(b, k, k)  # (B.T x B).T
     v *= weights  # symmetric weights: v = t.T, t = (B.T x B) * weights
     p = (v.reshape(b * k, k) @ basis.T).reshape(b, k, n)  # t.T B.T
-    return (p.transpose(0, 2, 1).reshape(b * n, k) @ basis.T).reshape(b, n, n)  # B t B.T
+    low = (p.transpose(0, 2, 1).reshape(b * n, k) @ basis.T).reshape(b, n, n)  # B t B.T
+    low += mean
+    return low
 
 
 def _to_grey(image: np.ndarray) -> np.ndarray:
@@ -207,19 +213,19 @@ def _single_threaded_blas():
 
 
 def _prefilter(batch: np.ndarray) -> np.ndarray:
-    """Whitening and local contrast normalisation of (B, 256, 256) images.
+    """Whitening and local contrast normalisation of (B, 256, 256) images, float32.
 
-    In float64 (the low-pass as two band-limited matmuls, :func:`_lowpass`); returns
-    float32. Within 2e-6 of a float64 FFT evaluation (values up to about 10).
+    The low-passes as band-limited matmuls (:func:`_lowpass`): within 5e-6 of a float64
+    FFT evaluation on values up to about 10 (the float32 FFTs this replaces: 2.3e-6).
     """
     w = 5
-    img = np.log1p(batch.astype(np.float32)).astype(np.float64)
+    img = np.log1p(batch.astype(np.float32))
     img = np.pad(img, ((0, 0), (w, w), (w, w)), mode="symmetric")  # 266 x 266
     with _single_threaded_blas():
         out = img - _lowpass(img)
         local = _lowpass(out**2)
     out = out / (0.2 + np.sqrt(np.abs(local)))
-    return out[:, w:-w, w:-w].astype(np.float32)
+    return out[:, w:-w, w:-w]
 
 
 @functools.lru_cache(maxsize=4)

@@ -382,9 +382,9 @@ def gist_descriptors(images, batch_size: int = 16, exact: bool = False) -> np.nd
         False (default): the Gabor responses are sampled on a grid 2, 4, 4 and 8 times
         coarser than the pixels for scales 0-3 (:func:`_gist_of_prefiltered_decimated`;
         the samples are exact, the cell means become midpoint sums), about 4x faster.
-        On Gardens Point frames that moves a descriptor by 0.6% of its norm at most and
-        single values by up to 8% (the median value by 0.2%). True: every response at
-        full resolution, the reference ``LMgist`` computation.
+        On the Gardens Point and RTAB-Map frames that moves a descriptor by at most 1.2%
+        of its norm (the median value by 0.2%, a few small values by up to 17%). True:
+        every response at full resolution, the reference ``LMgist`` computation.
 
     Returns
     -------

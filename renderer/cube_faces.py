@@ -137,3 +137,49 @@ def unfold_cross(atlas: np.ndarray, size: int) -> np.ndarray:
         r, c = places[name]
         cross[r * inner:(r + 1) * inner, c * inner:(c + 1) * inner] = np.flipud(tile)
     return cross
+
+
+
+
+
+# Depth, right and up axes of every face, (3, 18): the same for every light position
+# (``face_axes`` builds them with look_at, which costs more than the projection itself).
+_PROJECTION_AXES = np.concatenate([_DIRECTIONS, *face_axes((0.0, 0.0, 0.0), MIN_SIZE)]).T
+
+
+def caster_rects(light, size: int, positions: list) -> np.ndarray:
+    """Texel rectangles of each face's tile that point sets' convex hulls cover, shape (6, S, 4) int.
+
+    ``positions`` is S arrays (N, 3) of world points (a caster's vertices). Row
+    ``[face, s]`` is ``(x0, y0, x1, y1)`` (tile texels, GL rows, x1/y1 exclusive) of the
+    part of the tile that caster ``s``'s triangles can reach when drawn into that face,
+    padded by a texel for the rasteriser's rounding; all zeros where it misses the face
+    (all behind its near plane, or outside its field of view). Conservative: the
+    projection of any point of the hull in front of the near plane lies in it. Where
+    the hull crosses the near plane, the GL clips it there: the clipped hull is that of
+    the vertices in front and of the hull's section by the plane, which projects (at
+    depth ``NEAR``) inside the vertices' x and y ranges over ``NEAR``.
+    """
+    light = np.asarray(light, float)
+    f = focal(size)
+    axes = _PROJECTION_AXES
+    counts = [len(np.asarray(points).reshape(-1, 3)) for points in positions]
+    starts = np.cumsum([0] + counts[:-1])
+    projected = (np.concatenate([np.asarray(p, float).reshape(-1, 3) for p in positions]) - light) @ axes
+    depth, coordinates = projected[:, :6], projected[:, 6:]  # (N, 6), (N, 12): x then y on each face
+    front = depth > NEAR
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ndc = coordinates / np.tile(depth, 2) * f
+    front2 = np.tile(front, 2)
+    lo = np.minimum.reduceat(np.where(front2, ndc, np.inf), starts)  # (S, 12)
+    hi = np.maximum.reduceat(np.where(front2, ndc, -np.inf), starts)
+    any_front = np.maximum.reduceat(front, starts).astype(bool)  # (S, 6)
+    crossing = np.tile(any_front & ~np.minimum.reduceat(front, starts).astype(bool), 2)  # the near plane's section
+    lo = np.where(crossing, np.minimum(lo, np.minimum.reduceat(coordinates, starts) / NEAR * f), lo)
+    hi = np.where(crossing, np.maximum(hi, np.maximum.reduceat(coordinates, starts) / NEAR * f), hi)
+    seen = any_front & (hi[:, :6] >= -1) & (hi[:, 6:] >= -1) & (lo[:, :6] <= 1) & (lo[:, 6:] <= 1)  # (S, 6)
+    texels = lambda v: (np.clip(v, -1, 1) * 0.5 + 0.5) * size
+    rect = np.stack([np.floor(texels(lo[:, :6])) - 1, np.floor(texels(lo[:, 6:])) - 1,
+                     np.ceil(texels(hi[:, :6])) + 1, np.ceil(texels(hi[:, 6:])) + 1], axis=-1)  # (S, 6, 4)
+    rects = np.where(seen[..., None], np.clip(rect, 0, size), 0).astype(int).transpose(1, 0, 2)
+    return rects

@@ -68,20 +68,22 @@ def face_axes(light, size: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def glsl_face_coords() -> str:
-    """A GLSL macro ``FACE_COORDS(d, a, face, st)``: the face of direction ``d`` (``a`` its
-    absolute value) by its major axis, and ``d`` on that face's right and up axes.
+    """A GLSL macro ``FACE_COORDS(d, a, tile, st)``: the face of direction ``d`` (``a`` its
+    absolute value) by its major axis, its tile's (column, row) in the atlas, and ``d``
+    on that face's right and up axes.
 
-    The axes are the rows of :func:`face_axes` (the same for every light position),
-    written in as constants so the lookup needs no uniform arrays."""
+    The axes are the rows of :func:`face_axes` (the same for every light position) and
+    the tiles those of ``TILES``, written in as constants, so the lookup needs no uniform
+    arrays and no integer division (which llvmpipe does lane by lane)."""
     right, up = face_axes((0.0, 0.0, 0.0), MIN_SIZE)
 
     def vec(v):
-        return "vec3(" + ", ".join(f"{c:.1f}" for c in np.round(v)) + ")"
+        return f"vec{len(v)}(" + ", ".join(f"{c:.1f}" for c in np.round(v)) + ")"
 
     def pick(k):
-        return f"{{ face = {k}; st = vec2(dot(d, {vec(right[k])}), dot(d, {vec(up[k])})); }}"
+        return f"{{ tile = {vec(TILES[k])}; st = vec2(dot(d, {vec(right[k])}), dot(d, {vec(up[k])})); }}"
 
-    return ("#define FACE_COORDS(d, a, face, st) "
+    return ("#define FACE_COORDS(d, a, tile, st) "
             f"if (a.x >= a.y && a.x >= a.z) {{ if (d.x >= 0.0) {pick(0)} else {pick(1)} }} "
             f"else if (a.y >= a.z) {{ if (d.y >= 0.0) {pick(2)} else {pick(3)} }} "
             f"else {{ if (d.z >= 0.0) {pick(4)} else {pick(5)} }}\n")

@@ -147,7 +147,7 @@ class ShadowRenderer:
         self._primitives = ctx.query(primitives=True)
         self._adjacency = None  # (topology key, kept meshes, index buffer, ranges)
         self.shadow_map: ShadowMap | None = None  # made on first use
-        self._shadowmap_programs: dict[int, moderngl.Program] = {}  # one per PCF kernel
+        self._shadowmap_programs: dict[tuple, moderngl.Program] = {}  # one per (PCF kernel, gather)
         self._faces_cache = None  # ((light, size), the faces' matrices)
         self._scene_arrays: dict[int, tuple] = {}  # program glo -> (buffer, vertex array) over the scene
         self._buffers: dict[str, moderngl.Buffer] = {}
@@ -260,7 +260,7 @@ class ShadowRenderer:
                 continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
-                program = self._shadowmap_program(options.pcf)
+                program = self._shadowmap_program(options.pcf, options.shadowmap_size)
                 program["u_view_proj"].write(view_proj.T.copy())
                 program["u_eye"].value = tuple(camera.eye)
                 self.shadow_map.bind(options.pcf, 0)
@@ -371,13 +371,19 @@ class ShadowRenderer:
                 vao.render(moderngl.TRIANGLES_ADJACENCY, vertices=count, first=first)
 
     # -- the shadow map ------------------------------------------------------------------
-    def _shadowmap_program(self, pcf: int) -> moderngl.Program:
-        program = self._shadowmap_programs.get(pcf)
+    def _shadowmap_program(self, pcf: int, size: int) -> moderngl.Program:
+        # A compared textureGather (GL 4.0, or GL_ARB_gpu_shader5) reads a PCF kernel's
+        # texels for about a quarter of what bilinear taps cost on llvmpipe; it is used
+        # where the kernel stays inside the tile's border (the taps clamp to the tile).
+        gather = (pcf > 1 and cube_faces.border_texels(size) > (pcf - 1) // 2
+                  and (self.ctx.version_code >= 400 or "GL_ARB_gpu_shader5" in self.ctx.extensions))
+        program = self._shadowmap_programs.get((pcf, gather))
         if program is None:
             source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
-                "#version 330\n", f"#version 330\n#define PCF_RADIUS {(pcf - 1) // 2}\n#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n"
-                f"{cube_faces.glsl_face_coords()}", 1)
-            program = self._shadowmap_programs[pcf] = self.ctx.program(
+                "#version 330\n", "#version 330\n" + ("#extension GL_ARB_gpu_shader5 : require\n" if gather else "") +
+                f"#define PCF_RADIUS {(pcf - 1) // 2}\n#define GATHER {int(gather)}\n"
+                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n{cube_faces.glsl_face_coords()}", 1)
+            program = self._shadowmap_programs[pcf, gather] = self.ctx.program(
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
 
@@ -392,7 +398,7 @@ class ShadowRenderer:
         if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
             self._faces_cache = (key, cube_faces.face_view_projections(state.light, size))
         face_view_proj = self._faces_cache[1]
-        program = self._shadowmap_program(options.pcf)
+        program = self._shadowmap_program(options.pcf, options.shadowmap_size)
         uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
                     "u_texel_angle": 2.0 / (size - 2 * cube_faces.border_texels(size)), "u_near": cube_faces.NEAR,
                     "u_far": cube_faces.FAR, "u_bias": options.bias, "u_slope_bias": options.slope_bias}

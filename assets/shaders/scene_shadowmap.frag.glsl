@@ -6,14 +6,19 @@
 // The depth comparison is the texture unit's own (sampler2DShadow, GL_LEQUAL): with
 // nearest filtering one tap is one texel's verdict (PCF off); with linear filtering
 // each tap is already a bilinear 2x2 PCF, so a KxK kernel takes (K - 1)^2 taps at
-// half-texel offsets instead of K^2 fetches.
+// half-texel offsets instead of K^2 fetches. Where the GL has textureGather with a
+// compare (GATHER set when the program is built: GL 4.0 / ARB_gpu_shader5), the same
+// kernel, the same weights, is read as ((K + 1) / 2)^2 gathers of 2x2 verdicts each,
+// weighted here: 4 gathers instead of 4 bilinear taps for 3x3 (9 instead of 16 for
+// 5x5), but a gather skips the filtering, and on llvmpipe costs about a quarter.
 uniform vec3 u_light;
 uniform vec3 u_eye;
 uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, ATLAS_COLUMNS a row
-// FACE_COORDS(d, a, face, st) is set when the program is built: it picks the face of
-// direction d (a = abs(d)) and projects d on that face's right and up axes, with the
-// axes written in as constants (they do not depend on the light), which saves
-// llvmpipe the per-pixel indexing of uniform arrays.
+// FACE_COORDS(d, a, tile, st) is set when the program is built: it picks the face of
+// direction d (a = abs(d)), gives its tile (column, row) in the atlas and projects d on
+// that face's right and up axes, with the axes and tiles written in as constants (they
+// do not depend on the light), which saves llvmpipe the per-pixel indexing of uniform
+// arrays and integer division.
 uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
 uniform int u_map_size;        // texels a tile side
 uniform float u_texel_angle;   // 2 / texels over the 90-degree face: a texel's size at unit distance
@@ -38,12 +43,11 @@ float window_depth(float distance) {
 float shadow_factor() {
     vec3 d = v_position - u_light;
     vec3 a = abs(d);
-    int face;
-    vec2 st;
-    FACE_COORDS(d, a, face, st)
+    vec2 tile, st;
+    FACE_COORDS(d, a, tile, st)
     float major = max(a.x, max(a.y, a.z));
     st *= u_focal / major;
-    vec2 origin = vec2(float(face % ATLAS_COLUMNS), float(face / ATLAS_COLUMNS)) * float(u_map_size);
+    vec2 origin = tile * float(u_map_size);
     vec2 atlas = vec2(ATLAS_COLUMNS * u_map_size, (6 / ATLAS_COLUMNS) * u_map_size);
     vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
     vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
@@ -59,6 +63,28 @@ float shadow_factor() {
 
 #if PCF_RADIUS == 0
     return 1.0 - texture(u_map, vec3(clamp(texel, lowest, highest) / atlas, reference));
+#elif GATHER
+    // The (K - 1)^2 bilinear taps at texel +- 0.5 .. +- (R - 0.5) weigh the K texels of
+    // each axis around floor(texel) by (1 - f, 1, ..., 1, f) / (K - 1), f = fract(texel).
+    // Gather i of an axis reads its columns floor(texel) - R + 2i and the next: taken
+    // at that pair's shared edge, so no rounding can shift it a texel. GATHER is only set
+    // where the tiles' border is wider than R: the texels weighed are then all in the tile.
+    vec2 base = floor(texel);
+    vec2 f = texel - base;
+    float lit = 0.0;
+    for (int j = 0; j <= PCF_RADIUS; ++j) {
+        vec2 wy = vec2(j == 0 ? 1.0 - f.y : 1.0, j == PCF_RADIUS ? 0.0 : 1.0);  // rows base.y - R + 2j and + 1
+        if (j == PCF_RADIUS) wy.x = f.y;
+        for (int i = 0; i <= PCF_RADIUS; ++i) {
+            vec2 wx = vec2(i == 0 ? 1.0 - f.x : 1.0, i == PCF_RADIUS ? 0.0 : 1.0);
+            if (i == PCF_RADIUS) wx.x = f.x;
+            vec2 edge = base + vec2(float(2 * i - PCF_RADIUS + 1), float(2 * j - PCF_RADIUS + 1));
+            // x: (left, top), y: (right, top), z: (right, bottom), w: (left, bottom)
+            vec4 g = textureGather(u_map, edge / atlas, reference);
+            lit += wy.y * dot(g.xy, wx) + wy.x * dot(g.wz, wx);
+        }
+    }
+    return 1.0 - lit / float(4 * PCF_RADIUS * PCF_RADIUS);
 #else
     float lit = 0.0;
     for (int dy = 0; dy < 2 * PCF_RADIUS; ++dy) {

@@ -44,27 +44,12 @@ class ShadowMap:
                                    repeat_x=False, repeat_y=False)
             for name, mode in (("nearest", moderngl.NEAREST), ("linear", moderngl.LINEAR))}
         self.size = size
-        # Per face, the tile texels (x0, y0, x1, y1) that may hold a depth other than the
-        # clear value: all of a new texture (its contents are undefined).
-        self.dirty = np.tile(np.array([0, 0, size, size]), (6, 1))
 
-    def clear(self, keep: np.ndarray | None = None) -> None:
-        """Clear what the last frame drew, face by face (scissored to its rectangles),
-        and mark as drawn ``keep`` (6, 4), the rectangles this frame will draw into
-        (default: every tile whole). On llvmpipe clearing the whole atlas (24 MB at
-        1024 texels a face) costs more than the casters' fill in it."""
+    def clear(self) -> None:
+        self.fbo.viewport = (0, 0, *cube_faces.atlas_shape(self.size))
         self.fbo.depth_mask = True
         self.fbo.use()
-        full = np.array([0, 0, self.size, self.size])
-        area = np.sum((self.dirty[:, 2] - self.dirty[:, 0]) * (self.dirty[:, 3] - self.dirty[:, 1]))
-        if area > 2 * self.size ** 2:  # a third of the atlas: one clear of the whole surface is cheaper
-            self.fbo.clear(depth=1.0)
-        else:
-            for face, (x0, y0, x1, y1) in enumerate(self.dirty):
-                if x1 > x0 and y1 > y0:
-                    column, row = cube_faces.TILES[face]
-                    self.fbo.clear(depth=1.0, viewport=(column * self.size + x0, row * self.size + y0, x1 - x0, y1 - y0))
-        self.dirty = np.tile(full, (6, 1)) if keep is None else np.array(keep, int).reshape(6, 4)
+        self.fbo.clear(depth=1.0)
 
     def select_face(self, face: int, view_projections: np.ndarray) -> None:
         """Aim the framebuffer at ``face``'s tile (before ``gl_stencil.apply`` calls ``use``)."""

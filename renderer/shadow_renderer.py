@@ -243,7 +243,7 @@ class ShadowRenderer:
         gpu_triangles = 0
 
         if options.technique == "shadowmap":
-            face_view_proj, face_draws = self._prepare_shadow_map(state, options, scene_count)
+            face_view_proj = self._prepare_shadow_map(state, options)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
@@ -254,9 +254,9 @@ class ShadowRenderer:
                 face = int(state_pass.draws.split(":")[1])
                 self.shadow_map.select_face(face, face_view_proj)
                 gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
-                vao = self._scene_arrays_for(self.shadow_map.program)
-                for first, count in face_draws[face]:
-                    vao.render(moderngl.TRIANGLES, vertices=count, first=first)
+                skip = 0 if options.map_room else 3 * state.room.triangle_count  # the room's indices come first
+                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count - skip,
+                                                                       first=skip)
                 continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
@@ -387,9 +387,8 @@ class ShadowRenderer:
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
 
-    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions, scene_count: int):
-        """Make (or resize) the map, set the lookup's uniforms and clear the map; returns
-        the faces' matrices and, per face, the ``(first, count)`` index ranges to draw."""
+    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> np.ndarray:
+        """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices."""
         if self.shadow_map is None:
             self.shadow_map = ShadowMap(self.ctx, options.shadowmap_size)
         self.shadow_map.resize(options.shadowmap_size)
@@ -405,32 +404,8 @@ class ShadowRenderer:
         for name, value in uniforms.items():
             if name in program:  # a kernel's program may not use them all
                 program[name].value = value
-        if options.map_room:  # the room surrounds the light: every face sees all of it
-            self.shadow_map.clear()
-            return face_view_proj, [[(0, scene_count)]] * 6
-        # Only the casters are drawn, each into the faces its vertices' hull reaches, and
-        # only the tiles' rectangles they covered last frame are cleared: a caster falls
-        # in two or three of the six faces, and covers a part of each.
-        rects = cube_faces.caster_rects(state.light, size, [o.mesh.positions for o in state.occluders])
-        first = 3 * state.room.triangle_count  # the room's indices come first, then each caster's
-        ranges = []
-        for occluder in state.occluders:
-            ranges.append((first, 3 * occluder.mesh.triangle_count))
-            first += ranges[-1][1]
-        face_draws, keep = [], np.zeros((6, 4), int)
-        for face in range(6):
-            drawn = [k for k in range(len(ranges)) if rects[face, k, 2] > rects[face, k, 0]]
-            draws = []
-            for k in drawn:  # neighbouring casters' ranges are one draw
-                if draws and draws[-1][0] + draws[-1][1] == ranges[k][0]:
-                    draws[-1] = (draws[-1][0], draws[-1][1] + ranges[k][1])
-                else:
-                    draws.append(ranges[k])
-            face_draws.append(draws)
-            if drawn:
-                keep[face] = (*rects[face, drawn, :2].min(axis=0), *rects[face, drawn, 2:].max(axis=0))
-        self.shadow_map.clear(keep)
-        return face_view_proj, face_draws
+        self.shadow_map.clear()
+        return face_view_proj
 
     def _scene_arrays_for(self, program: moderngl.Program) -> moderngl.VertexArray:
         """A vertex array over the scene's current buffers for another program than the scene's."""

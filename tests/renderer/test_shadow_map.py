@@ -188,26 +188,3 @@ def test_changing_the_map_settings_between_frames_leaves_no_gl_error(ctx):
         renderer.release()
     assert np.array_equal(masks[0], masks[2])  # the same settings give the same verdict after a resize
     assert renderer.shadow_map is not None
-
-
-def test_caster_rectangles_hold_every_point_of_the_hull_a_face_sees():
-    """The map is cleared and drawn only inside these rectangles: they must be conservative,
-    also for hulls that cross a face's near plane (the GL clips those there)."""
-    light, size = np.array([0.3, 3.2, -0.4]), 256
-    matrices = cube_faces.face_view_projections(light, size)
-    rng = np.random.default_rng(3)
-    hulls = [light + rng.normal(size=3) * 1.5 + rng.normal(size=(20, 3)) * rng.uniform(0.1, 1.5) for _ in range(60)]
-    rects = cube_faces.caster_rects(light, size, hulls)
-    culled = 0
-    for k, vertices in enumerate(hulls):
-        points = rng.dirichlet(np.full(20, 0.3), 4000) @ vertices
-        for face in range(6):
-            clip = np.column_stack([points, np.ones(len(points))]) @ matrices[face].T
-            seen = (clip[:, 3] > 0) & np.all(np.abs(clip[:, :3]) <= clip[:, 3:], axis=1)
-            x0, y0, x1, y1 = rects[face, k]
-            culled += x1 <= x0
-            if seen.any():
-                texel = (clip[seen, :2] / clip[seen, 3:] * 0.5 + 0.5) * size
-                assert x0 <= texel[:, 0].min() and texel[:, 0].max() <= x1
-                assert y0 <= texel[:, 1].min() and texel[:, 1].max() <= y1
-    assert culled > 60  # most hulls miss most faces: the rectangles do cull

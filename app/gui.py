@@ -34,6 +34,7 @@ class GuiOptions:
     font_scale: float = 1.0
     data: str | None = None  # the localisation lab's dataset folder; None: the built-in library
     play: bool = False  # start stepping through the query run
+    localize_tab: str = "step"  # the localisation panel's tab shown first: step or evaluation
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
 
 
@@ -84,6 +85,7 @@ def _run(options: GuiOptions, started: float) -> int:
                 localize_lab = LocalizeLab()
                 localize_lab.playing = options.play
                 panels["localize"] = LocalizePanel(localize_lab, localize_area, registry, panel_width)
+                panels["localize"].show_tab(options.localize_tab)
                 localize_lab.load(options.data)
     dpg.set_primary_window("main", True)
 

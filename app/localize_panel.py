@@ -41,11 +41,15 @@ class LocalizePanel:
                 with_help(dpg.add_slider_float(label="theta_FABMAP", width=150, default_value=lab.theta_fabmap,
                                                min_value=0.0, max_value=1.0, callback=self._on_theta),
                           "theta_fabmap", LOCALIZE_HELP)
-            with dpg.tab_bar():
-                with dpg.tab(label="step through"):
+            with dpg.tab_bar() as self.tab_bar:
+                with dpg.tab(label="step through") as step_tab:
                     self._step_tab(width)
-                with dpg.tab(label="evaluation"):
+                with dpg.tab(label="evaluation") as evaluation_tab:
                     self._evaluation_tab(width)
+        self.tabs = {"step": step_tab, "evaluation": evaluation_tab}
+
+    def show_tab(self, name: str) -> None:
+        dpg.set_value(self.tab_bar, self.tabs[name])
 
     # -- layout ----------------------------------------------------------------------
     def _source_row(self) -> None:
@@ -105,6 +109,9 @@ class LocalizePanel:
                 with dpg.plot_axis(dpg.mvYAxis, label="GIST distance") as self.gist_y:
                     self.gist_line = dpg.add_line_series([], [], label="to previous frame")
                     self.gist_kept = dpg.add_scatter_series([], [], label="kept")
+                    with dpg.theme() as small_markers, dpg.theme_component(dpg.mvScatterSeries):
+                        dpg.add_theme_style(dpg.mvPlotStyleVar_MarkerSize, 2, category=dpg.mvThemeCat_Plots)
+                    dpg.bind_item_theme(self.gist_kept, small_markers)
                 self.gist_threshold = dpg.add_drag_line(vertical=False, default_value=0.0, color=(255, 80, 80, 255),
                                                         no_inputs=True)
         with_help(gist, "gist", LOCALIZE_HELP)
@@ -116,7 +123,8 @@ class LocalizePanel:
                     dpg.set_axis_limits(pr_x, 0, 1.02)
                     with dpg.plot_axis(dpg.mvYAxis, label="precision") as self.pr_y:
                         self.pr_lines = {m: dpg.add_line_series([], [], label=METHOD_LABELS[m]) for m in METHODS}
-                        self.pr_points = {m: dpg.add_scatter_series([], [], label="at theta_FABMAP") for m in METHODS}
+                        self.pr_points = {m: dpg.add_scatter_series([], [], label=f"{METHOD_LABELS[m]} at theta_FABMAP")
+                                          for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.group() as table_group:
@@ -177,7 +185,7 @@ class LocalizePanel:
                 dpg.fit_axis_data(self.route_x)
                 dpg.fit_axis_data(self.route_y)
             dpg.fit_axis_data(self.gist_x)
-            dpg.fit_axis_data(self.gist_y)
+            dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
             self._fill_table()
         dpg.set_value(self.slider, lab.index)
         answer = lab.current()

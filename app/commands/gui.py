@@ -14,6 +14,8 @@ def add_gui_arguments(parser) -> None:
                         help="run --frames frames, save what the window shows (and a .json of its state) and exit")
     parser.add_argument("--frames", type=arguments.positive_int, default=30, help="frames before the screenshot")
     parser.add_argument("--play", action="store_true", help="start stepping through the query run")
+    parser.add_argument("--localize-tab", choices=("step", "evaluation"), default="step",
+                        help="the localisation lab's tab shown first")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
                                                       "default: the built-in synthetic library")
 
@@ -29,4 +31,5 @@ def run(args) -> int:
 
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
-                              font_scale=args.font_scale, data=args.data, play=args.play))
+                              font_scale=args.font_scale, data=args.data, play=args.play,
+                              localize_tab=args.localize_tab))

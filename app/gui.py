@@ -61,7 +61,8 @@ def run(options: GuiOptions) -> int:
 
 def _run(options: GuiOptions, started: float) -> int:
     width, height = options.size
-    dpg.create_viewport(title="visilab", width=width, height=height, vsync=False)  # the labs set the pace
+    # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
+    dpg.create_viewport(title="visilab", width=width, height=height, vsync=options.screenshot is None)
     dpg.setup_dearpygui()
     dpg.show_viewport()
     dpg.render_dearpygui_frame()  # the viewport's GL context exists from here on

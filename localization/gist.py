@@ -151,17 +151,29 @@ def _lowpass(x: np.ndarray) -> np.ndarray:
     return low
 
 
-def _to_grey(image: np.ndarray) -> np.ndarray:
+_MEAN_OF_RGB = np.full((1, 3), 1 / 3, np.float32)
+
+
+def grey_of(image: np.ndarray) -> np.ndarray:
+    """The mean of R, G and B (the first three channels) as float32 (H, W).
+
+    One OpenCV pass; numpy's ``astype(float32).mean(axis=2)`` over the short last axis
+    took most of GIST's time on 960x540 frames.
+    """
     image = np.asarray(image)
     if image.ndim == 3 and image.shape[2] in (3, 4):
-        grey = image[:, :, :3].astype(np.float32).mean(axis=2)
-    elif image.ndim == 2:
-        grey = image.astype(np.float32)
-    else:
-        raise ValueError(f"image must have shape (H, W) or (H, W, 3|4), got {image.shape}")
+        return cv2.transform(np.ascontiguousarray(image[:, :, :3], dtype=np.float32), _MEAN_OF_RGB)
+    if image.ndim == 2:
+        return image.astype(np.float32)
+    raise ValueError(f"image must have shape (H, W) or (H, W, 3|4), got {image.shape}")
+
+
+def _to_grey(image: np.ndarray) -> np.ndarray:
+    image = np.asarray(image)
+    grey = grey_of(image)
     if grey.shape[0] < 2 or grey.shape[1] < 2:
         raise ValueError(f"image is too small for GIST: {grey.shape}")
-    if not np.isfinite(grey).all():
+    if image.dtype.kind == "f" and not np.isfinite(grey).all():  # integer images are always finite
         raise ValueError("image contains non-finite values")
     if grey.shape != (IMAGE_SIZE, IMAGE_SIZE):
         grey = cv2.resize(grey, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA)

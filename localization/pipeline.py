@@ -23,7 +23,7 @@ from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
 from .features import FeatureExtractor
-from .gist import IMAGE_SIZE, gist_descriptors
+from .gist import IMAGE_SIZE, gist_descriptors, grey_of
 from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["METHODS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning"]
@@ -105,11 +105,7 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
             if not skip_bad:
                 raise
             return exc
-        image = np.asarray(image)
-        if image.ndim == 3:
-            grey_f = image[:, :, :3].astype(np.float32).mean(axis=2)
-        else:
-            grey_f = image.astype(np.float32)
+        grey_f = grey_of(image)
         grey = np.clip(np.rint(grey_f), 0, 255).astype(np.uint8)
         small = cv2.resize(grey_f, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA) if with_gist else None
         return extractor(grey), small

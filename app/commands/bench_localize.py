@@ -1,12 +1,8 @@
-"""``visilab bench localize``: stage timings and Gardens Point accuracy of the localisation lab.
-
-The lead wires ``register_bench`` into ``visilab bench``; until then run it with
-``python -m app.commands.bench_localize [--json FILE] [--data DIR]``.
-"""
+"""``visilab bench localize``: stage timings and Gardens Point accuracy of the localisation lab
+(``register_bench`` adds it to ``visilab bench``)."""
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 from app.commands.arguments import positive_int, writable_file
@@ -34,20 +30,3 @@ def run_bench_localize(args) -> int:
     run_bench(args.data, args.json, n_words=args.words, quick=args.quick)
     print(f"wrote {args.json}")
     return 0
-
-
-def _main(argv=None) -> int:
-    from app.cli import OneLineParser
-
-    parser = OneLineParser(prog="visilab bench")
-    register_bench(parser.add_subparsers(dest="bench", metavar="BENCH", parser_class=OneLineParser))
-    args = parser.parse_args(["localize", *(sys.argv[1:] if argv is None else argv)])
-    try:
-        return args.run(args)
-    except (ValueError, OSError) as exc:
-        print(f"visilab bench localize: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(_main())

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from localization.distinct import consecutive_distances, select_distinct
-from localization.evaluation import DEFAULT_THRESHOLDS, pr_table
+from localization.evaluation import DEFAULT_THRESHOLDS, correctness, pr_table, summarize
 from localization.pipeline import METHODS
 from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
 from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
@@ -36,8 +36,9 @@ class MethodView:
     def __init__(self, study: Study, method: str, tolerance: float):
         self.results = study.methods[method]
         self.localizations = study.localizations(method)
-        self.correct, self.in_map = study.correctness(method, tolerance)
-        self.evaluation = study.evaluate(method, tolerance)
+        # Scored once here; Study.evaluate would rebuild the localizations and their scores.
+        self.correct, self.in_map = correctness(self.results.localizer, study.queries, self.localizations, tolerance)
+        self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
 
     def operating_point(self, theta: float) -> dict:
         """Recall and precision when queries below ``theta`` are declared "not in the map"."""

@@ -18,7 +18,7 @@ import numpy as np
 
 from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
-from .evaluation import Evaluation, correctness, summarize
+from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, summarize
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
@@ -66,9 +66,9 @@ class Study:
     def correctness(self, method: str, tolerance: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
         return correctness(self.methods[method].localizer, self.queries, self.localizations(method), tolerance)
 
-    def evaluate(self, method: str, tolerance: float = 0.4) -> Evaluation:
+    def evaluate(self, method: str, tolerance: float = 0.4, thresholds=DEFAULT_THRESHOLDS) -> Evaluation:
         correct, in_map = self.correctness(method, tolerance)
-        return summarize(self.methods[method].best_probability, correct, in_map)
+        return summarize(self.methods[method].best_probability, correct, in_map, thresholds)
 
 
 def dataset_traversals(folder) -> tuple[Traversal, Traversal]:

@@ -195,15 +195,13 @@ def run_localize(args) -> int:
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
-    from localization import plot_pr, summarize
+    from localization import plot_pr
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
 
     study, _ = _default_study(args.no_progress)
-    evaluations = {}
-    for method, results in study.methods.items():
-        correct, in_map = study.correctness(method, args.tolerance)
-        evaluations[method] = summarize(results.best_probability, correct, in_map, args.thresholds or DEFAULT_THRESHOLDS)
+    evaluations = {method: study.evaluate(method, args.tolerance, args.thresholds or DEFAULT_THRESHOLDS)
+                   for method in study.methods}
     labels = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
     print(f"built-in library, {len(study.queries)} queries, tolerance {args.tolerance:g} m "
           f"(places: {', '.join(f'{labels[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")

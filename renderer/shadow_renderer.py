@@ -138,7 +138,7 @@ class ShadowRenderer:
         self.size = size
         self.target = gl_stencil.StencilFramebuffer(ctx, size)
         self.scene_program = ctx.program(vertex_shader=assets.read_text("shaders/scene.vert.glsl"),
-                                         fragment_shader=assets.read_text("shaders/scene.frag.glsl"))
+                                         fragment_shader=assets.read_shader("scene.frag.glsl"))
         self.flat_program = ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
                                         fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
         self._gpu_program = ctx.program(vertex_shader=assets.read_text("shaders/volume.vert.glsl"),
@@ -381,7 +381,7 @@ class ShadowRenderer:
                   and (self.ctx.version_code >= 400 or "GL_ARB_gpu_shader5" in self.ctx.extensions))
         program = self._shadowmap_programs.get((pcf, gather))
         if program is None:
-            source = assets.read_text("shaders/scene_shadowmap.frag.glsl").replace(
+            source = assets.read_shader("scene_shadowmap.frag.glsl").replace(
                 "#version 330\n", "#version 330\n" + ("#extension GL_ARB_gpu_shader5 : require\n" if gather else "") +
                 f"#define PCF_RADIUS {(pcf - 1) // 2}\n#define GATHER {int(gather)}\n"
                 f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n{cube_faces.glsl_face_coords()}", 1)

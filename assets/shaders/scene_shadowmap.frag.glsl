@@ -31,7 +31,7 @@ in vec3 v_normal;
 in vec4 v_color;
 out vec4 f_color;
 
-const float AMBIENT = 0.2;
+#include "lighting.glsl"
 
 // The window depth a face's projection gives a point at this distance along its axis.
 float window_depth(float distance) {
@@ -99,18 +99,7 @@ float shadow_factor() {
 
 void main() {
     float shadow = shadow_factor();
-    vec3 base = v_color.rgb;
-    vec3 cell = floor(v_position + 0.5);
-    float checker = mod(cell.x + cell.y + cell.z, 2.0);
-    base *= 1.0 - 0.18 * v_color.a * checker;
-
-    vec3 ambient = AMBIENT * base;
-    vec3 n = normalize(v_normal);
-    vec3 to_light = u_light - v_position;
-    vec3 l = normalize(to_light);
-    float diffuse = max(dot(n, l), 0.0);
-    vec3 h = normalize(l + normalize(u_eye - v_position));
-    float specular = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), 48.0) : 0.0;
-    float attenuation = 1.0 / (1.0 + 0.008 * dot(to_light, to_light));
-    f_color = vec4(ambient + (1.0 - shadow) * attenuation * (0.9 * diffuse * base + 0.35 * vec3(specular)), 1.0 - shadow);
+    vec3 base = surface_color(v_color, v_position);
+    vec3 light = direct_light(base, v_position, v_normal, u_light, u_eye);
+    f_color = vec4(AMBIENT * base + (1.0 - shadow) * light, 1.0 - shadow);
 }

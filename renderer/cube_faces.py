@@ -55,6 +55,24 @@ def face_view_projections(light, size: int) -> np.ndarray:
     return np.stack([proj @ look_at(light, light + d, up) for d, up in zip(_DIRECTIONS, _UPS)])
 
 
+def frustum_planes(view_projections: np.ndarray) -> np.ndarray:
+    """The six planes of each face's view, shape (faces, 6, 4): ``plane @ (p, 1) >= 0``
+    inside, normals of unit length (Gribb & Hartmann: the matrix' last row plus or
+    minus each of the others)."""
+    m = np.asarray(view_projections, float)
+    planes = np.concatenate([m[:, 3:4] + m[:, :3], m[:, 3:4] - m[:, :3]], axis=1)
+    return planes / np.linalg.norm(planes[..., :3], axis=-1, keepdims=True)
+
+
+def faces_seeing_spheres(planes: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Which faces' views each sphere may reach, shape (faces, N) bool: False only for a
+    sphere wholly outside one of the face's ``frustum_planes``, so a caster need not be
+    drawn into that face's tile (conservative: a sphere near a frustum corner may be
+    drawn for nothing)."""
+    centres = np.column_stack([np.asarray(centres, float), np.ones(len(centres))])
+    return np.all(planes @ centres.T >= -np.asarray(radii, float), axis=1)
+
+
 def focal(size: int) -> float:
     """The faces' projection scale ``1 / tan(fov / 2)``: the inner share of a tile."""
     return (size - 2 * border_texels(size)) / size

@@ -78,18 +78,19 @@ def volume_pass(method: str, depth_clamp: bool) -> Pass:
 
 
 def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str] = frozenset(),
-                 depth_clamp: bool = False, map_room: bool = False) -> list[Pass]:
+                 depth_clamp: bool = False, map_room: bool = False, map_front_faces_only: bool = False) -> list[Pass]:
     """The passes of one frame.
 
     ``methods_used`` is the set of counting methods some occluder uses this frame
-    (``{"zpass"}``, ``{"zfail"}`` or both for ``auto``).
+    (``{"zpass"}``, ``{"zfail"}`` or both for ``auto``); ``map_room`` and
+    ``map_front_faces_only`` are :func:`shadow_map_passes`'.
     """
     if technique not in TECHNIQUES:
         raise ValueError(f"unknown technique {technique!r}: use {', '.join(TECHNIQUES)}")
     if technique == "none":
         passes = [Pass("lit scene", "scene", "draw the scene fully lit, no shadows")]
     elif technique == "shadowmap":
-        passes = shadow_map_passes(map_room)
+        passes = shadow_map_passes(map_room, map_front_faces_only)
     else:
         passes = [Pass("ambient", "scene", "lay down depth and the ambient colour everywhere", shading="ambient")]
         passes += [volume_pass(method, depth_clamp) for method in ("zpass", "zfail") if method in methods_used]
@@ -107,12 +108,17 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
     return passes
 
 
-def shadow_map_passes(map_room: bool = False) -> list[Pass]:
+def shadow_map_passes(map_room: bool = False, front_faces_only: bool = False) -> list[Pass]:
     """Shadow mapping for a point light: six depth-only views from the light, then the eye's.
 
     The faces draw the casters only, unless ``map_room``: the room is convex around the
     light, so it can never shadow anything in it, and leaving it out of the map saves
     most of the map's fill (and its walls' acne; ``map_room`` puts both back).
+
+    ``front_faces_only`` culls the back faces in the map: from a light outside every
+    caster, the first surface of a closed caster along any ray is a front face, so the
+    back faces cannot change the map, and they are half its fill. Open casters, or a
+    light inside one, need both sides.
 
     The lit pass also writes the share of light the map lets through into the colour's
     alpha; that is read back as the frame's shadow mask (the map's verdict, not the
@@ -120,8 +126,10 @@ def shadow_map_passes(map_room: bool = False) -> list[Pass]:
     """
     faces = [Pass(f"shadow map {name}", f"shadowmap_face:{k}",
                   f"from the light looking along {name}: keep the depth of the nearest "
-                  f"{'surface' if map_room else 'caster'} in that face's tile",
-                  target="shadow map", color_write=False, cull="none", shading="depth")
+                  f"{'surface' if map_room else 'caster'} in that face's tile"
+                  + (" (front faces: the nearest surface of a closed caster is one)" if front_faces_only
+                     else " (both sides: an open caster's back faces occlude too)"),
+                  target="shadow map", color_write=False, cull="back" if front_faces_only else "none", shading="depth")
              for k, name in enumerate(CUBE_FACES)]
     return faces + [
         Pass("lit (shadow map)", "scene",

@@ -130,6 +130,13 @@ def choose_methods(technique: str, state: SceneState, camera: Camera, aspect: fl
             for o in state.occluders}
 
 
+def map_front_faces_only(state: SceneState) -> bool:
+    """Whether the shadow map may cull back faces (``passes.shadow_map_passes``): every
+    caster closed (a two-sided shell is) and the light outside each one's bounding sphere."""
+    return all(o.connectivity.closed and np.linalg.norm(state.light - o.centre) > o.bounding_radius
+               for o in state.occluders)
+
+
 class ShadowRenderer:
     """Offscreen renderer of the lab's frame at a fixed size."""
 
@@ -185,7 +192,7 @@ class ShadowRenderer:
 
     def _upload_scene(self, state: SceneState) -> tuple[moderngl.VertexArray, int]:
         parts, indices, base = [], [], 0
-        for mesh, rgba in [(state.room, ROOM_COLOR)] + [(o.mesh, (*o.color, 0.0)) for o in state.occluders]:
+        for mesh, rgba in [(o.mesh, (*o.color, 0.0)) for o in state.occluders] + [(state.room, ROOM_COLOR)]:
             colors = np.broadcast_to(np.asarray(rgba, np.float64), (len(mesh.positions), 4))
             parts.append(np.column_stack([mesh.positions, mesh.normals, colors]))
             indices.append(mesh.triangles + base)
@@ -234,7 +241,7 @@ class ShadowRenderer:
         build_ms = (time.perf_counter() - started) * 1e3
 
         passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp,
-                              map_room=options.map_room)
+                              map_room=options.map_room, map_front_faces_only=map_front_faces_only(state))
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
         if gpu_volumes:
@@ -246,6 +253,7 @@ class ShadowRenderer:
 
         if options.technique == "shadowmap":
             face_view_proj = self._prepare_shadow_map(state, options)
+            map_draws = self._shadow_map_draws(state, self._faces_cache[2], options.map_room)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
@@ -256,9 +264,8 @@ class ShadowRenderer:
                 face = int(state_pass.draws.split(":")[1])
                 self.shadow_map.select_face(face, face_view_proj)
                 gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
-                skip = 0 if options.map_room else 3 * state.room.triangle_count  # the room's indices come first
-                self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=scene_count - skip,
-                                                                       first=skip)
+                for first, count in map_draws[face]:
+                    self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=count, first=first)
                 continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
@@ -339,11 +346,11 @@ class ShadowRenderer:
         kept while the scene's meshes stay the same; each frame only the vertices (which
         the scene pass uploads anyway) change: no per-frame CPU work for the volumes.
         """
-        key = (len(state.room.positions),) + tuple((id(o.mesh.triangles), len(o.mesh.positions)) for o in state.occluders)
+        key = tuple((id(o.mesh.triangles), len(o.mesh.positions)) for o in state.occluders)
         if self._adjacency is None or self._adjacency[0] != key:
             if self._adjacency is not None:
                 self._adjacency[2].release()
-            indices, ranges, base, first = [], [], len(state.room.positions), 0
+            indices, ranges, base, first = [], [], 0, 0  # the casters' vertices come first
             for occluder in state.occluders:
                 index = adjacency_indices(occluder.mesh.triangles, occluder.connectivity).reshape(-1) + base
                 indices.append(index)
@@ -384,7 +391,8 @@ class ShadowRenderer:
             source = assets.read_shader("scene_shadowmap.frag.glsl").replace(
                 "#version 330\n", "#version 330\n" + ("#extension GL_ARB_gpu_shader5 : require\n" if gather else "") +
                 f"#define PCF_RADIUS {(pcf - 1) // 2}\n#define GATHER {int(gather)}\n"
-                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n{cube_faces.glsl_face_coords()}", 1)
+                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n#define MAP_NEAR {cube_faces.NEAR!r}\n#define MAP_FAR {cube_faces.FAR!r}\n"
+                f"{cube_faces.glsl_face_coords()}", 1)
             program = self._shadowmap_programs[pcf, gather] = self.ctx.program(
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
@@ -397,17 +405,33 @@ class ShadowRenderer:
         size = self.shadow_map.size
         key = (tuple(state.light), size)
         if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
-            self._faces_cache = (key, cube_faces.face_view_projections(state.light, size))
+            matrices = cube_faces.face_view_projections(state.light, size)
+            self._faces_cache = (key, matrices, cube_faces.frustum_planes(matrices))
         face_view_proj = self._faces_cache[1]
         program = self._shadowmap_program(options.pcf, options.shadowmap_size)
         uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
-                    "u_texel_angle": 2.0 / (size - 2 * cube_faces.border_texels(size)), "u_near": cube_faces.NEAR,
-                    "u_far": cube_faces.FAR, "u_bias": options.bias, "u_slope_bias": options.slope_bias}
+                    "u_bias": options.bias,
+                    # the slope bias is in texels (2 / inner texels: a texel's size at unit distance), wider with PCF
+                    "u_slope_scale": options.slope_bias * 2.0 / (size - 2 * cube_faces.border_texels(size)) * ((options.pcf + 1) // 2)}
         for name, value in uniforms.items():
             if name in program:  # a kernel's program may not use them all
                 program[name].value = value
         self.shadow_map.clear()
         return face_view_proj
+
+    @staticmethod
+    def _shadow_map_draws(state: SceneState, face_planes: np.ndarray, map_room: bool) -> list[list[tuple[int, int]]]:
+        """Per face, the (first index, index count) ranges of the scene to draw into its tile:
+        the room if asked, and each caster whose bounding sphere reaches the face's view
+        (a caster beside the light is in one to three faces of six)."""
+        ranges, first = [], 0
+        for occluder in state.occluders:
+            ranges.append((first, 3 * occluder.mesh.triangle_count))
+            first += 3 * occluder.mesh.triangle_count
+        seen = cube_faces.faces_seeing_spheres(face_planes, np.array([o.centre for o in state.occluders]),
+                                               np.array([o.bounding_radius for o in state.occluders]))
+        room = [(first, 3 * state.room.triangle_count)] if map_room else []  # the room's indices come last
+        return [room + [r for r, visible in zip(ranges, seen[face]) if visible] for face in range(len(face_planes))]
 
     def _scene_arrays_for(self, program: moderngl.Program) -> moderngl.VertexArray:
         """A vertex array over the scene's current buffers for another program than the scene's."""

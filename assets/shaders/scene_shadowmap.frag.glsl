@@ -21,11 +21,8 @@ uniform sampler2DShadow u_map; // depth atlas: six tiles of u_map_size texels, A
 // arrays and integer division.
 uniform float u_focal;         // the faces' projection scale: 1 / tan(half field of view)
 uniform int u_map_size;        // texels a tile side
-uniform float u_texel_angle;   // 2 / texels over the 90-degree face: a texel's size at unit distance
-uniform float u_near;
-uniform float u_far;
 uniform float u_bias;          // constant bias, metres
-uniform float u_slope_bias;    // times a texel's world size times tan(angle of incidence)
+uniform float u_slope_scale;   // slope bias x a texel's size at unit distance x (1 + PCF radius)
 in vec3 v_position;
 in vec3 v_normal;
 in vec4 v_color;
@@ -33,10 +30,16 @@ out vec4 f_color;
 
 #include "lighting.glsl"
 
+// Every division and root here runs per pixel, and on llvmpipe they are a good part
+// of this pass: the faces' near and far planes are constants (MAP_NEAR, MAP_FAR, set
+// when the program is built), so the window depth takes one division.
+const float DEPTH_OFFSET = 0.5 * (MAP_FAR + MAP_NEAR) / (MAP_FAR - MAP_NEAR) + 0.5;
+const float DEPTH_SCALE = MAP_FAR * MAP_NEAR / (MAP_FAR - MAP_NEAR);
+const float MAX_TANGENT = 19.975;  // tan(acos(0.05)): the slope bias stops growing at 87 degrees
+
 // The window depth a face's projection gives a point at this distance along its axis.
 float window_depth(float distance) {
-    float ndc = (u_far + u_near) / (u_far - u_near) - 2.0 * u_far * u_near / ((u_far - u_near) * distance);
-    return 0.5 * ndc + 0.5;
+    return DEPTH_OFFSET - DEPTH_SCALE / distance;
 }
 
 // Share of the PCF taps around this point that the map says are shadowed.
@@ -47,23 +50,24 @@ float shadow_factor() {
     FACE_COORDS(d, a, tile, st)
     float major = max(a.x, max(a.y, a.z));
     st *= u_focal / major;
-    vec2 origin = tile * float(u_map_size);
-    vec2 atlas = vec2(ATLAS_COLUMNS * u_map_size, (6 / ATLAS_COLUMNS) * u_map_size);
-    vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
-    vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
 
     // Slope-scaled bias: where the light grazes a surface one texel spans a long run
     // of distances. The shading normal stands for the surface's slope (the triangle's
     // own, from dFdx/dFdy, costs a third of this pass on llvmpipe).
-    vec3 n = normalize(v_normal);
-    float cosine = clamp(abs(dot(n, d)) / length(d), 0.05, 1.0);
-    float tangent = sqrt(1.0 - cosine * cosine) / cosine;
-    float receiver = major - u_bias - u_slope_bias * major * u_texel_angle * tangent * float(1 + PCF_RADIUS);
-    float reference = window_depth(max(receiver, u_near));
+    // tan(incidence) = |d x n| / |d . n| = sqrt(|d|^2 |n|^2 - (d . n)^2) / |d . n|: one root, one division.
+    float dn = abs(dot(d, v_normal));
+    float tangent = min(sqrt(max(dot(d, d) * dot(v_normal, v_normal) - dn * dn, 0.0)) / max(dn, 1e-9), MAX_TANGENT);
+    float receiver = major * (1.0 - u_slope_scale * tangent) - u_bias;
+    float reference = window_depth(max(receiver, MAP_NEAR));
 
 #if PCF_RADIUS == 0
-    return 1.0 - texture(u_map, vec3(clamp(texel, lowest, highest) / atlas, reference));
-#elif GATHER
+    // |st| < u_focal < 1: the texel is inside the tile's 90-degree part, no clamp needed.
+    return 1.0 - texture(u_map, vec3((tile + 0.5 + 0.5 * st) / vec2(ATLAS_COLUMNS, 6 / ATLAS_COLUMNS), reference));
+#else
+    vec2 origin = tile * float(u_map_size);
+    vec2 atlas = vec2(ATLAS_COLUMNS * u_map_size, (6 / ATLAS_COLUMNS) * u_map_size);
+    vec2 texel = origin + (st * 0.5 + 0.5) * float(u_map_size);  // continuous, in atlas texels
+#if GATHER
     // The (K - 1)^2 bilinear taps at texel +- 0.5 .. +- (R - 0.5) weigh the K texels of
     // each axis around floor(texel) by (1 - f, 1, ..., 1, f) / (K - 1), f = fract(texel).
     // Gather i of an axis reads its columns floor(texel) - R + 2i and the next: taken
@@ -86,6 +90,7 @@ float shadow_factor() {
     }
     return 1.0 - lit / float(4 * PCF_RADIUS * PCF_RADIUS);
 #else
+    vec2 lowest = origin + 0.5, highest = origin + float(u_map_size) - 0.5;
     float lit = 0.0;
     for (int dy = 0; dy < 2 * PCF_RADIUS; ++dy) {
         for (int dx = 0; dx < 2 * PCF_RADIUS; ++dx) {
@@ -94,6 +99,7 @@ float shadow_factor() {
         }
     }
     return 1.0 - lit / float(4 * PCF_RADIUS * PCF_RADIUS);
+#endif
 #endif
 }
 

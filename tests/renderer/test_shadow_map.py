@@ -3,6 +3,7 @@ rays cast to the light on the CPU, and the classic failures made visible."""
 import numpy as np
 import pytest
 
+import assets
 from app.cli import main
 from renderer import cube_faces
 from renderer.camera import Camera, preset_camera
@@ -10,7 +11,9 @@ from renderer.dump import load_dump
 from renderer.passes import frame_passes
 from renderer.raycast import boundary_mask, shadowed, unproject
 from renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from renderer import shadow_renderer
+from renderer.obj import load_obj
+from renderer.shadow_renderer import RenderOptions, ShadowRenderer, map_front_faces_only
 
 SIZE = (160, 120)
 PRECISION = 16
@@ -68,6 +71,28 @@ def test_unfolded_cross_places_the_six_inner_faces():
     assert np.isnan(cross[0, 0])
 
 
+def test_a_sphere_is_drawn_into_every_face_it_reaches():
+    """The per-face caster culling may draw too much, never too little: any point of a
+    sphere that lands in a face's view makes that face draw the sphere."""
+    light = np.array([0.3, 3.2, -0.4])
+    matrices = cube_faces.face_view_projections(light, 128)
+    planes = cube_faces.frustum_planes(matrices)
+    rng = np.random.default_rng(4)
+    centres = light + rng.uniform(-4, 4, size=(300, 3))
+    radii = rng.uniform(0.1, 1.5, size=300)
+    seen = cube_faces.faces_seeing_spheres(planes, centres, radii)
+    inside = rng.normal(size=(300, 64, 3))
+    inside *= (rng.uniform(0, 1, size=(300, 64, 1)) ** (1 / 3)) / np.linalg.norm(inside, axis=-1, keepdims=True)
+    points = centres[:, None] + radii[:, None, None] * inside
+    for face, m in enumerate(matrices):
+        clip = np.concatenate([points, np.ones((300, 64, 1))], axis=-1) @ m.T
+        in_view = np.all(np.abs(clip[..., :3]) <= clip[..., 3:], axis=-1).any(axis=1)
+        assert np.all(seen[face][in_view])
+    assert 0.2 < seen.mean() < 0.8  # and it does cull
+    ahead = cube_faces.faces_seeing_spheres(planes, light[None] + [[0, 0, 3.0]], np.array([0.5]))[:, 0]
+    assert ahead.tolist() == [False, False, False, False, True, False]  # +z only
+
+
 def test_shadow_map_frame_is_six_depth_faces_then_the_lit_pass():
     assert "caster" in frame_passes("shadowmap", set())[0].purpose
     assert "surface" in frame_passes("shadowmap", set(), map_room=True)[0].purpose
@@ -77,6 +102,8 @@ def test_shadow_map_frame_is_six_depth_faces_then_the_lit_pass():
     assert all(p.depth_write and not p.color_write and p.cull == "none" and p.stencil_func is None for p in faces)
     assert [p.name for p in passes[6:]] == ["lit (shadow map)", "light"]
     assert all(p.stencil_func is None for p in passes)
+    closed = frame_passes("shadowmap", set(), map_front_faces_only=True)
+    assert all(p.cull == "back" for p in closed if p.target == "shadow map")
 
 
 def test_bad_map_settings_are_refused():
@@ -117,8 +144,8 @@ def render(lab, t, camera, **options):
 
 
 # The bar is 99% of the pixels off shadow boundaries (both the map's and the ray
-# cast's), not the volumes' 99.5%: a map of 1024 texels a face resolves the shadow's
-# outline to a texel, and the bias moves it a little (measured: >= 99.9% here).
+# cast's), not the volumes' 99.5%: the default map (512 texels a face) resolves the
+# shadow's outline to a texel, and the bias moves it a little (measured: >= 99.9% here).
 @pytest.mark.parametrize("t", (0.0, 2.5, 7.0))
 @pytest.mark.parametrize("camera", ["overview", "inside", LOW, HIGH], ids=["overview", "inside", "low", "high"])
 def test_shadow_map_agrees_with_ray_casting(lab, t, camera):
@@ -172,6 +199,35 @@ def test_shadowmap_dump_keeps_the_contract(tmp_path, gl_context):
     shadow = fields["shadow"][geometry]
     judged = ~boundary_mask(fields["shadow"])[geometry]
     assert np.mean(truth[judged] == shadow[judged]) >= 0.99
+
+
+@pytest.mark.parametrize("mesh", ["tori", "open_box"])
+def test_culling_back_faces_leaves_the_map_as_it_was(ctx, monkeypatch, mesh):
+    """From outside a closed caster (or a two-sided shell) the light meets a front face
+    first: the map drawn without back faces is the map drawn with them."""
+    scene = Scene(PRECISION) if mesh == "tori" else Scene(PRECISION, load_obj(assets.path(f"meshes/{mesh}.obj")))
+    state = scene.at(2.5)
+    assert map_front_faces_only(state)
+    renderer = ShadowRenderer(ctx, (64, 48))
+    try:
+        maps = []
+        for front_only in (True, False):
+            monkeypatch.setattr(shadow_renderer, "map_front_faces_only", lambda state, value=front_only: value)
+            renderer.render(state, preset_camera("overview", scene, state), RenderOptions("shadowmap"), read="none")
+            maps.append(renderer.shadow_map.read())
+    finally:
+        renderer.release()
+    culled, both = maps
+    assert np.array_equal(culled < 1e5, both < 1e5)
+    assert np.abs(culled - both)[both < 1e5].max() < 1e-3  # metres; coincident shell sides differ in rounding
+
+
+def test_open_casters_and_a_light_inside_one_keep_both_sides_in_the_map():
+    single = Scene(PRECISION, load_obj(assets.path("meshes/open_box.obj")), single_sided=True)
+    assert not map_front_faces_only(single.at(0.0))
+    tori = Scene(PRECISION)
+    inside = tori.at(0.0, light=tori.tube_centre_point(0, 0.0, 0.0))
+    assert not map_front_faces_only(inside)
 
 
 def test_changing_the_map_settings_between_frames_leaves_no_gl_error(ctx):

@@ -57,10 +57,10 @@ class RenderLab:
     speed: float = 1.0
     paused: bool = False
     light: np.ndarray = field(default_factory=lambda: DEFAULT_LIGHT.copy())
-    shadowmap_size: int = 1024
-    bias: float = 0.01
-    slope_bias: float = 1.0
-    pcf: int = 3
+    shadowmap_size: int = RenderOptions.shadowmap_size
+    bias: float = RenderOptions.bias
+    slope_bias: float = RenderOptions.slope_bias
+    pcf: int = RenderOptions.pcf
     volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
     mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
     compare: bool = False  # shadow volumes and the shadow map side by side

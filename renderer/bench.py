@@ -20,7 +20,7 @@ from renderer.shadow_renderer import RenderOptions, ShadowRenderer
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0
 # Shadow-map settings measured beside the default one: (texels a face, PCF kernel).
-SHADOWMAP_SWEEP = ((256, 3), (512, 1), (512, 3), (1024, 1))
+SHADOWMAP_SWEEP = ((256, 1), (512, 3), (1024, 1), (1024, 3))
 
 
 def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, precision: int = 24) -> dict:

@@ -53,10 +53,10 @@ class RenderOptions:
     caps: bool = True
     overlays: frozenset = frozenset()
     depth_clamp: bool = False
-    shadowmap_size: int = 1024
+    shadowmap_size: int = 512
     bias: float = 0.01
-    slope_bias: float = 1.0
-    pcf: int = 3
+    slope_bias: float = 0.7
+    pcf: int = 1
     map_room: bool = False
     volumes: str = "cpu"
 

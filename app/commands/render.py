@@ -7,7 +7,7 @@ import os
 from app.commands import arguments
 from renderer.passes import TECHNIQUES
 from renderer.camera import PRESETS
-from renderer.shadow_renderer import OVERLAYS, PCF_KERNELS
+from renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
 
 
 def overlay_list(text: str) -> frozenset:
@@ -39,23 +39,23 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
                         help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
-    shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=1024, metavar="N",
-                            help="texels a cube face (16..4096, default 1024)")
-    shadow_map.add_argument("--bias", type=arguments.finite_float, default=0.01, metavar="B",
-                            help="constant depth bias in metres (default 0.01; 0 shows shadow acne)")
-    shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=1.0, metavar="S",
-                            help="slope-scaled bias in texels x tan(incidence) (default 1; 0 shows acne at grazing light)")
+    defaults = RenderOptions()
+    shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=defaults.shadowmap_size, metavar="N",
+                            help=f"texels a cube face (16..4096, default {defaults.shadowmap_size})")
+    shadow_map.add_argument("--bias", type=arguments.finite_float, default=defaults.bias, metavar="B",
+                            help=f"constant depth bias in metres (default {defaults.bias:g}; 0 shows shadow acne)")
+    shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=defaults.slope_bias, metavar="S",
+                            help=f"slope-scaled bias in texels x tan(incidence) (default {defaults.slope_bias:g}; "
+                                 "0 shows acne at grazing light)")
     shadow_map.add_argument("--map-room", action="store_true",
                             help="draw the room into the map too (by default only the casters: the room cannot shadow "
                                  "itself); its walls then show acne without bias")
-    shadow_map.add_argument("--pcf", type=int, choices=PCF_KERNELS, default=3, metavar="K",
-                            help="percentage-closer filtering over KxK texels: 1 (off), 3, 5 or 7 (default 3)")
+    shadow_map.add_argument("--pcf", type=int, choices=PCF_KERNELS, default=defaults.pcf, metavar="K",
+                            help=f"percentage-closer filtering over KxK texels: 1 (off), 3, 5 or 7 (default {defaults.pcf})")
 
 
 def render_options(args):
     """The ``RenderOptions`` the shared scene options describe."""
-    from renderer.shadow_renderer import RenderOptions
-
     return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
                          shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf,
                          map_room=args.map_room, volumes=args.volumes)

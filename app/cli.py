@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 
 from app.commands import COMMAND_MODULES
@@ -23,6 +24,25 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(USAGE_ERROR, f"{self.prog}: error: {message}\n")
 
 
+# A value such as "-7,1.2,3" (a point): argparse takes anything that starts with "-"
+# for an option unless it is one plain number.
+_LEADING_MINUS_NUMBER = re.compile(r"-\.?\d")
+
+
+def glue_negative_values(argv: list[str]) -> list[str]:
+    """``--camera -7,1.2,3`` as ``--camera=-7,1.2,3``, which argparse reads as meant."""
+    glued, i = [], 0
+    while i < len(argv):
+        if (argv[i].startswith("--") and "=" not in argv[i] and i + 1 < len(argv)
+                and _LEADING_MINUS_NUMBER.match(argv[i + 1])):
+            glued.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            glued.append(argv[i])
+            i += 1
+    return glued
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="visilab", description=__doc__.splitlines()[0])
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
@@ -33,7 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    argv = sys.argv[1:] if argv is None else argv
+    argv = glue_negative_values(sys.argv[1:] if argv is None else argv)
     # No command opens the study app, as a desktop user expects.
     args = parser.parse_args(argv or ["gui"])
     try:

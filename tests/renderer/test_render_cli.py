@@ -39,6 +39,17 @@ def test_the_dump_matrices_are_the_ones_used(tmp_path, gl_context):
     assert marker.min() > 200 and fields["color"][:20].max() < 200  # top row first: the marker is not up there
 
 
+def test_a_point_with_a_leading_minus_is_read_as_a_value(tmp_path, gl_context):
+    dump = tmp_path / "frame.npz"
+    status = main(["render", "--size", "80x60", "--camera", "-7,1.2,3", "--light", "-0.5,3,0", "--time", "-1",
+                   "--no-info", "--out", str(tmp_path / "f.png"), "--dump", str(dump)])
+    assert status == 0
+    fields = load_dump(dump)
+    assert np.allclose(fields["light"], (-0.5, 3, 0))
+    eye = -np.linalg.inv(fields["view"][:3, :3]) @ fields["view"][:3, 3]
+    assert np.allclose(eye, (-7, 1.2, 3), atol=1e-5)
+
+
 def test_no_caps_and_none_are_recorded(tmp_path, gl_context):
     for technique, extra, caps in (("zfail", ["--no-caps"], False), ("none", [], False), ("zpass", [], False)):
         dump = tmp_path / f"{technique}.npz"

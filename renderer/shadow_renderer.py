@@ -191,6 +191,7 @@ class ShadowRenderer:
         return self._arrays[name]
 
     def _upload_scene(self, state: SceneState) -> tuple[moderngl.VertexArray, int]:
+        # The casters first: drawn before the room, early depth rejects the room behind them.
         parts, indices, base = [], [], 0
         for mesh, rgba in [(o.mesh, (*o.color, 0.0)) for o in state.occluders] + [(state.room, ROOM_COLOR)]:
             colors = np.broadcast_to(np.asarray(rgba, np.float64), (len(mesh.positions), 4))
@@ -252,8 +253,8 @@ class ShadowRenderer:
         gpu_triangles = 0
 
         if options.technique == "shadowmap":
-            face_view_proj = self._prepare_shadow_map(state, options)
-            map_draws = self._shadow_map_draws(state, self._faces_cache[2], options.map_room)
+            face_view_proj, face_planes = self._prepare_shadow_map(state, options)
+            map_draws = self._shadow_map_draws(state, face_planes, options.map_room)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
@@ -264,8 +265,9 @@ class ShadowRenderer:
                 face = int(state_pass.draws.split(":")[1])
                 self.shadow_map.select_face(face, face_view_proj)
                 gl_stencil.apply(self.ctx, self.shadow_map.fbo, state_pass)
+                depth_only = self._scene_arrays_for(self.shadow_map.program)
                 for first, count in map_draws[face]:
-                    self._scene_arrays_for(self.shadow_map.program).render(moderngl.TRIANGLES, vertices=count, first=first)
+                    depth_only.render(moderngl.TRIANGLES, vertices=count, first=first)
                 continue
             gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             if state_pass.draws == "scene" and state_pass.shading == "shadowmap":
@@ -391,14 +393,15 @@ class ShadowRenderer:
             source = assets.read_shader("scene_shadowmap.frag.glsl").replace(
                 "#version 330\n", "#version 330\n" + ("#extension GL_ARB_gpu_shader5 : require\n" if gather else "") +
                 f"#define PCF_RADIUS {(pcf - 1) // 2}\n#define GATHER {int(gather)}\n"
-                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n#define MAP_NEAR {cube_faces.NEAR!r}\n#define MAP_FAR {cube_faces.FAR!r}\n"
-                f"{cube_faces.glsl_face_coords()}", 1)
+                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n"
+                f"#define MAP_NEAR {cube_faces.NEAR!r}\n#define MAP_FAR {cube_faces.FAR!r}\n{cube_faces.glsl_face_coords()}", 1)
             program = self._shadowmap_programs[pcf, gather] = self.ctx.program(
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
 
     def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> np.ndarray:
-        """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices."""
+        """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices
+        and their frustum planes."""
         if self.shadow_map is None:
             self.shadow_map = ShadowMap(self.ctx, options.shadowmap_size)
         self.shadow_map.resize(options.shadowmap_size)
@@ -407,17 +410,18 @@ class ShadowRenderer:
         if self._faces_cache is None or self._faces_cache[0] != key:  # the light rarely moves
             matrices = cube_faces.face_view_projections(state.light, size)
             self._faces_cache = (key, matrices, cube_faces.frustum_planes(matrices))
-        face_view_proj = self._faces_cache[1]
+        _, face_view_proj, face_planes = self._faces_cache
+        # The slope bias counts texels (a texel spans 2 / inner texels at unit distance),
+        # more of them for a wider PCF kernel.
+        slope_scale = options.slope_bias * 2.0 / (size - 2 * cube_faces.border_texels(size)) * ((options.pcf + 1) // 2)
         program = self._shadowmap_program(options.pcf, options.shadowmap_size)
         uniforms = {"u_light": tuple(state.light), "u_map": 0, "u_focal": cube_faces.focal(size), "u_map_size": size,
-                    "u_bias": options.bias,
-                    # the slope bias is in texels (2 / inner texels: a texel's size at unit distance), wider with PCF
-                    "u_slope_scale": options.slope_bias * 2.0 / (size - 2 * cube_faces.border_texels(size)) * ((options.pcf + 1) // 2)}
+                    "u_bias": options.bias, "u_slope_scale": slope_scale}
         for name, value in uniforms.items():
             if name in program:  # a kernel's program may not use them all
                 program[name].value = value
         self.shadow_map.clear()
-        return face_view_proj
+        return face_view_proj, face_planes
 
     @staticmethod
     def _shadow_map_draws(state: SceneState, face_planes: np.ndarray, map_room: bool) -> list[list[tuple[int, int]]]:

@@ -358,27 +358,33 @@ def _gist_of_prefiltered_decimated(pre: np.ndarray, steps: tuple = DECIMATION) -
 
     The block mean of ``|response|`` over a 64 x 64 cell becomes the mean over
     ``(64 / d)**2`` exact samples (the midpoint rule); the responses themselves are exact.
+    One image at a time: its spectrum and folded spectra (2.5 MB) stay in cache, and
+    OpenCV's 2-D DFTs of one image are 2-3x faster than scipy's batched ones.
     """
-    batch = pre.shape[0]
     padded = np.pad(pre, ((0, 0), (BOUNDARY, BOUNDARY), (BOUNDARY, BOUNDARY)), mode="symmetric")
-    n = padded.shape[1]
-    # Images last: (n, n, B), so that the sparse product sees an (n*n, B) dense matrix.
-    spectrum = scipy.fft.fft2(np.ascontiguousarray(padded.transpose(1, 2, 0), dtype=np.float32),
-                              axes=(0, 1), workers=-1)
-    matrix, layout = _decimated_bank(n, tuple(steps))
-    folded = matrix @ spectrum.reshape(n * n, batch)  # (sum of m*m, B) complex64
-    out = np.empty((batch, N_SCALES, N_ORIENTATIONS, N_BLOCKS, N_BLOCKS), dtype=np.float32)
+    matrix, layout = _decimated_bank(padded.shape[1], tuple(steps))
+    out = np.empty((len(padded), DESCRIPTOR_SIZE), dtype=np.float32)
+    for i, image in enumerate(padded):
+        out[i] = _decimated_gist_of_one(image, matrix, layout)
+    return out
+
+
+def _decimated_gist_of_one(padded: np.ndarray, matrix, layout) -> np.ndarray:
+    """The 512 values of one padded (n, n) float32 image (:func:`_decimated_bank`'s map)."""
+    spectrum = cv2.dft(padded, flags=cv2.DFT_COMPLEX_OUTPUT)  # (n, n, 2): complex64 in memory
+    folded = matrix @ spectrum.view(np.complex64).ravel()
+    out = np.empty((N_SCALES, N_ORIENTATIONS, N_BLOCKS, N_BLOCKS), dtype=np.float32)
     for s in range(N_SCALES):
         offset, d, m = layout[s * N_ORIENTATIONS]
-        block = folded[offset: offset + N_ORIENTATIONS * m * m].reshape(N_ORIENTATIONS, m, m, batch)
-        resp = scipy.fft.ifft2(block, axes=(1, 2), workers=-1, overwrite_x=True)
+        block = folded[offset: offset + N_ORIENTATIONS * m * m].reshape(N_ORIENTATIONS, m, m)
+        planes = block.view(np.float32).reshape(N_ORIENTATIONS, m, m, 2)
+        for f in range(N_ORIENTATIONS):
+            cv2.dft(planes[f], planes[f], flags=cv2.DFT_INVERSE | cv2.DFT_SCALE)  # in place: ifft2
         a, c = BOUNDARY // d, IMAGE_SIZE // N_BLOCKS // d
-        mag = np.abs(resp[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x, B)
-        # Cell sums one axis at a time (rows, then columns): 10x faster than mean(axis=(2, 4)).
-        sums = mag.reshape(N_ORIENTATIONS, N_BLOCKS, c, N_BLOCKS * c * batch).sum(axis=2)
-        sums = sums.reshape(N_ORIENTATIONS, N_BLOCKS, N_BLOCKS, c, batch).sum(axis=3)
-        out[:, s] = sums.transpose(3, 0, 1, 2) / (c * c)
-    return out.reshape(batch, DESCRIPTOR_SIZE)
+        mag = np.abs(block[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x)
+        sums = mag.reshape(N_ORIENTATIONS, N_BLOCKS, c, N_BLOCKS, c).sum(axis=(2, 4))
+        out[s] = sums / (c * c)
+    return out.ravel()
 
 
 def gist_descriptors(images, batch_size: int = 16, exact: bool = False) -> np.ndarray:

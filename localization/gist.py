@@ -313,6 +313,11 @@ def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
 # is evaluated on every DECIMATION[s]-th pixel in each direction (see _decimated_bank).
 DECIMATION = (2, 4, 4, 8)
 
+# Filter values below this fraction of their peak are left out of the fold: 24% fewer
+# products than at 1e-7 (float32 rounding), for descriptors within 5e-6 (norm) of it on
+# the Gardens Point and RTAB-Map frames.
+FOLD_CUTOFF = 1e-5
+
 
 @functools.lru_cache(maxsize=4)
 def _decimated_bank(n: int, steps: tuple):
@@ -324,8 +329,8 @@ def _decimated_bank(n: int, steps: tuple):
     defines), is ``ifft2`` at size ``m x m`` of the filtered spectrum shifted by ``c``
     (a phase) and folded modulo ``m`` along both axes, divided by ``d**2``. That is
     exact (decimation in time), whatever the filter's band. Rows ``offset_f + m*a + b``
-    of the matrix hold folded bin ``(a, b)``; only filter values above 1e-7 of their peak
-    (below float32 rounding) are kept, as in :func:`_pruned_bank`.
+    of the matrix hold folded bin ``(a, b)``; only filter values above ``FOLD_CUTOFF`` of
+    their peak are kept.
     """
     import scipy.sparse
 
@@ -340,7 +345,7 @@ def _decimated_bank(n: int, steps: tuple):
         m = n // d
         c = (d - 1) / 2
         g = bank[f].astype(np.float64)
-        ky, kx = np.nonzero(g > 1e-7 * g.max())
+        ky, kx = np.nonzero(g > FOLD_CUTOFF * g.max())
         rows.append(offset + (ky % m) * m + (kx % m))
         cols.append(ky * n + kx)
         vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / d**2)

@@ -387,8 +387,9 @@ def _decimated_gist_of_one(padded: np.ndarray, matrix, layout) -> np.ndarray:
             cv2.dft(planes[f], planes[f], flags=cv2.DFT_INVERSE | cv2.DFT_SCALE)  # in place: ifft2
         a, c = BOUNDARY // d, IMAGE_SIZE // N_BLOCKS // d
         mag = np.abs(block[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x)
-        sums = mag.reshape(N_ORIENTATIONS, N_BLOCKS, c, N_BLOCKS, c).sum(axis=(2, 4))
-        out[s] = sums / (c * c)
+        # Cell sums one axis at a time (rows, then columns): 2-3x faster than sum(axis=(2, 4)).
+        sums = mag.reshape(N_ORIENTATIONS * N_BLOCKS, c, N_BLOCKS * c).sum(axis=1)
+        out[s] = sums.reshape(N_ORIENTATIONS, N_BLOCKS, N_BLOCKS, c).sum(axis=3) / (c * c)
     return out.ravel()
 
 

@@ -403,11 +403,13 @@ def _gist_of_prefiltered_decimated(pre: np.ndarray, steps: tuple = DECIMATION) -
     One image at a time: its spectrum and folded spectra (2.5 MB) stay in cache, and
     OpenCV's 2-D DFTs of one image are 2-3x faster than scipy's batched ones.
     """
-    padded = np.pad(pre, ((0, 0), (BOUNDARY, BOUNDARY), (BOUNDARY, BOUNDARY)), mode="symmetric")
-    matrix, layout = _decimated_bank(padded.shape[1], tuple(steps))
-    out = np.empty((len(padded), DESCRIPTOR_SIZE), dtype=np.float32)
-    for i, image in enumerate(padded):
-        out[i] = _decimated_gist_of_one(image, matrix, layout)
+    matrix, layout = _decimated_bank(pre.shape[1] + 2 * BOUNDARY, tuple(steps))
+    out = np.empty((len(pre), DESCRIPTOR_SIZE), dtype=np.float32)
+    for i, image in enumerate(pre):
+        # Symmetric padding (numpy's "symmetric" is OpenCV's BORDER_REFLECT), 2.7x faster
+        # one image at a time than np.pad over the batch.
+        padded = cv2.copyMakeBorder(image, *(BOUNDARY,) * 4, cv2.BORDER_REFLECT)
+        out[i] = _decimated_gist_of_one(padded, matrix, layout)
     return out
 
 

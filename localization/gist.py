@@ -370,8 +370,9 @@ def _decimated_bank(n: int, steps: tuple):
     defines), is ``ifft2`` at size ``m x m`` of the filtered spectrum shifted by ``c``
     (a phase) and folded modulo ``m`` along both axes, divided by ``d**2``. That is
     exact (decimation in time), whatever the filter's band. Rows ``offset_f + m*a + b``
-    of the matrix hold folded bin ``(a, b)``; only filter values above ``FOLD_CUTOFF`` of
-    their peak are kept.
+    of the matrix hold folded bin ``(a, b)``, also divided by ``m**2`` (the ``1 / m**2`` of
+    ``ifft2``, so that the unscaled inverse DFT gives the response); only filter values
+    above ``FOLD_CUTOFF`` of their peak are kept.
     """
     import scipy.sparse
 
@@ -389,7 +390,7 @@ def _decimated_bank(n: int, steps: tuple):
         ky, kx = np.nonzero(g > FOLD_CUTOFF * g.max())
         rows.append(offset + (ky % m) * m + (kx % m))
         cols.append(ky * n + kx)
-        vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / d**2)
+        vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / (d * m) ** 2)
         layout.append((offset, d, m))
         offset += m * m
     # Column-major: each spectrum bin is read once and added to its few folded bins, 8-15%
@@ -429,7 +430,7 @@ def _decimated_gist_of_one(padded: np.ndarray, matrix, layout) -> np.ndarray:
         block = folded[offset: offset + N_ORIENTATIONS * m * m].reshape(N_ORIENTATIONS, m, m)
         planes = block.view(np.float32).reshape(N_ORIENTATIONS, m, m, 2)
         for f in range(N_ORIENTATIONS):
-            cv2.dft(planes[f], planes[f], flags=cv2.DFT_INVERSE | cv2.DFT_SCALE)  # in place: ifft2
+            cv2.dft(planes[f], planes[f], flags=cv2.DFT_INVERSE)  # in place; 1 / m**2 is in the fold
         a, c = BOUNDARY // d, IMAGE_SIZE // N_BLOCKS // d
         mag = np.abs(block[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x)
         # Cell sums one axis at a time (rows, then columns): 2-3x faster than sum(axis=(2, 4)).

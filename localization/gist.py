@@ -32,6 +32,7 @@ import contextlib
 import functools
 import math
 import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import cv2
 import numpy as np
@@ -412,18 +413,29 @@ def _gist_of_prefiltered_decimated(pre: np.ndarray, steps: tuple = DECIMATION) -
     """
     matrix, layout = _decimated_bank(pre.shape[1] + 2 * BOUNDARY, tuple(steps))
     out = np.empty((len(pre), DESCRIPTOR_SIZE), dtype=np.float32)
-    for i, image in enumerate(pre):
-        # Symmetric padding (numpy's "symmetric" is OpenCV's BORDER_REFLECT), 2.7x faster
-        # one image at a time than np.pad over the batch.
-        padded = cv2.copyMakeBorder(image, *(BOUNDARY,) * 4, cv2.BORDER_REFLECT)
-        out[i] = _decimated_gist_of_one(padded, matrix, layout)
+    # Image i + 1's fold (a few long calls that release the GIL) runs on a second thread
+    # while this one takes image i's inverse DFTs: half of the work on the other core.
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(_folded_spectra, pre[0], matrix)
+        for i in range(len(pre)):
+            folded = pending.result()
+            if i + 1 < len(pre):
+                pending = pool.submit(_folded_spectra, pre[i + 1], matrix)
+            out[i] = _gist_of_folded(folded, layout)
     return out
 
 
-def _decimated_gist_of_one(padded: np.ndarray, matrix, layout) -> np.ndarray:
-    """The 512 values of one padded (n, n) float32 image (:func:`_decimated_bank`'s map)."""
+def _folded_spectra(image: np.ndarray, matrix) -> np.ndarray:
+    """:func:`_decimated_bank`'s map applied to the spectrum of one (256, 256) float32 image, padded."""
+    # Symmetric padding (numpy's "symmetric" is OpenCV's BORDER_REFLECT), 2.7x faster
+    # one image at a time than np.pad over the batch.
+    padded = cv2.copyMakeBorder(image, *(BOUNDARY,) * 4, cv2.BORDER_REFLECT)
     spectrum = cv2.dft(padded, flags=cv2.DFT_COMPLEX_OUTPUT)  # (n, n, 2): complex64 in memory
-    folded = matrix @ spectrum.view(np.complex64).ravel()
+    return matrix @ spectrum.view(np.complex64).ravel()
+
+
+def _gist_of_folded(folded: np.ndarray, layout) -> np.ndarray:
+    """The 512 values of one image from its folded spectra (overwritten by the responses)."""
     out = np.empty((N_SCALES, N_ORIENTATIONS, N_BLOCKS, N_BLOCKS), dtype=np.float32)
     for s in range(N_SCALES):
         offset, d, m = layout[s * N_ORIENTATIONS]

@@ -195,8 +195,8 @@ def _resize(grey: np.ndarray) -> np.ndarray:
     """``cv2.resize(grey, (256, 256), interpolation=cv2.INTER_AREA)`` of float32 (H, W).
 
     Shrinking (where INTER_AREA averages areas): two sparse products, rows then columns,
-    within 1e-6 of OpenCV's result and 1.25x faster on 960x540 frames. OpenCV otherwise
-    (it interpolates bilinearly where an axis grows).
+    within 5e-5 (of 255) of OpenCV's result and 1.25x faster on 960x540 frames. OpenCV
+    otherwise (it interpolates bilinearly where an axis grows).
     """
     h, w = grey.shape
     if h < IMAGE_SIZE or w < IMAGE_SIZE:
@@ -394,8 +394,8 @@ def _decimated_bank(n: int, steps: tuple):
         vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / (d * m) ** 2)
         layout.append((offset, d, m))
         offset += m * m
-    # Column-major: each spectrum bin is read once and added to its few folded bins, 8-15%
-    # faster than row-major (whose short rows make each sum wait on the previous add).
+    # Column-major: each spectrum bin is read once and added to its few folded bins; 8-15%
+    # faster than row-major, whose rows are short (1-2 nonzeros on the finest scale).
     matrix = scipy.sparse.csc_matrix(
         (np.concatenate(vals).astype(np.complex64), (np.concatenate(rows), np.concatenate(cols))),
         shape=(offset, n * n))

@@ -32,6 +32,7 @@ import contextlib
 import functools
 import math
 import threading
+from concurrent.futures import ThreadPoolExecutor
 
 import cv2
 import numpy as np
@@ -152,17 +153,23 @@ def _lowpass(x: np.ndarray) -> np.ndarray:
 
 
 _MEAN_OF_RGB = np.full((1, 3), 1 / 3, np.float32)
+_GREY_STRIP = 32
 
 
 def grey_of(image: np.ndarray) -> np.ndarray:
     """The mean of R, G and B (the first three channels) as float32 (H, W).
 
-    One OpenCV pass; numpy's ``astype(float32).mean(axis=2)`` over the short last axis
-    took most of GIST's time on 960x540 frames.
+    One OpenCV pass (numpy's ``astype(float32).mean(axis=2)`` over the short last axis
+    took most of GIST's time on 960x540 frames), in strips of 32 rows so that each strip's
+    float32 copy stays in cache: 1.5 -> 1.1 ms a 960x540 uint8 frame.
     """
     image = np.asarray(image)
     if image.ndim == 3 and image.shape[2] in (3, 4):
-        return cv2.transform(np.ascontiguousarray(image[:, :, :3], dtype=np.float32), _MEAN_OF_RGB)
+        grey = np.empty(image.shape[:2], dtype=np.float32)
+        for top in range(0, len(image), _GREY_STRIP):
+            strip = np.ascontiguousarray(image[top: top + _GREY_STRIP, :, :3], dtype=np.float32)
+            cv2.transform(strip, _MEAN_OF_RGB, dst=grey[top: top + _GREY_STRIP])
+        return grey
     if image.ndim == 2:
         return image.astype(np.float32)
     raise ValueError(f"image must have shape (H, W) or (H, W, 3|4), got {image.shape}")
@@ -176,12 +183,47 @@ def _to_grey(image: np.ndarray) -> np.ndarray:
     if image.dtype.kind == "f" and not np.isfinite(grey).all():  # integer images are always finite
         raise ValueError("image contains non-finite values")
     if grey.shape != (IMAGE_SIZE, IMAGE_SIZE):
-        grey = cv2.resize(grey, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA)
+        grey = _resize(grey)
     grey = grey - grey.min()
     top = grey.max()
     if top > 0:
         grey = grey * (255.0 / top)
     return grey
+
+
+def _resize(grey: np.ndarray) -> np.ndarray:
+    """``cv2.resize(grey, (256, 256), interpolation=cv2.INTER_AREA)`` of float32 (H, W).
+
+    Shrinking (where INTER_AREA averages areas): two sparse products, rows then columns,
+    within 5e-5 (of 255) of OpenCV's result and 1.25x faster on 960x540 frames. OpenCV
+    otherwise (it interpolates bilinearly where an axis grows).
+    """
+    h, w = grey.shape
+    if h < IMAGE_SIZE or w < IMAGE_SIZE:
+        return cv2.resize(grey, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA)
+    rows = _area_weights(h, IMAGE_SIZE) @ grey  # (256, W)
+    return (_area_weights(w, IMAGE_SIZE) @ np.ascontiguousarray(rows.T)).T
+
+
+@functools.lru_cache(maxsize=8)
+def _area_weights(src: int, dst: int):
+    """(dst, src) sparse float32: output i averages the source interval [i s, (i + 1) s), s = src / dst.
+
+    Source pixels count by their overlap with the interval, as in OpenCV's INTER_AREA.
+    """
+    import scipy.sparse
+
+    scale = src / dst
+    rows, cols, vals = [], [], []
+    for i in range(dst):
+        lo, hi = i * scale, (i + 1) * scale
+        for j in range(int(lo), min(src, math.ceil(hi))):
+            overlap = min(hi, j + 1) - max(lo, j)
+            if overlap > 1e-9:
+                rows.append(i)
+                cols.append(j)
+                vals.append(overlap / scale)
+    return scipy.sparse.csr_matrix((np.array(vals, np.float32), (rows, cols)), shape=(dst, src))
 
 
 _blas_lock = threading.Lock()
@@ -313,6 +355,11 @@ def _gist_of_prefiltered(pre: np.ndarray) -> np.ndarray:
 # is evaluated on every DECIMATION[s]-th pixel in each direction (see _decimated_bank).
 DECIMATION = (2, 4, 4, 8)
 
+# Filter values below this fraction of their peak are left out of the fold: 24% fewer
+# products than at 1e-7 (float32 rounding), for descriptors within 5e-6 (norm) of it on
+# the Gardens Point and RTAB-Map frames.
+FOLD_CUTOFF = 1e-5
+
 
 @functools.lru_cache(maxsize=4)
 def _decimated_bank(n: int, steps: tuple):
@@ -324,8 +371,9 @@ def _decimated_bank(n: int, steps: tuple):
     defines), is ``ifft2`` at size ``m x m`` of the filtered spectrum shifted by ``c``
     (a phase) and folded modulo ``m`` along both axes, divided by ``d**2``. That is
     exact (decimation in time), whatever the filter's band. Rows ``offset_f + m*a + b``
-    of the matrix hold folded bin ``(a, b)``; only filter values above 1e-7 of their peak
-    (below float32 rounding) are kept, as in :func:`_pruned_bank`.
+    of the matrix hold folded bin ``(a, b)``, also divided by ``m**2`` (the ``1 / m**2`` of
+    ``ifft2``, so that the unscaled inverse DFT gives the response); only filter values
+    above ``FOLD_CUTOFF`` of their peak are kept.
     """
     import scipy.sparse
 
@@ -340,13 +388,15 @@ def _decimated_bank(n: int, steps: tuple):
         m = n // d
         c = (d - 1) / 2
         g = bank[f].astype(np.float64)
-        ky, kx = np.nonzero(g > 1e-7 * g.max())
+        ky, kx = np.nonzero(g > FOLD_CUTOFF * g.max())
         rows.append(offset + (ky % m) * m + (kx % m))
         cols.append(ky * n + kx)
-        vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / d**2)
+        vals.append(g[ky, kx] * np.exp(2j * np.pi * c * (freq[ky] + freq[kx]) / n) / (d * m) ** 2)
         layout.append((offset, d, m))
         offset += m * m
-    matrix = scipy.sparse.csr_matrix(
+    # Column-major: each spectrum bin is read once and added to its few folded bins; 8-15%
+    # faster than row-major, whose rows are short (1-2 nonzeros on the finest scale).
+    matrix = scipy.sparse.csc_matrix(
         (np.concatenate(vals).astype(np.complex64), (np.concatenate(rows), np.concatenate(cols))),
         shape=(offset, n * n))
     matrix.sum_duplicates()
@@ -358,27 +408,47 @@ def _gist_of_prefiltered_decimated(pre: np.ndarray, steps: tuple = DECIMATION) -
 
     The block mean of ``|response|`` over a 64 x 64 cell becomes the mean over
     ``(64 / d)**2`` exact samples (the midpoint rule); the responses themselves are exact.
+    One image at a time: its spectrum and folded spectra (2.5 MB) stay in cache, and
+    OpenCV's 2-D DFTs of one image are 2-3x faster than scipy's batched ones.
     """
-    batch = pre.shape[0]
-    padded = np.pad(pre, ((0, 0), (BOUNDARY, BOUNDARY), (BOUNDARY, BOUNDARY)), mode="symmetric")
-    n = padded.shape[1]
-    # Images last: (n, n, B), so that the sparse product sees an (n*n, B) dense matrix.
-    spectrum = scipy.fft.fft2(np.ascontiguousarray(padded.transpose(1, 2, 0), dtype=np.float32),
-                              axes=(0, 1), workers=-1)
-    matrix, layout = _decimated_bank(n, tuple(steps))
-    folded = matrix @ spectrum.reshape(n * n, batch)  # (sum of m*m, B) complex64
-    out = np.empty((batch, N_SCALES, N_ORIENTATIONS, N_BLOCKS, N_BLOCKS), dtype=np.float32)
+    matrix, layout = _decimated_bank(pre.shape[1] + 2 * BOUNDARY, tuple(steps))
+    out = np.empty((len(pre), DESCRIPTOR_SIZE), dtype=np.float32)
+    # Image i + 1's fold (a few long calls that release the GIL) runs on a second thread
+    # while this one takes image i's inverse DFTs: half of the work on the other core.
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pending = pool.submit(_folded_spectra, pre[0], matrix)
+        for i in range(len(pre)):
+            folded = pending.result()
+            if i + 1 < len(pre):
+                pending = pool.submit(_folded_spectra, pre[i + 1], matrix)
+            out[i] = _gist_of_folded(folded, layout)
+    return out
+
+
+def _folded_spectra(image: np.ndarray, matrix) -> np.ndarray:
+    """:func:`_decimated_bank`'s map applied to the spectrum of one (256, 256) float32 image, padded."""
+    # Symmetric padding (numpy's "symmetric" is OpenCV's BORDER_REFLECT), 2.7x faster
+    # one image at a time than np.pad over the batch.
+    padded = cv2.copyMakeBorder(image, *(BOUNDARY,) * 4, cv2.BORDER_REFLECT)
+    spectrum = cv2.dft(padded, flags=cv2.DFT_COMPLEX_OUTPUT)  # (n, n, 2): complex64 in memory
+    return matrix @ spectrum.view(np.complex64).ravel()
+
+
+def _gist_of_folded(folded: np.ndarray, layout) -> np.ndarray:
+    """The 512 values of one image from its folded spectra (overwritten by the responses)."""
+    out = np.empty((N_SCALES, N_ORIENTATIONS, N_BLOCKS, N_BLOCKS), dtype=np.float32)
     for s in range(N_SCALES):
         offset, d, m = layout[s * N_ORIENTATIONS]
-        block = folded[offset: offset + N_ORIENTATIONS * m * m].reshape(N_ORIENTATIONS, m, m, batch)
-        resp = scipy.fft.ifft2(block, axes=(1, 2), workers=-1, overwrite_x=True)
+        block = folded[offset: offset + N_ORIENTATIONS * m * m].reshape(N_ORIENTATIONS, m, m)
+        planes = block.view(np.float32).reshape(N_ORIENTATIONS, m, m, 2)
+        for f in range(N_ORIENTATIONS):
+            cv2.dft(planes[f], planes[f], flags=cv2.DFT_INVERSE)  # in place; 1 / m**2 is in the fold
         a, c = BOUNDARY // d, IMAGE_SIZE // N_BLOCKS // d
-        mag = np.abs(resp[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x, B)
-        # Cell sums one axis at a time (rows, then columns): 10x faster than mean(axis=(2, 4)).
-        sums = mag.reshape(N_ORIENTATIONS, N_BLOCKS, c, N_BLOCKS * c * batch).sum(axis=2)
-        sums = sums.reshape(N_ORIENTATIONS, N_BLOCKS, N_BLOCKS, c, batch).sum(axis=3)
-        out[:, s] = sums.transpose(3, 0, 1, 2) / (c * c)
-    return out.reshape(batch, DESCRIPTOR_SIZE)
+        mag = np.abs(block[:, a: a + N_BLOCKS * c, a: a + N_BLOCKS * c])  # (8, y, x)
+        # Cell sums one axis at a time (rows, then columns): 2-3x faster than sum(axis=(2, 4)).
+        sums = mag.reshape(N_ORIENTATIONS * N_BLOCKS, c, N_BLOCKS * c).sum(axis=1)
+        out[s] = sums.reshape(N_ORIENTATIONS, N_BLOCKS, N_BLOCKS, c).sum(axis=3) / (c * c)
+    return out.ravel()
 
 
 def gist_descriptors(images, batch_size: int = 16, exact: bool = False) -> np.ndarray:

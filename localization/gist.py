@@ -180,14 +180,16 @@ def _to_grey(image: np.ndarray) -> np.ndarray:
     grey = grey_of(image)
     if grey.shape[0] < 2 or grey.shape[1] < 2:
         raise ValueError(f"image is too small for GIST: {grey.shape}")
-    if image.dtype.kind == "f" and not np.isfinite(grey).all():  # integer images are always finite
-        raise ValueError("image contains non-finite values")
     if grey.shape != (IMAGE_SIZE, IMAGE_SIZE):
         grey = _resize(grey)
-    grey = grey - grey.min()
-    top = grey.max()
-    if top > 0:
-        grey = grey * (255.0 / top)
+    # A NaN or an infinity survives the area averages, so the 256 x 256 extremes, needed
+    # anyway, tell whether the image had one (checking the full frame cost 0.2-0.3 ms).
+    low, high = grey.min(), grey.max()
+    if not np.isfinite(high - low):
+        raise ValueError("image contains non-finite values")
+    grey = grey - low
+    if high > low:
+        grey = grey * (255.0 / (high - low))
     return grey
 
 

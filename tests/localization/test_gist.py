@@ -155,3 +155,9 @@ def test_rejects_bad_images():
         gist_descriptor(np.zeros((4, 4, 2)))
     with pytest.raises(ValueError, match="non-finite"):
         gist_descriptor(np.full((8, 8), np.nan))
+    # One bad pixel, in a frame that is shrunk and in one that is enlarged to 256 x 256.
+    for shape, bad in (((540, 960), np.nan), ((540, 960), np.inf), ((100, 80), -np.inf)):
+        image = np.random.default_rng(0).random(shape)
+        image[shape[0] // 3, shape[1] // 2] = bad
+        with pytest.raises(ValueError, match="non-finite"):
+            gist_descriptor(image)

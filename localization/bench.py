@@ -162,6 +162,25 @@ def bench_gardens_point(root: Path, n_words: int, log=None) -> dict:
     return results
 
 
+def targets_met(report: dict) -> dict:
+    """Each of the issue's targets: what was measured and whether it is met (None where
+    this run could not measure it: no Gardens Point data, or no threshold reaching 90%)."""
+    gp = report.get("gardens_point")
+    gist = [report["gist_synthetic"]["ms_per_image"]] + ([gp["stages"]["gist"]["ms_per_image"]] if gp else [])
+    full = [q["full_ms"] for q in report["queries"] if (q["places"], q["words"]) == (1000, 5000)]
+    chow_liu = [c["seconds"] for c in report["chow_liu"] if c["words"] == 5000]
+    star = gp["fabmap_star_at_least_as_good_where_precision_ge_0.9"] if gp else None
+    return {
+        "gist_ms_per_image <= 5 (synthetic, Gardens Point)":
+            {"measured": gist, "met": max(gist) <= TARGETS["gist_ms_per_image"]},
+        "query_full_ms_1000x5000 <= 10":
+            {"measured": full, "met": full[0] <= TARGETS["query_full_ms_1000x5000"] if full else None},
+        "chow_liu_s_5000 <= 10":
+            {"measured": chow_liu, "met": chow_liu[0] <= TARGETS["chow_liu_s_5000"] if chow_liu else None},
+        "fabmap_star_at_least_as_good_where_precision_ge_0.9": {"measured": star, "met": star},
+    }
+
+
 def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False, log=print) -> dict:
     """Run the benchmark; return (and write to ``out``, atomically) the numbers.
 
@@ -200,6 +219,13 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False,
     else:
         report["gardens_point"] = None
         _say(log, "Gardens Point accuracy: skipped (no data folder with gardens_point/)")
+    report["targets_met"] = targets_met(report)
+    verdicts = {True: "ok", False: "MISSED", None: "not measured"}
+    def shown(measured):
+        return ", ".join(f"{v:.2f}" for v in measured) if isinstance(measured, list) else str(measured)
+
+    _say(log, "\ntargets:\n" + "\n".join(f"  {name}: {shown(row['measured']) or '-'} {verdicts[row['met']]}"
+                                       for name, row in report["targets_met"].items()))
     if out:
         write_text(out, json.dumps(report, indent=2) + "\n")
     return report

@@ -14,4 +14,9 @@ def test_quick_bench_writes_every_section(tmp_path, capsys):
     assert data["chow_liu"][0]["words"] == 500
     row = data["queries"][0]
     assert row["places"] == 200 and row["full_ms"] > 0 and row["fast_ms"] > 0
-    assert data["gardens_point"] is None and "skipped" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert data["gardens_point"] is None and "skipped" in printed
+    targets = data["targets_met"]
+    assert targets["gist_ms_per_image <= 5 (synthetic, Gardens Point)"]["measured"] == [data["gist_synthetic"]["ms_per_image"]]
+    assert targets["fabmap_star_at_least_as_good_where_precision_ge_0.9"]["met"] is None  # no Gardens Point here
+    assert "targets:" in printed and "not measured" in printed

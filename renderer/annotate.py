@@ -83,14 +83,17 @@ def _text(image: np.ndarray, text: str, origin: tuple[int, int], scale: float) -
 def shadow_map_image(cross: np.ndarray) -> np.ndarray:
     """The unfolded cube of distances as grey levels, near white, far dark; (H, W, 3) uint8.
 
-    Distances are shown on a log scale so the tori and the walls both read; faces
-    outside the cross are a dark blue.
+    Distances are shown on a log scale so the tori and the walls both read, stretched
+    over the texels that saw something (those that saw nothing are black, so the
+    casters' own depths show); faces outside the cross are a dark blue.
     """
     valid = np.isfinite(cross)
-    logs = np.log(np.clip(np.where(valid, cross, 1.0), 0.05, None))
-    low, high = (np.percentile(logs[valid], [1, 99]) if valid.any() else (0.0, 1.0))
+    seen = valid & (cross < 1.0e5)  # cube_faces.linear_depth's 1e6: nothing in that direction
+    logs = np.log(np.clip(np.where(seen, cross, 1.0), 0.05, None))
+    low, high = (np.percentile(logs[seen], [1, 99]) if seen.any() else (0.0, 1.0))
     grey = 1 - np.clip((logs - low) / max(high - low, 1e-6), 0, 1)
-    image = np.repeat((40 + 215 * grey)[..., None], 3, axis=2).astype(np.uint8)
+    image = np.repeat((60 + 195 * grey)[..., None], 3, axis=2).astype(np.uint8)
+    image[valid & ~seen] = 0
     image[~valid] = (20, 24, 48)
     return image
 
@@ -104,7 +107,10 @@ def inset_shadow_map(image: np.ndarray, cross: np.ndarray, share: float = 0.34) 
     if inset_height > height - 8:
         inset_height = height - 8
         inset_width = inset_height * cross.shape[1] // cross.shape[0]
-    picture = cv2.resize(shadow_map_image(cross), (inset_width, inset_height), interpolation=cv2.INTER_AREA)
+    # Shrunk first (nearest: a distance is never averaged with a NaN or across a silhouette),
+    # then coloured: the grey mapping of the full cross took 50-100 ms a frame in the GUI.
+    small = cv2.resize(cross, (inset_width, inset_height), interpolation=cv2.INTER_NEAREST)
+    picture = shadow_map_image(small)
     y0 = height - inset_height - 4
     out[y0:y0 + inset_height, 4:4 + inset_width] = picture
     cv2.rectangle(out, (3, y0 - 1), (4 + inset_width, y0 + inset_height), (255, 255, 255), 1)

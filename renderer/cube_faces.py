@@ -109,9 +109,13 @@ def glsl_face_coords() -> str:
 
 def linear_depth(window: np.ndarray) -> np.ndarray:
     """Window depth of a face's projection back to the distance along its axis (metres)."""
-    ndc = 2.0 * np.asarray(window, np.float64) - 1.0
-    distance = 2.0 * FAR * NEAR / (FAR + NEAR - ndc * (FAR - NEAR))
-    return np.where(window >= 1.0, 1.0e6, distance).astype(np.float32)
+    # 2FN / (F + N - ndc (F - N)) with ndc = 2w - 1, written as FN / (F (1 - w) + N w):
+    # 1 - w is exact in float32 near the far plane, so float32 keeps ~1e-7 relative and
+    # takes half the time of float64 over a whole atlas.
+    window = np.asarray(window, np.float32)
+    distance = (FAR * NEAR) / (FAR * (1.0 - window) + NEAR * window)
+    distance[window >= 1.0] = 1.0e6
+    return distance
 
 
 def major_face(directions: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ class GuiOptions:
     font_scale: float = 1.0
     data: str | None = None  # the localisation lab's dataset folder; None: the built-in library
     play: bool = False  # start stepping through the query run
+    play_rate: float | None = None  # queries a second while playing; None: the lab's default
     localize_tab: str = "step"  # the localisation panel's tab shown first: step or evaluation
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
 
@@ -85,6 +86,8 @@ def _run(options: GuiOptions, started: float) -> int:
                     dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
                 localize_lab = LocalizeLab()
                 localize_lab.playing = options.play
+                if options.play_rate is not None:
+                    localize_lab.play_rate = options.play_rate
                 panels["localize"] = LocalizePanel(localize_lab, localize_area, registry, panel_width)
                 panels["localize"].show_tab(options.localize_tab)
                 localize_lab.load(options.data)
@@ -100,7 +103,7 @@ def _run(options: GuiOptions, started: float) -> int:
         if render_panel:
             render_panel.update(ctx, step or (now - clock["last"]))
         if localize_panel:
-            localize_panel.update()
+            localize_panel.update(step or (now - clock["last"]))
         clock["last"] = now
         ctx.screen.use()
         dpg.render_dearpygui_frame()

@@ -54,6 +54,7 @@ LOCALIZE_HELP = {
                   "Move it to see which frames would be kept; retrain to use it.",
     "retrain": "Train FAB-MAP* again with the theta_GIST of the slider (in the background).",
     "step": "Step through the query run, one frame at a time, or play it.",
+    "play_rate": "Queries a second while playing: slow to read each answer, fast to watch the whole run.",
     "images": "Left: the query frame. Right: the map frame of the place the method chose.",
     "bars": "p(L_i | Z): the five most probable places and the new place (not in the map). They sum to at most 1.",
     "route": "The route from above: map frames (grey), the query's true position (blue), the chosen place\n"

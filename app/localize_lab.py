@@ -22,6 +22,8 @@ from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_defa
 from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
 
 METHOD_LABELS = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
+PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
+MAX_PLAY_RATE = 30.0
 
 
 @dataclass
@@ -53,6 +55,8 @@ class LocalizeLab:
         self.theta_gist: float | None = None
         self.index = 0
         self.playing = False
+        self.play_rate = PLAY_RATE  # queries a second while playing
+        self._play_clock = 0.0  # seconds of play not yet turned into a step
         self.source: Path | None = None  # None: the built-in library
         self.study: Study | None = None
         self.error: str | None = None
@@ -143,13 +147,18 @@ class LocalizeLab:
         if self.ready:
             self.index = int(np.clip(self.index + delta, 0, len(self.study.queries) - 1))
 
-    def advance(self) -> None:
-        """One frame of "play": the next query, stopping at the end."""
-        if self.playing and self.ready:
-            if self.index >= len(self.study.queries) - 1:
-                self.playing = False
-            else:
-                self.index += 1
+    def advance(self, seconds: float) -> None:
+        """``seconds`` of "play": ``play_rate`` queries a second, stopping at the end."""
+        if not (self.playing and self.ready):
+            self._play_clock = 0.0
+            return
+        self._play_clock += seconds * self.play_rate
+        steps = int(self._play_clock + 1e-9)  # thirty 1/30 s frames at 4 a second sum to 3.9999...
+        self._play_clock -= steps
+        last = len(self.study.queries) - 1
+        self.index = min(self.index + steps, last)
+        if self.index == last:
+            self.playing = False
 
     # -- what is shown -------------------------------------------------------------------
     @property

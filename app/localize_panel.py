@@ -9,7 +9,7 @@ import dearpygui.dearpygui as dpg
 import numpy as np
 
 from app.help_text import LOCALIZE_HELP
-from app.localize_lab import METHOD_LABELS, LocalizeLab
+from app.localize_lab import MAX_PLAY_RATE, METHOD_LABELS, LocalizeLab
 from app.render_panel import rgba_float, with_help
 from localization.dataset import read_image
 from localization.pipeline import METHODS
@@ -66,7 +66,11 @@ class LocalizePanel:
                 with_help(dpg.add_button(label=label, width=30, callback=lambda s, a, u: self.lab.step(u), user_data=delta),
                           "step", LOCALIZE_HELP)
             self.play = with_help(dpg.add_button(label="play", width=50, callback=self._toggle_play), "step", LOCALIZE_HELP)
-            self.slider = with_help(dpg.add_slider_int(label="query", width=width - 190, min_value=0, max_value=1,
+            with_help(dpg.add_slider_float(label="/s", width=70, min_value=1.0, max_value=MAX_PLAY_RATE,
+                                           default_value=self.lab.play_rate, format="%.0f",
+                                           callback=lambda s, v: setattr(self.lab, "play_rate", float(v))),
+                      "play_rate", LOCALIZE_HELP)
+            self.slider = with_help(dpg.add_slider_int(label="query", width=width - 290, min_value=0, max_value=1,
                                                        callback=lambda s, v: setattr(self.lab, "index", v)),
                                     "step", LOCALIZE_HELP)
         with dpg.group(horizontal=True) as images:
@@ -149,9 +153,10 @@ class LocalizePanel:
         self.lab.playing = not self.lab.playing
 
     # -- every frame -------------------------------------------------------------------
-    def update(self) -> None:
+    def update(self, seconds: float) -> None:
+        """One GUI frame, ``seconds`` after the last (what "play" advances by)."""
         lab = self.lab
-        lab.advance()
+        lab.advance(seconds)
         if lab.error:
             dpg.set_value(self.status, f"error: {lab.error}")
             dpg.configure_item(self.status, color=(255, 90, 90))

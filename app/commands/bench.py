@@ -59,7 +59,8 @@ def run_gui(args) -> int:
         shot = Path(folder) / "gui.png"
         launched = time.time()
         result = subprocess.run([sys.executable, "-m", "app.cli", "gui", "--size", f"{args.size[0]}x{args.size[1]}",
-                                 "--frames", str(args.frames), "--screenshot", str(shot), "--play"],
+                                 "--frames", str(args.frames), "--screenshot", str(shot), "--play",
+                                 "--play-rate", "30"],  # a new query every frame (1/30 s): the heaviest case
                                 env=dict(os.environ, DISPLAY=name), capture_output=True, text=True)
         if result.returncode != 0:
             raise OSError(f"the app failed: {result.stderr.strip().splitlines()[-1] if result.stderr.strip() else result.returncode}")

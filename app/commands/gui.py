@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from app.commands import arguments
+from app.errors import CliError
 
 LABS = ("render", "localize")
 
@@ -14,6 +15,8 @@ def add_gui_arguments(parser) -> None:
                         help="run --frames frames, save what the window shows (and a .json of its state) and exit")
     parser.add_argument("--frames", type=arguments.positive_int, default=30, help="frames before the screenshot")
     parser.add_argument("--play", action="store_true", help="start stepping through the query run")
+    parser.add_argument("--play-rate", type=arguments.finite_float, default=None, metavar="Q",
+                        help="queries a second while playing (default 4; screenshot runs count 1/30 s a frame)")
     parser.add_argument("--localize-tab", choices=("step", "evaluation"), default="step",
                         help="the localisation lab's tab shown first")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
@@ -29,7 +32,9 @@ def register(commands) -> None:
 def run(args) -> int:
     from app.gui import GuiOptions, run as run_gui
 
+    if args.play_rate is not None and args.play_rate <= 0:
+        raise CliError(f"--play-rate must be a positive number of queries a second, got {args.play_rate:g}")
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
-                              font_scale=args.font_scale, data=args.data, play=args.play,
+                              font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
                               localize_tab=args.localize_tab))

@@ -37,8 +37,23 @@ def test_stepping_stays_inside_the_query_run(lab):
     lab.step(1000)
     assert lab.index == len(lab.study.queries) - 1
     lab.playing = True
-    lab.advance()
+    lab.advance(1.0)
     assert lab.playing is False
+
+
+def test_play_moves_at_its_rate_and_stops_at_the_end(lab):
+    lab.index, lab.playing, lab.play_rate = 0, True, 4.0
+    for _ in range(30):  # one second of 30 frames
+        lab.advance(1 / 30)
+    assert lab.index == 4
+    lab.play_rate = 30.0
+    lab.advance(1 / 30)
+    assert lab.index == 5  # one query a frame at 30 a second
+    lab.advance(1000.0)
+    assert lab.index == len(lab.study.queries) - 1 and lab.playing is False
+    lab.index = 2
+    lab.advance(5.0)  # paused: stays
+    assert lab.index == 2
 
 
 def test_the_current_answer_is_judged_with_the_papers_rules(lab):

@@ -54,6 +54,10 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     argv = glue_negative_values(sys.argv[1:] if argv is None else argv)
+    if not sys.stderr.isatty():
+        # A log file gets a progress line every 10 s instead of ten a second (tqdm reads
+        # its TQDM_* defaults when first imported, which is after this).
+        os.environ.setdefault("TQDM_MININTERVAL", "10")
     # No command opens the study app, as a desktop user expects.
     args = parser.parse_args(argv or ["gui"])
     try:

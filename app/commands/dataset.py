@@ -5,7 +5,7 @@ import argparse
 import sys
 import time
 
-from app.commands.arguments import positive_int, size
+from app.commands.arguments import positive_int, size, whole_number
 from app.commands.progress import progress_bar
 
 
@@ -65,10 +65,7 @@ def frames(text: str) -> int:
 
 
 def seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    value = whole_number(text)
     if not 0 <= value < 2**63:
         raise argparse.ArgumentTypeError(f"seed must be in 0..2^63-1, got {value}")
     return value

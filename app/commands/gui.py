@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 from app.commands import arguments
-from app.errors import CliError
 
 LABS = ("render", "localize")
 
@@ -10,12 +9,12 @@ LABS = ("render", "localize")
 def add_gui_arguments(parser) -> None:
     parser.add_argument("--lab", choices=LABS, help="open one lab full-window (for a projector)")
     parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
-    parser.add_argument("--font-scale", type=arguments.finite_float, default=1.0, help="larger text for a projector")
+    parser.add_argument("--font-scale", type=arguments.positive_float, default=1.0, help="larger text for a projector")
     parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",
                         help="run --frames frames, save what the window shows (and a .json of its state) and exit")
     parser.add_argument("--frames", type=arguments.positive_int, default=30, help="frames before the screenshot")
     parser.add_argument("--play", action="store_true", help="start stepping through the query run")
-    parser.add_argument("--play-rate", type=arguments.finite_float, default=None, metavar="Q",
+    parser.add_argument("--play-rate", type=arguments.positive_float, default=None, metavar="Q",
                         help="queries a second while playing (default 4; screenshot runs count 1/30 s a frame)")
     parser.add_argument("--localize-tab", choices=("step", "evaluation"), default="step",
                         help="the localisation lab's tab shown first")
@@ -32,8 +31,6 @@ def register(commands) -> None:
 def run(args) -> int:
     from app.gui import GuiOptions, run as run_gui
 
-    if args.play_rate is not None and args.play_rate <= 0:
-        raise CliError(f"--play-rate must be a positive number of queries a second, got {args.play_rate:g}")
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,

@@ -8,6 +8,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from renderer import cube_faces
+
 # Stencil counts wrap: 255 is -1, 254 is -2 (z-pass with the eye inside a volume).
 HEAT_LEVELS = ((-2, "<=-2"), (-1, "-1"), (1, "1"), (2, "2"), (3, "3"), (4, "4+"))
 _HEAT_RGB = {-2: (120, 0, 160), -1: (200, 60, 255), 1: (40, 120, 255), 2: (40, 220, 120),
@@ -88,7 +90,7 @@ def shadow_map_image(cross: np.ndarray) -> np.ndarray:
     casters' own depths show); faces outside the cross are a dark blue.
     """
     valid = np.isfinite(cross)
-    seen = valid & (cross < 1.0e5)  # cube_faces.linear_depth's 1e6: nothing in that direction
+    seen = valid & (cross < cube_faces.NOTHING)
     logs = np.log(np.clip(np.where(seen, cross, 1.0), 0.05, None))
     low, high = (np.percentile(logs[seen], [1, 99]) if seen.any() else (0.0, 1.0))
     grey = 1 - np.clip((logs - low) / max(high - low, 1e-6), 0, 1)

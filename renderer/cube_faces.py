@@ -29,6 +29,7 @@ TILES = tuple((face % COLUMNS, face // COLUMNS) for face in range(6))
 NEAR = 0.02
 FAR = 100.0
 MIN_SIZE, MAX_SIZE = 16, 4096
+NOTHING = 1.0e6  # the distance linear_depth gives where a face saw nothing (beyond FAR)
 
 
 def border_texels(size: int) -> int:
@@ -114,7 +115,7 @@ def linear_depth(window: np.ndarray) -> np.ndarray:
     # takes half the time of float64 over a whole atlas.
     window = np.asarray(window, np.float32)
     distance = (FAR * NEAR) / (FAR * (1.0 - window) + NEAR * window)
-    distance[window >= 1.0] = 1.0e6
+    distance[window >= 1.0] = NOTHING
     return distance
 
 

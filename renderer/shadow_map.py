@@ -58,7 +58,7 @@ class ShadowMap:
 
     def read(self) -> np.ndarray:
         """Distances along each face's axis, (2 * size, 3 * size) float32, bottom row first
-        (as GL stores it); 1e6 where the face saw nothing."""
+        (as GL stores it); ``cube_faces.NOTHING`` where the face saw nothing."""
         width, height = cube_faces.atlas_shape(self.size)
         window = np.frombuffer(self.texture.read(), np.float32).reshape(height, width)
         return cube_faces.linear_depth(window)

@@ -218,8 +218,9 @@ def test_culling_back_faces_leaves_the_map_as_it_was(ctx, monkeypatch, mesh):
     finally:
         renderer.release()
     culled, both = maps
-    assert np.array_equal(culled < 1e5, both < 1e5)
-    assert np.abs(culled - both)[both < 1e5].max() < 1e-3  # metres; coincident shell sides differ in rounding
+    seen = both < cube_faces.NOTHING
+    assert np.array_equal(culled < cube_faces.NOTHING, seen)
+    assert np.abs(culled - both)[seen].max() < 1e-3  # metres; coincident shell sides differ in rounding
 
 
 def test_open_casters_and_a_light_inside_one_keep_both_sides_in_the_map():

@@ -170,15 +170,15 @@ def targets_met(report: dict) -> dict:
     full = [q["full_ms"] for q in report["queries"] if (q["places"], q["words"]) == (1000, 5000)]
     chow_liu = [c["seconds"] for c in report["chow_liu"] if c["words"] == 5000]
     star = gp["fabmap_star_at_least_as_good_where_precision_ge_0.9"] if gp else None
-    return {
-        "gist_ms_per_image <= 5 (synthetic, Gardens Point)":
-            {"measured": gist, "met": max(gist) <= TARGETS["gist_ms_per_image"]},
-        "query_full_ms_1000x5000 <= 10":
-            {"measured": full, "met": full[0] <= TARGETS["query_full_ms_1000x5000"] if full else None},
-        "chow_liu_s_5000 <= 10":
-            {"measured": chow_liu, "met": chow_liu[0] <= TARGETS["chow_liu_s_5000"] if chow_liu else None},
-        "fabmap_star_at_least_as_good_where_precision_ge_0.9": {"measured": star, "met": star},
-    }
+
+    def at_most(name, measured, note=""):
+        met = max(measured) <= TARGETS[name] if measured else None
+        return f"{name} <= {TARGETS[name]:g}{note}", {"measured": measured, "met": met}
+
+    targets = dict([at_most("gist_ms_per_image", gist, " (synthetic, Gardens Point)"),
+                    at_most("query_full_ms_1000x5000", full), at_most("chow_liu_s_5000", chow_liu)])
+    targets["fabmap_star_at_least_as_good_where_precision_ge_0.9"] = {"measured": star, "met": star}
+    return targets
 
 
 def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False, log=print) -> dict:

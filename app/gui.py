@@ -100,11 +100,11 @@ def _run(options: GuiOptions, started: float) -> int:
     def tick() -> None:
         """One frame of the whole window."""
         now = time.perf_counter()
+        seconds, clock["last"] = step or (now - clock["last"]), now
         if render_panel:
-            render_panel.update(ctx, step or (now - clock["last"]))
+            render_panel.update(ctx, seconds)
         if localize_panel:
-            localize_panel.update(step or (now - clock["last"]))
-        clock["last"] = now
+            localize_panel.update(seconds)
         ctx.screen.use()
         dpg.render_dearpygui_frame()
         if "first_frame_s" not in clock:

@@ -10,9 +10,13 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-__all__ = ["FEATURE_KINDS", "FeatureExtractor", "available_features"]
+__all__ = ["FEATURE_KINDS", "DEFAULT_MAX_FEATURES", "FeatureExtractor", "available_features"]
 
 FEATURE_KINDS = ("sift", "orb", "surf")
+# Most images reach this budget, so places see similar numbers of words. With an uneven
+# count (1500: 170 to 1500 keypoints on Gardens Point) the word-rich places win FAB-MAP's
+# likelihood for any word-rich query: their wrong answers had 954 words, the right ones 570.
+DEFAULT_MAX_FEATURES = 600
 
 
 def _surf_factory():
@@ -52,7 +56,7 @@ class FeatureExtractor:
     """
 
     kind: str = "sift"
-    max_features: int = 1500
+    max_features: int = DEFAULT_MAX_FEATURES
     max_side: int = 640
 
     def __post_init__(self):

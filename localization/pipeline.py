@@ -22,7 +22,7 @@ from .chow_liu import learn_chow_liu
 from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
-from .features import FeatureExtractor
+from .features import DEFAULT_MAX_FEATURES, FeatureExtractor
 from .gist import IMAGE_SIZE, gist_descriptors, grey_of
 from .vocabulary import learn_vocabulary, presence_matrix
 
@@ -221,7 +221,7 @@ class FabMapLocalizer:
     """
 
     def __init__(self, method: str = "fabmap-star", n_words: int = 1000, features: str = "sift",
-                 max_features: int = 1500, max_side: int = 640, gist_threshold="auto", gist_reference: str = "previous",
+                 max_features: int = DEFAULT_MAX_FEATURES, max_side: int = 640, gist_threshold="auto", gist_reference: str = "previous",
                  detector: DetectorModel = DetectorModel(), new_place: str = "mean-field",
                  n_samples: int = 100, new_place_prior: float = 0.1, alpha: float = 1.0,
                  path: str = "full", seed: int = 0, accept_threshold: float = 0.4):

@@ -141,7 +141,9 @@ def load_study(folder, dataset) -> Study:
 
 
 def default_study_key() -> dict:
-    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "training": DEFAULT_TRAINING,
+    # Every parameter of both models, so a changed library default rebuilds the study.
+    training = {method: FabMapLocalizer(method=method, **DEFAULT_TRAINING).params() for method in METHODS}
+    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "training": training,
             "dataset": default_dataset_key()}
 
 

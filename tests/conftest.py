@@ -23,7 +23,7 @@ def ctx(gl_context):
     assert gl_context.error == "GL_NO_ERROR"
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def shared_data() -> Path:
     """The real image sequences beside the checkout; tests that need them skip when absent."""
     if not SHARED_DATA.is_dir():

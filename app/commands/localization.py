@@ -55,8 +55,8 @@ def register(subparsers) -> None:
                        help="compare each frame with the previous frame (paper) or the last kept one")
     train.add_argument("--words", type=positive_int, default=1000, metavar="K", help="vocabulary size (default 1000)")
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
-    train.add_argument("--max-features", type=positive_int, default=1500, metavar="N",
-                       help="keypoints per image at most (default 1500)")
+    train.add_argument("--max-features", type=positive_int, default=600, metavar="N",
+                       help="keypoints per image at most, the strongest (default 600)")
     train.add_argument("--max-side", type=positive_int, default=640, metavar="PX",
                        help="shrink images to this longer side before feature detection (default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",

@@ -146,3 +146,16 @@ def test_bad_image_is_named_or_skipped_with_skip_bad(model, folders, tmp_path, c
     code, err = run_error(["localize", str(model), str(bad_dir), "--out", str(out), "--no-progress", "--skip-bad"], capsys)
     assert code == 0 and "skipped 1 unreadable image" in err[0] and "q1.png" in err[1]
     assert [r["query_image"] for r in csv.DictReader(out.read_text().splitlines())] == ["q0.png", "q2.png", "q3.png"]
+
+
+def test_train_options_default_to_the_library_defaults():
+    import inspect
+
+    from app.cli import build_parser
+
+    args = build_parser().parse_args(["train", "MAP", "--out", "m.npz"])
+    library = {name: p.default for name, p in inspect.signature(FabMapLocalizer).parameters.items()}
+    cli = {"method": args.method, "n_words": args.words, "features": args.features, "max_features": args.max_features,
+           "max_side": args.max_side, "gist_threshold": args.gist_threshold, "gist_reference": args.gist_reference,
+           "new_place": args.new_place, "seed": args.seed}
+    assert cli == {name: library[name] for name in cli}

@@ -113,7 +113,28 @@ def _gardens_point_folders(root: Path, tmp: Path, tolerance_frames: int = 3):
     return load_traversal(map_dir), load_traversal(query_dir)
 
 
-def bench_gardens_point(root: Path, n_words: int, log=None) -> dict:
+def _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, query_frames):
+    """One model per vocabulary seed; the answers of all seeds pooled into one PR table
+    (each seed alone moves top-1 by up to 0.06 on these 200 queries)."""
+    probabilities, correct, in_map, per_seed = [], [], [], []
+    for seed in seeds:
+        loc = FabMapLocalizer(method=method, n_words=n_words, seed=seed)
+        _, fit_s = _timed(loc.fit, map_t, frames=map_frames)
+        (res, _), loc_s = _timed(loc.localize_batch, None, frames=query_frames)
+        c, m = correctness(loc, query_t, res)
+        p = [r.probability for r in res]
+        ev = summarize(p, c, m, DEFAULT_THRESHOLDS)
+        per_seed.append(dict(seed=seed, top1=ev.top1, auc=ev.auc, recall_at_100_precision=ev.recall_at_100_precision,
+                             places=len(loc.place_names_), gist_threshold=loc.gist_threshold_, fit_s=fit_s,
+                             localize_ms_per_query=1000 * loc_s / len(res)))
+        probabilities += p
+        correct.append(c)
+        in_map.append(m)
+    pooled = summarize(probabilities, np.concatenate(correct), np.concatenate(in_map), DEFAULT_THRESHOLDS)
+    return dict(pooled.as_dict(method=method), queries=len(query_frames.names), seeds=per_seed)
+
+
+def bench_gardens_point(root: Path, n_words: int, seeds=(0, 1, 2), log=None) -> dict:
     extractor = FeatureExtractor("sift")
     with tempfile.TemporaryDirectory() as tmp:
         map_t, query_t = _gardens_point_folders(root, Path(tmp))
@@ -130,22 +151,17 @@ def bench_gardens_point(root: Path, n_words: int, log=None) -> dict:
         _, stages["chow_liu_s"] = _timed(learn_chow_liu, z)
         stages["descriptors"] = int(len(all_desc))
         _say(log, f"Gardens Point stages (200 images): {json.dumps({k: v for k, v in stages.items() if k != 'gist'})}")
-        results = {"stages": stages, "methods": {}}
+        results = {"stages": stages, "methods": {}, "seeds": list(seeds)}
         for method in ("fabmap", "fabmap-star"):
-            loc = FabMapLocalizer(method=method, n_words=n_words)
-            _, fit_s = _timed(loc.fit, map_t, frames=map_frames)
-            res, loc_s = _timed(loc.localize_batch, None, frames=query_frames)
-            res = res[0]
-            correct, in_map = correctness(loc, query_t, res)
-            ev = summarize([r.probability for r in res], correct, in_map, DEFAULT_THRESHOLDS)
-            results["methods"][method] = dict(
-                ev.as_dict(method=method), places=len(loc.place_names_), fit_s=fit_s,
-                localize_ms_per_query=1000 * loc_s / len(res), gist_threshold=loc.gist_threshold_,
-            )
+            row = _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, query_frames)
+            results["methods"][method] = row
+            top1 = [s["top1"] for s in row["seeds"]]
             label = "FAB-MAP*" if method == "fabmap-star" else "FAB-MAP"
-            _say(log, f"\n{label}: {len(loc.place_names_)} places, top-1 {ev.top1:.3f}, "
-                      f"recall@100%P {ev.recall_at_100_precision:.3f}, AUC {ev.auc:.3f}")
-            _say(log, format_table(ev.table))
+            _say(log, f"\n{label}: {row['seeds'][0]['places']} places; {len(seeds)} vocabulary seeds pooled "
+                      f"({len(seeds)} x {row['queries']} answers): top-1 {row['top1']:.3f} (one seed "
+                      f"{min(top1):.3f}-{max(top1):.3f}), recall@100%P {row['recall_at_100_precision']:.3f}, "
+                      f"AUC {row['auc']:.3f}")
+            _say(log, format_table(row["thresholds"]))
         # Target: FAB-MAP* at least as good as FAB-MAP wherever precision >= 90%. None when
         # no threshold reaches 90% precision for either method (nothing to compare).
         star = {r["threshold"]: r for r in results["methods"]["fabmap-star"]["thresholds"]}
@@ -157,7 +173,7 @@ def bench_gardens_point(root: Path, n_words: int, log=None) -> dict:
                 ok &= (s["recall"] or 0) >= (row["recall"] or 0) and (s["precision"] or 0) >= (row["precision"] or 0)
         results["thresholds_with_precision_ge_0.9"] = compared
         results["fabmap_star_at_least_as_good_where_precision_ge_0.9"] = bool(ok) if compared else None
-        _say(log, f"\nthresholds where either method reaches 90% precision: {compared}"
+        _say(log, f"\nthresholds where either method reaches 90% precision (pooled): {compared}"
                   + ("" if not compared else f"; FAB-MAP* at least as good at all of them: {ok}"))
     return results
 
@@ -181,13 +197,15 @@ def targets_met(report: dict) -> dict:
     return targets
 
 
-def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False, log=print) -> dict:
+def run_bench(data_dir=None, out=None, n_words: int = 2600, seeds: int = 3, quick: bool = False, log=print) -> dict:
     """Run the benchmark; return (and write to ``out``, atomically) the numbers.
 
     Parameters
     ----------
     data_dir : path, optional
         Folder holding ``gardens_point/``; without it the accuracy part is skipped.
+    seeds : int
+        Vocabulary seeds 0 .. seeds - 1 whose Gardens Point answers are pooled.
     quick : bool
         Small sizes only (a smoke run for tests): no 10,000-place or 10,000-word runs.
     """
@@ -215,7 +233,7 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, quick: bool = False,
                   " (median of 30 queries)")
     gp = Path(data_dir) / "gardens_point" if data_dir else None
     if gp is not None and gp.is_dir() and not quick:
-        report["gardens_point"] = bench_gardens_point(gp, n_words, log)
+        report["gardens_point"] = bench_gardens_point(gp, n_words, range(seeds), log)
     else:
         report["gardens_point"] = None
         _say(log, "Gardens Point accuracy: skipped (no data folder with gardens_point/)")

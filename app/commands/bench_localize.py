@@ -20,6 +20,8 @@ def register_bench(bench_subparsers) -> None:
                         help="folder holding gardens_point/ (default $VISILAB_DATA or ../shared/data)")
     parser.add_argument("--words", type=positive_int, default=2600, metavar="K",
                         help="vocabulary size for Gardens Point (default 2600, like the openFABMAP peer)")
+    parser.add_argument("--seeds", type=positive_int, default=3, metavar="N",
+                        help="Gardens Point accuracy pooled over vocabulary seeds 0..N-1 (default 3)")
     parser.add_argument("--quick", action="store_true", help="small sizes only (a smoke run)")
     parser.set_defaults(run=run_bench_localize)
 
@@ -27,6 +29,6 @@ def register_bench(bench_subparsers) -> None:
 def run_bench_localize(args) -> int:
     from localization.bench import run_bench
 
-    run_bench(args.data, args.json, n_words=args.words, quick=args.quick)
+    run_bench(args.data, args.json, n_words=args.words, seeds=args.seeds, quick=args.quick)
     print(f"wrote {args.json}")
     return 0

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from app.cli import main
 
 
@@ -20,3 +22,24 @@ def test_quick_bench_writes_every_section(tmp_path, capsys):
     assert targets["gist_ms_per_image <= 5 (synthetic, Gardens Point)"]["measured"] == [data["gist_synthetic"]["ms_per_image"]]
     assert targets["fabmap_star_at_least_as_good_where_precision_ge_0.9"]["met"] is None  # no Gardens Point here
     assert "targets:" in printed and "not measured" in printed
+
+
+def test_gardens_point_accuracy_pools_the_seeds(tmp_path):
+    import cv2
+    import numpy as np
+    from helpers import scene
+
+    from localization.bench import bench_gardens_point
+
+    for side in ("day_left", "day_right"):
+        (tmp_path / side).mkdir()
+        for i in range(10):  # the same scenes on both sides: a stand-in for the real route
+            cv2.imwrite(str(tmp_path / side / f"Image{i:03d}.jpg"), scene(i))
+    result = bench_gardens_point(tmp_path, n_words=30, seeds=(0, 1))
+    assert result["seeds"] == [0, 1]
+    for method, row in result["methods"].items():
+        assert row["method"] == method and row["queries"] == 10
+        assert [s["seed"] for s in row["seeds"]] == [0, 1]
+        assert row["top1"] == pytest.approx(np.mean([s["top1"] for s in row["seeds"]]))
+        for r in row["thresholds"]:  # every answer of both seeds is counted once
+            assert r["tp"] + r["fp"] + r["fn"] + r["tn"] == 20

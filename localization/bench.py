@@ -115,7 +115,7 @@ def _gardens_point_folders(root: Path, tmp: Path, tolerance_frames: int = 3):
 
 def _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, query_frames):
     """One model per vocabulary seed; the answers of all seeds pooled into one PR table
-    (each seed alone moves top-1 by up to 0.06 on these 200 queries)."""
+    (one seed alone moves top-1 by up to 0.065 on these 200 queries)."""
     probabilities, correct, in_map, per_seed = [], [], [], []
     for seed in seeds:
         loc = FabMapLocalizer(method=method, n_words=n_words, seed=seed)

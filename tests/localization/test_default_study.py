@@ -47,9 +47,8 @@ def test_an_interrupted_build_is_never_loaded_and_is_rebuilt(tiny_default, monke
     assert (folder / study_module.RESULTS_FILE).exists() and len(study.queries) == 30
 
 
-
 def test_a_changed_library_default_rebuilds_the_study(tiny_default, monkeypatch):
-    _, folder = study_module.ensure_default_study()
+    study_module.ensure_default_study()
     # As if a release changed the keypoint budget: the cached models are no longer the default.
     names = list(inspect.signature(FabMapLocalizer).parameters)
     defaults = list(FabMapLocalizer.__init__.__defaults__)
@@ -57,6 +56,7 @@ def test_a_changed_library_default_rebuilds_the_study(tiny_default, monkeypatch)
     monkeypatch.setattr(FabMapLocalizer.__init__, "__defaults__", tuple(defaults))
     study, _ = study_module.ensure_default_study()
     assert all(r.localizer.extractor.max_features == 123 for r in study.methods.values())
+
 
 def test_train_and_evaluate_without_data_use_the_default(tiny_default, capsys, tmp_path):
     assert main(["train", "--no-progress"]) == 0

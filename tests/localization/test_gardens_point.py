@@ -2,7 +2,7 @@
 
 The openFABMAP peer localises 50.5% of these queries correctly (top-1); with the default
 keypoint budget both methods stay far above it. The budget matters: at 1500 keypoints the
-word-rich places took the wrong answers and top-1 fell to 0.59-0.72 over four seeds.
+word-rich places took the wrong answers and top-1 fell to 0.585-0.715 over four seeds.
 """
 from __future__ import annotations
 

@@ -221,18 +221,26 @@ def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
     fig = Figure(figsize=(6, 4.5), dpi=100)
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    for label, ev in curves.items():
+    for k, (label, ev) in enumerate(curves.items()):
         _, recall, precision = ev.curve
         # "pre": precision P_k holds on (R_{k-1}, R_k], the steps the AUC sums.
         line, = ax.step(recall, precision, where="pre", label=f"{label} (AUC {ev.auc:.3f})")
-        points: dict[tuple[float, float], list[float]] = {}
-        for row in ev.table:
-            if row["recall"] is not None and row["precision"] is not None:
-                points.setdefault((row["recall"], row["precision"]), []).append(row["threshold"])
-        for (rcl, prc), thetas in points.items():
-            ax.plot([rcl], [prc], "o", color=line.get_color(), ms=4)
+        points = sorted((row["recall"], row["precision"], row["threshold"]) for row in ev.table
+                        if row["recall"] is not None and row["precision"] is not None)
+        ax.plot([p[0] for p in points], [p[1] for p in points], "o", color=line.get_color(), ms=4)
+        # Operating points a few pixels apart share one label ("0.1-0.4"); the first curve
+        # is labelled above, the second below, so two curves do not overprint either.
+        groups: list[list[tuple]] = []
+        for point in points:
+            if groups and point[0] - groups[-1][0][0] < 0.05 and abs(point[1] - groups[-1][0][1]) < 0.05:
+                groups[-1].append(point)
+            else:
+                groups.append([point])
+        for group in groups:
+            thetas = [p[2] for p in group]
             text = f"{min(thetas):g}" if len(thetas) == 1 else f"{min(thetas):g}-{max(thetas):g}"
-            ax.annotate(text, (rcl, prc), textcoords="offset points", xytext=(3, 3), fontsize=7)
+            ax.annotate(text, group[0][:2], textcoords="offset points", xytext=(0, 5 if k % 2 == 0 else -11),
+                        ha="center", fontsize=7, color=line.get_color())
     ax.set_xlabel("recall")
     ax.set_ylabel("precision")
     ax.set_xlim(0, 1.02)

@@ -26,7 +26,7 @@ from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
 STUDY_VERSION = 2
 DEFAULT_STUDY = "default-study"
-DEFAULT_TRAINING = {"n_words": 1000, "features": "sift", "seed": 0, "gist_threshold": "auto"}
+DEFAULT_TRAINING = {"n_words": None, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"
 CHUNK = 24  # images per progress step
 

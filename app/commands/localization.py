@@ -53,7 +53,8 @@ def register(subparsers) -> None:
                        help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance)")
     train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
                        help="compare each frame with the previous frame (paper) or the last kept one")
-    train.add_argument("--words", type=positive_int, default=1000, metavar="K", help="vocabulary size (default 1000)")
+    train.add_argument("--words", type=positive_int, default=None, metavar="K",
+                       help="vocabulary size (default 3000, or one word per 5 descriptors for a small map)")
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
     train.add_argument("--max-features", type=positive_int, default=600, metavar="N",
                        help="keypoints per image at most, the strongest (default 600)")

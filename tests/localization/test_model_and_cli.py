@@ -159,3 +159,17 @@ def test_train_options_default_to_the_library_defaults():
            "max_side": args.max_side, "gist_threshold": args.gist_threshold, "gist_reference": args.gist_reference,
            "new_place": args.new_place, "seed": args.seed}
     assert cli == {name: library[name] for name in cli}
+
+
+def test_without_words_a_small_map_gets_one_word_per_five_descriptors(folders, tmp_path, capsys):
+    from localization import extract_frames
+    from localization.pipeline import DEFAULT_WORDS, auto_words
+
+    assert auto_words(10**6) == DEFAULT_WORDS and auto_words(1000) == 200 and auto_words(3) == 2
+    map_dir, _ = folders
+    assert main(["train", str(map_dir), "--out", str(tmp_path / "m.npz"), "--method", "fabmap", "--no-progress"]) == 0
+    loaded = load_model(tmp_path / "m.npz")
+    frames = extract_frames(load_traversal(map_dir).paths, loaded.extractor, False)
+    assert loaded.n_words is None
+    assert loaded.vocabulary_.n_words == auto_words(sum(len(d) for d in frames.descriptors)) < DEFAULT_WORDS
+    assert f"{loaded.vocabulary_.n_words} words" in capsys.readouterr().out

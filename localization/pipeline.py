@@ -29,9 +29,9 @@ from .vocabulary import learn_vocabulary, presence_matrix
 __all__ = ["METHODS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning", "auto_words"]
 
 METHODS = ("fabmap", "fabmap-star")
-# The vocabulary size when none is given. Measured on the built-in library, Gardens Point
-# and the RTAB-Map samples, 2,600-3,000 words beat 1,000 in top-1 (0.77 -> 0.82, 0.58 -> 0.80,
-# 0.89 -> 0.96); a small map gets one word per DESCRIPTORS_PER_WORD descriptors instead.
+# The vocabulary size when none is given. Top-1 with 1,000 against 2,600-3,000 words: built-in
+# library 0.77 -> 0.82, Gardens Point 0.58 -> 0.80 (RTAB-Map: 0.89 at 500, 0.93-0.98 at
+# 1,000-3,000). A small map gets one word per DESCRIPTORS_PER_WORD descriptors instead.
 DEFAULT_WORDS = 3000
 DESCRIPTORS_PER_WORD = 5
 

@@ -20,6 +20,7 @@ from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, summarize
 from .model_io import FORMAT_VERSION, load_model, save_model
+from . import pipeline
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
 
@@ -141,10 +142,11 @@ def load_study(folder, dataset) -> Study:
 
 
 def default_study_key() -> dict:
-    # Every parameter of both models, so a changed library default rebuilds the study.
+    # Every parameter of both models and the automatic vocabulary size's rule, so a changed
+    # library default rebuilds the study.
     training = {method: FabMapLocalizer(method=method, **DEFAULT_TRAINING).params() for method in METHODS}
     return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "training": training,
-            "dataset": default_dataset_key()}
+            "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD], "dataset": default_dataset_key()}
 
 
 def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]:

@@ -6,6 +6,7 @@ import pytest
 
 from app.cli import main
 from localization import FabMapLocalizer
+from localization import pipeline as pipeline_module
 from localization import study as study_module
 from localization.synthetic import SynthConfig
 from localization.synthetic import cache as cache_module
@@ -56,6 +57,15 @@ def test_a_changed_library_default_rebuilds_the_study(tiny_default, monkeypatch)
     monkeypatch.setattr(FabMapLocalizer.__init__, "__defaults__", tuple(defaults))
     study, _ = study_module.ensure_default_study()
     assert all(r.localizer.extractor.max_features == 123 for r in study.methods.values())
+
+
+def test_a_changed_automatic_vocabulary_size_rebuilds_the_study(tiny_default, monkeypatch):
+    # The parameters name the automatic size only as None; its rule is in the key too.
+    monkeypatch.setattr(study_module, "DEFAULT_TRAINING", dict(study_module.DEFAULT_TRAINING, n_words=None))
+    for words in (100, 120):
+        monkeypatch.setattr(pipeline_module, "DEFAULT_WORDS", words)
+        study, _ = study_module.ensure_default_study()
+        assert {r.localizer.vocabulary_.n_words for r in study.methods.values()} == {words}
 
 
 def test_train_and_evaluate_without_data_use_the_default(tiny_default, capsys, tmp_path):

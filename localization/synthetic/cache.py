@@ -22,8 +22,9 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
+from .._atomic import write_text
 from .config import GENERATOR_VERSION, SynthConfig
-from .traversal import Progress, atomic_write_text, write_dataset_into
+from .traversal import Progress, write_dataset_into
 
 CACHE_ENV = "VISILAB_CACHE_DIR"
 MARKER = ".complete.json"
@@ -73,7 +74,7 @@ def ensure_cached(name: str, build: Callable[[Path], None], key: dict) -> Path:
         tmp = Path(tempfile.mkdtemp(prefix=f".{name}.partial-", dir=root))
         try:
             build(tmp)
-            atomic_write_text(tmp / MARKER, json.dumps({"name": name, "key": _jsonable(key)}, indent=2) + "\n")
+            write_text(tmp / MARKER, json.dumps({"name": name, "key": _jsonable(key)}, indent=2) + "\n")
             if path.exists() or path.is_symlink():
                 _remove(path, root, name)
             os.replace(tmp, path)

@@ -11,8 +11,6 @@ complete, so an interrupted run never leaves a folder that looks finished.
 """
 from __future__ import annotations
 
-from .._atomic import write_bytes
-
 import csv
 import io
 import json
@@ -25,6 +23,7 @@ from typing import Callable
 import cv2
 import numpy as np
 
+from .._atomic import write_bytes, write_text
 from .config import GENERATOR_VERSION, TRAVERSALS, SynthConfig, _traversal
 from .render import LibraryRenderer
 from .route import POSE_DECIMALS, route_length
@@ -108,7 +107,7 @@ def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = 
         "route_length_m": round(route_length(scenes["map"].layout), 4),
         "config": config.to_dict(),
     }
-    atomic_write_text(folder / "metadata.json", json.dumps(meta, indent=2) + "\n")
+    write_text(folder / "metadata.json", json.dumps(meta, indent=2) + "\n")
 
 
 def write_traversal(folder, scene: Scene, config: SynthConfig, progress: Progress | None = None) -> None:
@@ -121,11 +120,11 @@ def write_traversal(folder, scene: Scene, config: SynthConfig, progress: Progres
             ok, png = cv2.imencode(".png", np.ascontiguousarray(image[:, :, ::-1]), PNG_OPTIONS)
             if not ok:
                 raise OSError(f"could not encode frame {i} as PNG")
-            atomic_write_bytes(folder / image_name(i), png.tobytes())
+            write_bytes(folder / image_name(i), png.tobytes())
             if progress is not None:
                 progress(i + 1, len(scene.poses))
-    atomic_write_text(folder / "poses.csv", poses_csv(scene.poses))
-    atomic_write_text(folder / "metadata.json", json.dumps(traversal_metadata(scene, config), indent=2) + "\n")
+    write_text(folder / "poses.csv", poses_csv(scene.poses))
+    write_text(folder / "metadata.json", json.dumps(traversal_metadata(scene, config), indent=2) + "\n")
 
 
 def traversal_metadata(scene: Scene, config: SynthConfig) -> dict:
@@ -200,11 +199,3 @@ def render_poses(config: SynthConfig, traversal: str, poses) -> list[np.ndarray]
     scene = build_scenes(config, (_traversal(traversal),))[traversal]
     with LibraryRenderer(scene, config.size) as renderer:
         return [renderer.render(p) for p in np.asarray(poses, float).reshape(-1, 4)]
-
-
-def atomic_write_bytes(path, data: bytes) -> None:
-    write_bytes(path, data)
-
-
-def atomic_write_text(path, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))

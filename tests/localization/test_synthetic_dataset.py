@@ -145,7 +145,8 @@ def test_poses_csv_holds_exactly_the_poses_that_were_rendered(dataset):
 
 def test_rendering_leaves_the_shared_context_as_it_found_it(ctx):
     # The rendering lab and the GUI draw on the same context between our frames.
-    previous, other = ctx.fbo, ctx.simple_framebuffer((8, 8))
+    # A fresh standalone context has no framebuffer object yet: the default one (0) then.
+    previous, other = ctx.fbo or ctx.detect_framebuffer(), ctx.simple_framebuffer((8, 8))
     other.use()
     try:
         scene = build_scene(TINY, "map")
@@ -153,6 +154,5 @@ def test_rendering_leaves_the_shared_context_as_it_found_it(ctx):
             renderer.render(scene.poses[0])
             assert ctx.fbo is other and tuple(ctx.viewport) == (0, 0, 8, 8)
     finally:
-        if previous is not None:  # a standalone context may have had no framebuffer bound yet
-            previous.use()
+        previous.use()  # before other goes: later renders must not return to a released framebuffer
         other.release()

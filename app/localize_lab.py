@@ -21,7 +21,6 @@ from localization.pipeline import METHODS
 from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
 from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
 
-METHOD_LABELS = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
 MAX_PLAY_RATE = 30.0
 

@@ -9,10 +9,10 @@ import dearpygui.dearpygui as dpg
 import numpy as np
 
 from app.help_text import LOCALIZE_HELP
-from app.localize_lab import MAX_PLAY_RATE, METHOD_LABELS, LocalizeLab
+from app.localize_lab import MAX_PLAY_RATE, LocalizeLab
 from app.render_panel import rgba_float, with_help
 from localization.dataset import read_image
-from localization.pipeline import METHODS
+from localization.pipeline import METHOD_LABELS, METHODS
 
 THUMB = (240, 180)
 COLORS = {"fabmap": (230, 150, 60), "fabmap-star": (80, 170, 255)}

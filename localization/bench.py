@@ -22,7 +22,7 @@ from .evaluation import DEFAULT_THRESHOLDS, correctness, format_table, summarize
 from .fabmap import FabMap
 from .features import FeatureExtractor
 from .gist import gist_descriptors
-from .pipeline import FabMapLocalizer, extract_frames
+from .pipeline import METHOD_LABELS, FabMapLocalizer, extract_frames
 from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["run_bench", "OPENFABMAP_PEER", "TARGETS"]
@@ -156,8 +156,7 @@ def bench_gardens_point(root: Path, n_words: int, seeds=(0, 1, 2), log=None) -> 
             row = _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, query_frames)
             results["methods"][method] = row
             top1 = [s["top1"] for s in row["seeds"]]
-            label = "FAB-MAP*" if method == "fabmap-star" else "FAB-MAP"
-            _say(log, f"\n{label}: {row['seeds'][0]['places']} places; {len(seeds)} vocabulary seeds pooled "
+            _say(log, f"\n{METHOD_LABELS[method]}: {row['seeds'][0]['places']} places; {len(seeds)} vocabulary seeds pooled "
                       f"({len(seeds)} x {row['queries']} answers): top-1 {row['top1']:.3f} (one seed "
                       f"{min(top1):.3f}-{max(top1):.3f}), recall@100%P {row['recall_at_100_precision']:.3f}, "
                       f"AUC {row['auc']:.3f}")

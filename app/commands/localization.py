@@ -199,20 +199,20 @@ def run_evaluate_default(args) -> int:
     from localization import plot_pr
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
+    from localization.pipeline import METHOD_LABELS
 
     study, _ = _default_study(args.no_progress)
     evaluations = {method: study.evaluate(method, args.tolerance, args.thresholds or DEFAULT_THRESHOLDS)
                    for method in study.methods}
-    labels = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}
     print(f"built-in library, {len(study.queries)} queries, tolerance {args.tolerance:g} m "
-          f"(places: {', '.join(f'{labels[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
-    print(format_side_by_side({labels[m]: e for m, e in evaluations.items()}))
+          f"(places: {', '.join(f'{METHOD_LABELS[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
+    print(format_side_by_side({METHOD_LABELS[m]: e for m, e in evaluations.items()}))
     if args.json:
         payload = {m: e.as_dict(method=m, tolerance=args.tolerance, query_dir="built-in library")
                    for m, e in evaluations.items()}
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
-        plot_pr({labels[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+        plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
     return 0
 
 
@@ -220,6 +220,7 @@ def run_evaluate(args) -> int:
     from localization import correctness, plot_pr, summarize
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_table
+    from localization.pipeline import METHOD_LABELS
 
     if args.model is None:
         return run_evaluate_default(args)
@@ -236,7 +237,7 @@ def run_evaluate(args) -> int:
     evaluation = summarize([r.probability for r in results], correct, in_map,
                            args.thresholds or DEFAULT_THRESHOLDS)
     method = localizer.method
-    label = "FAB-MAP*" if method == "fabmap-star" else "FAB-MAP"
+    label = METHOD_LABELS[method]
     print(f"{label} on {queries.folder} ({evaluation.queries} queries, {len(localizer.place_names_)} places)")
     print(format_table(evaluation.table))
     print(f"recall at 100% precision: {evaluation.recall_at_100_precision:.4f}")

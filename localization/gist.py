@@ -92,16 +92,6 @@ def _cached_bank(n: int) -> np.ndarray:
     return bank
 
 
-@functools.lru_cache(maxsize=4)
-def _prefilter_gaussian(n: int) -> np.ndarray:
-    s1 = FC_PREFILTER / math.sqrt(math.log(2.0))
-    f = np.fft.fftfreq(n, 1.0 / n)
-    fx, fy = np.meshgrid(f, f)
-    g = np.exp(-(fx**2 + fy**2) / s1**2)
-    g.setflags(write=False)
-    return g
-
-
 # The prefilter's Gaussian exp(-k**2 / s1**2) (s1**2 = 23.1 bins**2) is below 1e-11 beyond
 # 24 bins: the low-pass keeps frequencies |kx|, |ky| <= 24 only, to far below float32
 # rounding.
@@ -112,9 +102,9 @@ PREFILTER_BANDS = 24
 def _prefilter_basis(n: int):
     """Real Fourier basis (n, 2K+1) and outer weights (float32) of the separable circular low-pass.
 
-    The 2-D low-pass of the reference (FFT, multiply by ``_prefilter_gaussian``, inverse
-    FFT) is ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian
-    ``g_k = exp(-k**2 / s1**2)``; ``C = B diag(w) B.T`` with ``B`` the columns 1,
+    The 2-D low-pass of the reference (FFT, multiply by ``exp(-(fx**2 + fy**2) / s1**2)``
+    over the integer frequency bins, ``s1 = fc / sqrt(ln 2)``, inverse FFT) is
+    ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian ``g_k = exp(-k**2 / s1**2)``; ``C = B diag(w) B.T`` with ``B`` the columns 1,
     cos(2 pi k x / n), sin(2 pi k x / n) for k = 1..K and ``w = (1, 2 g_k, 2 g_k) / n``.
     """
     s1 = FC_PREFILTER / math.sqrt(math.log(2.0))
@@ -131,7 +121,7 @@ def _prefilter_basis(n: int):
 
 
 def _lowpass(x: np.ndarray) -> np.ndarray:
-    """``ifft2(fft2(x) * _prefilter_gaussian(n)).real`` of (B, n, n) float32, by matmuls.
+    """The prefilter's Gaussian low-pass of (B, n, n) float32 (see :func:`_prefilter_basis`), by matmuls.
 
     ``B @ ((B.T @ x @ B) * weights) @ B.T`` per image, written as four 2-D products
     over the whole batch (each image's transposes folded in), so that BLAS gets a few
@@ -176,7 +166,6 @@ def grey_of(image: np.ndarray) -> np.ndarray:
 
 
 def _to_grey(image: np.ndarray) -> np.ndarray:
-    image = np.asarray(image)
     grey = grey_of(image)
     if grey.shape[0] < 2 or grey.shape[1] < 2:
         raise ValueError(f"image is too small for GIST: {grey.shape}")

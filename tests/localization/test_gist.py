@@ -112,6 +112,16 @@ def test_filter_peaks_where_documented():
             assert math.cos(angle - (-j * math.pi / 8)) > 0.98
 
 
+def test_prefilter_lowpass_equals_the_fft_gaussian():
+    """The band-limited matmuls give the reference low-pass: FFT, times exp(-(fx^2 + fy^2) / s1^2), inverse FFT."""
+    rng = np.random.default_rng(5)
+    x = np.log1p(rng.random((2, 266, 266)) * 255).astype(np.float32)
+    s1 = gist_module.FC_PREFILTER / math.sqrt(math.log(2.0))
+    f = np.fft.fftfreq(266, 1.0 / 266)
+    gaussian = np.exp(-(f[:, None] ** 2 + f[None, :] ** 2) / s1**2)
+    expected = np.fft.ifft2(np.fft.fft2(x.astype(np.float64)) * gaussian).real
+    np.testing.assert_allclose(gist_module._lowpass(x), expected, atol=5e-6)
+
 def test_fast_gabor_stage_equals_plain_inverse_ffts():
     """The pruned two-pass inverse FFT gives the plain ifft2(spectrum * filter) result."""
     rng = np.random.default_rng(6)

@@ -242,7 +242,8 @@ class ShadowRenderer:
         build_ms = (time.perf_counter() - started) * 1e3
 
         passes = frame_passes(options.technique, set(methods.values()), frozenset(options.overlays), options.depth_clamp,
-                              map_room=options.map_room, map_front_faces_only=map_front_faces_only(state))
+                              map_room=options.map_room,
+                              map_front_faces_only=options.technique == "shadowmap" and map_front_faces_only(state))
         scene_vao, scene_count = self._upload_scene(state)
         volume_vao, volume_ranges = self._upload_volumes(volumes) if volumes else (None, [])
         if gpu_volumes:
@@ -399,7 +400,7 @@ class ShadowRenderer:
                 vertex_shader=assets.read_text("shaders/scene.vert.glsl"), fragment_shader=source)
         return program
 
-    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> np.ndarray:
+    def _prepare_shadow_map(self, state: SceneState, options: RenderOptions) -> tuple[np.ndarray, np.ndarray]:
         """Make (or resize) the map and set the lookup's uniforms; returns the faces' matrices
         and their frustum planes."""
         if self.shadow_map is None:

@@ -238,6 +238,7 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, seeds: int = 3, quic
         _say(log, "Gardens Point accuracy: skipped (no data folder with gardens_point/)")
     report["targets_met"] = targets_met(report)
     verdicts = {True: "ok", False: "MISSED", None: "not measured"}
+
     def shown(measured):
         return ", ".join(f"{v:.2f}" for v in measured) if isinstance(measured, list) else str(measured)
 

@@ -122,6 +122,7 @@ def test_prefilter_lowpass_equals_the_fft_gaussian():
     expected = np.fft.ifft2(np.fft.fft2(x.astype(np.float64)) * gaussian).real
     np.testing.assert_allclose(gist_module._lowpass(x), expected, atol=5e-6)
 
+
 def test_fast_gabor_stage_equals_plain_inverse_ffts():
     """The pruned two-pass inverse FFT gives the plain ifft2(spectrum * filter) result."""
     rng = np.random.default_rng(6)

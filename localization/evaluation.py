@@ -229,17 +229,22 @@ def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
                         if row["recall"] is not None and row["precision"] is not None)
         ax.plot([p[0] for p in points], [p[1] for p in points], "o", color=line.get_color(), ms=4)
         # Operating points a few pixels apart share one label ("0.1-0.4"); the first curve
-        # is labelled above, the second below, so two curves do not overprint either.
+        # is labelled above, the second below, so two curves do not overprint either, and
+        # a label close after the previous one goes a line further out.
         groups: list[list[tuple]] = []
         for point in points:
             if groups and point[0] - groups[-1][0][0] < 0.05 and abs(point[1] - groups[-1][0][1]) < 0.05:
                 groups[-1].append(point)
             else:
                 groups.append([point])
+        outward, previous_x = 0, -1.0
         for group in groups:
             thetas = [p[2] for p in group]
             text = f"{min(thetas):g}" if len(thetas) == 1 else f"{min(thetas):g}-{max(thetas):g}"
-            ax.annotate(text, group[0][:2], textcoords="offset points", xytext=(0, 5 if k % 2 == 0 else -11),
+            outward = 1 - outward if group[0][0] - previous_x < 0.12 else 0
+            previous_x = group[0][0]
+            dy = 5 + 9 * outward if k % 2 == 0 else -11 - 9 * outward
+            ax.annotate(text, group[0][:2], textcoords="offset points", xytext=(0, dy),
                         ha="center", fontsize=7, color=line.get_color())
     ax.set_xlabel("recall")
     ax.set_ylabel("precision")

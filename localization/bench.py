@@ -34,6 +34,7 @@ OPENFABMAP_PEER = {
     "query_full_ms": 78.0, "query_fast_ms": 0.36, "words": 2600, "training_images": 200,
 }
 TARGETS = {"gist_ms_per_image": 5.0, "query_full_ms_1000x5000": 10.0, "chow_liu_s_5000": 10.0}
+GIST_TARGET_BATCH = 64  # smaller batches (the quick run's 8) do not measure the target
 
 
 def _timed(fn, *args, **kwargs):
@@ -181,7 +182,8 @@ def targets_met(report: dict) -> dict:
     """Each of the issue's targets: what was measured and whether it is met (None where
     this run could not measure it: no Gardens Point data, or no threshold reaching 90%)."""
     gp = report.get("gardens_point")
-    gist = [report["gist_synthetic"]["ms_per_image"]] + ([gp["stages"]["gist"]["ms_per_image"]] if gp else [])
+    gist = [g["ms_per_image"] for g in (report["gist_random"], gp and gp["stages"]["gist"])
+            if g and g["images"] >= GIST_TARGET_BATCH]
     full = [q["full_ms"] for q in report["queries"] if (q["places"], q["words"]) == (1000, 5000)]
     chow_liu = [c["seconds"] for c in report["chow_liu"] if c["words"] == 5000]
     star = gp["fabmap_star_at_least_as_good_where_precision_ge_0.9"] if gp else None
@@ -190,7 +192,7 @@ def targets_met(report: dict) -> dict:
         met = max(measured) <= TARGETS[name] if measured else None
         return f"{name} <= {TARGETS[name]:g}{note}", {"measured": measured, "met": met}
 
-    targets = dict([at_most("gist_ms_per_image", gist, " (synthetic, Gardens Point)"),
+    targets = dict([at_most("gist_ms_per_image", gist, " (random images, Gardens Point)"),
                     at_most("query_full_ms_1000x5000", full), at_most("chow_liu_s_5000", chow_liu)])
     targets["fabmap_star_at_least_as_good_where_precision_ge_0.9"] = {"measured": star, "met": star}
     return targets
@@ -212,8 +214,8 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, seeds: int = 3, quic
     report = {"machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                           "numpy": np.__version__}, "targets": TARGETS, "openfabmap_peer": OPENFABMAP_PEER}
     images = [rng.random((540, 960)) * 255 for _ in range(8 if quick else 64)]
-    report["gist_synthetic"] = bench_gist(images)
-    gs = report["gist_synthetic"]
+    report["gist_random"] = bench_gist(images)
+    gs = report["gist_random"]
     _say(log, f"GIST: {gs['ms_per_image']:.2f} ms an image (batch of {len(images)}, 960x540; exact path "
               f"{gs['exact_ms_per_image']:.2f} ms, descriptors within {100 * gs['max_relative_change_vs_exact']:.2f}% of it)")
     sizes = [(500, 100)] if quick else [(2600, 200), (5000, 200), (10000, 200)]
@@ -231,18 +233,22 @@ def run_bench(data_dir=None, out=None, n_words: int = 2600, seeds: int = 3, quic
         _say(log, f"query: {n_places} places x {k} words: full {row['full_ms']:.2f} ms, fast {row['fast_ms']:.3f} ms"
                   " (median of 30 queries)")
     gp = Path(data_dir) / "gardens_point" if data_dir else None
-    if gp is not None and gp.is_dir() and not quick:
-        report["gardens_point"] = bench_gardens_point(gp, n_words, range(seeds), log)
+    report["gardens_point"] = None
+    if quick:
+        _say(log, "Gardens Point accuracy: skipped (--quick)")
+    elif gp is None or not gp.is_dir():
+        _say(log, f"Gardens Point accuracy: skipped (no {gp or 'data folder'})")
     else:
-        report["gardens_point"] = None
-        _say(log, "Gardens Point accuracy: skipped (no data folder with gardens_point/)")
+        report["gardens_point"] = bench_gardens_point(gp, n_words, range(seeds), log)
     report["targets_met"] = targets_met(report)
     verdicts = {True: "ok", False: "MISSED", None: "not measured"}
 
     def shown(measured):
-        return ", ".join(f"{v:.2f}" for v in measured) if isinstance(measured, list) else str(measured)
+        if isinstance(measured, list):
+            return ", ".join(f"{v:.2f}" for v in measured) or "-"
+        return "-" if measured is None else str(measured)
 
-    _say(log, "\ntargets:\n" + "\n".join(f"  {name}: {shown(row['measured']) or '-'} {verdicts[row['met']]}"
+    _say(log, "\ntargets:\n" + "\n".join(f"  {name}: {shown(row['measured'])} {verdicts[row['met']]}"
                                        for name, row in report["targets_met"].items()))
     if out:
         write_text(out, json.dumps(report, indent=2) + "\n")

@@ -21,8 +21,8 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation", "plot_pr",
-           "format_side_by_side"]
+__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation",
+           "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
 
@@ -146,8 +146,8 @@ class Evaluation:
     """Everything ``visilab evaluate`` reports."""
 
     table: list[dict]
-    recall_at_100_precision: float
-    auc: float
+    recall_at_100_precision: float | None
+    auc: float | None
     top1: float
     queries: int
     curve: tuple[np.ndarray, np.ndarray, np.ndarray]
@@ -163,7 +163,8 @@ def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS
     ``recall_at_100_precision`` is the highest recall of any operating point without a
     false positive (0 when none has a true positive). ``auc`` is the area under the
     step-wise PR curve (average precision: ``sum (R_k - R_{k-1}) P_k`` over the distinct
-    thresholds, highest first). ``top1`` is the fraction of queries whose best place is
+    thresholds, highest first). Both are None when no query has a correct place in the
+    map (recall is undefined). ``top1`` is the fraction of queries whose best place is
     correct, whatever its probability.
     """
     prob, correct, in_map = _arrays(probabilities, correct, in_map)
@@ -174,17 +175,27 @@ def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS
     perfect = recall[precision >= 1.0]
     r100 = float(perfect.max()) if len(perfect) else 0.0
     auc = float(np.sum(np.diff(np.concatenate([[0.0], recall])) * precision))
+    if not in_map.any():
+        r100 = auc = None
     return Evaluation(pr_table(prob, correct, in_map, thresholds), r100, auc,
                       float(np.mean(correct)), int(len(prob)), curve)
 
 
+def format_metric(value) -> str:
+    """A summary number as printed: 4 decimals, "-" when undefined."""
+    return "-" if value is None else f"{value:.4f}"
+
+
 def format_table(table: list[dict]) -> str:
-    """The rows as text, like the paper's Table 2."""
-    lines = [f"{'theta':>6} {'recall':>8} {'precision':>9} {'TP':>5} {'FP':>5} {'FN':>5}"]
+    """The rows as text, like the paper's Table 2; a TN column (correct rejections of
+    queries whose place is not in the map) when there are any."""
+    with_tn = any(row["tn"] for row in table)
+    lines = [f"{'theta':>6} {'recall':>8} {'precision':>9} {'TP':>5} {'FP':>5} {'FN':>5}" + (f" {'TN':>5}" if with_tn else "")]
     for row in table:
         r = "-" if row["recall"] is None else f"{100 * row['recall']:.2f}%"
         p = "-" if row["precision"] is None else f"{100 * row['precision']:.2f}%"
-        lines.append(f"{row['threshold']:>6.2f} {r:>8} {p:>9} {row['tp']:>5} {row['fp']:>5} {row['fn']:>5}")
+        lines.append(f"{row['threshold']:>6g} {r:>8} {p:>9} {row['tp']:>5} {row['fp']:>5} {row['fn']:>5}"
+                     + (f" {row['tn']:>5}" if with_tn else ""))
     return "\n".join(lines)
 
 
@@ -197,62 +208,9 @@ def format_side_by_side(evaluations: dict) -> str:
     for rows in zip(*tables):
         cells = ["-" if r["recall"] is None or r["precision"] is None
                  else f"{100 * r['recall']:.2f}% / {100 * r['precision']:.2f}%" for r in rows]
-        lines.append(f"{rows[0]['threshold']:>6.2f}" + "".join(f" {cell:>30}" for cell in cells))
+        lines.append(f"{rows[0]['threshold']:>6g}" + "".join(f" {cell:>30}" for cell in cells))
     for name, key in (("recall at 100% precision", "recall_at_100_precision"), ("area under the PR curve", "auc"),
                       ("top-1 correct", "top1")):
-        lines.append(f"{name:<26}" + "".join(f" {labels[i]} {getattr(evaluations[labels[i]], key):.4f}"
-                                             for i in range(len(labels))))
+        lines.append(f"{name:<26}" + "".join(f" {label} {format_metric(getattr(evaluations[label], key))}"
+                                             for label in labels))
     return "\n".join(lines)
-
-
-def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
-    """Write the PR curve(s) as a PNG (atomically).
-
-    Parameters
-    ----------
-    curves : dict of str to (Evaluation)
-        Label -> evaluation; each is drawn as its full curve plus the table's thresholds.
-    """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    from ._atomic import atomic_path
-
-    fig = Figure(figsize=(6, 4.5), dpi=100)
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    for k, (label, ev) in enumerate(curves.items()):
-        _, recall, precision = ev.curve
-        # "pre": precision P_k holds on (R_{k-1}, R_k], the steps the AUC sums.
-        line, = ax.step(recall, precision, where="pre", label=f"{label} (AUC {ev.auc:.3f})")
-        points = sorted((row["recall"], row["precision"], row["threshold"]) for row in ev.table
-                        if row["recall"] is not None and row["precision"] is not None)
-        ax.plot([p[0] for p in points], [p[1] for p in points], "o", color=line.get_color(), ms=4)
-        # Operating points a few pixels apart share one label ("0.1-0.4"); the first curve
-        # is labelled above, the second below, so two curves do not overprint either, and
-        # a label close after the previous one goes a line further out.
-        groups: list[list[tuple]] = []
-        for point in points:
-            if groups and point[0] - groups[-1][0][0] < 0.05 and abs(point[1] - groups[-1][0][1]) < 0.05:
-                groups[-1].append(point)
-            else:
-                groups.append([point])
-        outward, previous_x = 0, -1.0
-        for group in groups:
-            thetas = [p[2] for p in group]
-            text = f"{min(thetas):g}" if len(thetas) == 1 else f"{min(thetas):g}-{max(thetas):g}"
-            outward = 1 - outward if group[0][0] - previous_x < 0.12 else 0
-            previous_x = group[0][0]
-            dy = 5 + 9 * outward if k % 2 == 0 else -11 - 9 * outward
-            ax.annotate(text, group[0][:2], textcoords="offset points", xytext=(0, dy),
-                        ha="center", fontsize=7, color=line.get_color())
-    ax.set_xlabel("recall")
-    ax.set_ylabel("precision")
-    ax.set_xlim(0, 1.02)
-    ax.set_ylim(0, 1.02)
-    ax.grid(True, alpha=0.3)
-    ax.set_title(title)
-    ax.legend(loc="lower left")
-    fig.tight_layout()
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, format="png")

@@ -1,0 +1,140 @@
+"""The precision/recall curve as a picture, with the table's thresholds marked and labelled."""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+__all__ = ["PLOT_FORMATS", "plot_format", "pr_figure", "plot_pr"]
+
+PLOT_FORMATS = ("png", "pdf", "svg")
+Y_TOP = 1.02
+
+# Label geometry in data units of the 6 x 4.5 inch figure: a 7 pt character is about
+# 0.012 of recall wide, a row of labels 0.05 of precision high.
+CHAR_WIDTH = 0.012
+ROW_HEIGHT = 0.05
+FIRST_OFFSET = 0.07
+
+
+def plot_format(path) -> str:
+    """The file format the path's extension asks for; a clear error for one not offered."""
+    extension = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
+    if extension not in PLOT_FORMATS:
+        given = f".{extension}" if extension else "no extension"
+        raise ValueError(f"{path}: a plot is written as .png, .pdf or .svg, not {given}")
+    return extension
+
+
+def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
+    """Write the PR curve(s) atomically, as PNG, PDF or SVG by the path's extension.
+
+    Parameters
+    ----------
+    curves : dict of str to Evaluation
+        Label -> evaluation; each is drawn as its full curve plus the table's thresholds.
+    """
+    from ._atomic import atomic_path
+
+    fmt = plot_format(path)
+    fig = pr_figure(curves, title)
+    with atomic_path(path, suffix="." + fmt) as tmp:
+        fig.savefig(tmp, format=fmt)
+
+
+def pr_figure(curves: dict, title: str = "Precision / recall"):
+    """The matplotlib Figure of :func:`plot_pr` (no window, no pyplot state)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6, 4.5), dpi=100)
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    taken: list[tuple[float, float, float]] = []  # (x, y, width) of every label placed so far
+    curve_points = np.concatenate([_step_points(*ev.curve[1:]) for ev in curves.values()])
+    for k, (label, ev) in enumerate(curves.items()):
+        _, recall, precision = ev.curve
+        auc = "-" if ev.auc is None else f"{ev.auc:.3f}"
+        # "pre": precision P_k holds on (R_{k-1}, R_k], the steps the AUC sums.
+        line, = ax.step(recall, precision, where="pre", label=f"{label} (AUC {auc})")
+        color = line.get_color()
+        points = operating_points(ev.table)
+        ax.plot([p[0] for p in points], [p[1] for p in points], "o", color=color, ms=4)
+        for (x, y, thetas), (lx, ly) in zip(points, place_labels(points, taken, curve_points, below=k % 2 == 0)):
+            text = f"{thetas[0]:g}" if len(thetas) == 1 else f"{thetas[0]:g}-{thetas[-1]:g}"
+            ax.annotate(text, (x, y), xytext=(lx, ly), ha="center", va="center", fontsize=7, color=color,
+                        arrowprops=dict(arrowstyle="-", lw=0.5, color=color, alpha=0.6, shrinkA=1, shrinkB=2))
+    ax.set_xlabel("recall")
+    ax.set_ylabel("precision")
+    ax.set_xlim(0, Y_TOP)
+    ax.set_ylim(0, Y_TOP)
+    ax.grid(True, alpha=0.3)
+    ax.set_title(title)
+    # Under the axes, so that it covers neither curve nor labels.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=len(curves), frameon=False)
+    fig.tight_layout()
+    return fig
+
+
+def operating_points(table: list[dict]) -> list[tuple[float, float, list[float]]]:
+    """(recall, precision, thresholds) of each distinct operating point of the table, by
+    recall: thresholds that give the same point share it ("0.6-0.9")."""
+    points: dict[tuple[float, float], list[float]] = {}
+    for row in table:
+        if row["recall"] is not None and row["precision"] is not None:
+            points.setdefault((row["recall"], row["precision"]), []).append(row["threshold"])
+    return sorted((r, p, sorted(t)) for (r, p), t in points.items())
+
+
+def _label_width(thetas: list[float]) -> float:
+    text = f"{thetas[0]:g}" if len(thetas) == 1 else f"{thetas[0]:g}-{thetas[-1]:g}"
+    return CHAR_WIDTH * (len(text) + 1)
+
+
+def _candidates(x, y, width, side):
+    """Label centres by distance from the point: rows away on one side, a label's width
+    left or right (a step sideways costs a row and a half), inside the axes."""
+    offsets = sorted(((row, shift) for row in range(20) for shift in (0, 1, -1, 2, -2, 3, -3)),
+                     key=lambda o: o[0] + 1.5 * abs(o[1]))
+    for row, shift in offsets:
+        lx, ly = x + shift * width, y + side * (FIRST_OFFSET + ROW_HEIGHT * row)
+        if width / 2 <= lx <= Y_TOP - width / 2 and ROW_HEIGHT / 2 <= ly <= Y_TOP - ROW_HEIGHT / 2:
+            yield lx, ly
+
+
+def _step_points(recall, precision, step: float = 0.004) -> np.ndarray:
+    """Points every ``step`` along the drawn step curve (and its start), shape (P, 2)."""
+    corners = np.column_stack([np.repeat(np.r_[recall[:1], recall], 2)[1:-1], np.repeat(precision, 2)])
+    pieces = [corners[:1]]
+    for a, b in zip(corners[:-1], corners[1:]):
+        n = max(2, int(np.hypot(*(b - a)) / step) + 1)
+        pieces.append(np.linspace(a, b, n))
+    return np.concatenate(pieces)
+
+
+def _free(spot, width, taken, curve_points) -> bool:
+    """No curve passes through the label's box and no earlier label overlaps it."""
+    inside = (np.abs(curve_points[:, 0] - spot[0]) < width / 2) & (np.abs(curve_points[:, 1] - spot[1]) < ROW_HEIGHT / 2)
+    return not inside.any() and all(abs(spot[0] - tx) >= (width + tw) / 2 or abs(spot[1] - ty) >= ROW_HEIGHT for tx, ty, tw in taken)
+
+
+def place_labels(points, taken: list, curve_points: np.ndarray, below: bool) -> list[tuple[float, float]]:
+    """Where each point's label goes: the nearest row below (or above) the point whose
+    box overlaps no label placed before, inside the axes; operating points bunched
+    together get their labels stacked, each with a leader line to its point.
+
+    ``taken`` holds (x, y, width) of earlier labels (other curves too) and is extended;
+    ``curve_points`` are points along every curve drawn, which no label may cover.
+    """
+    placed = []
+    for x, y, thetas in points:
+        width = _label_width(thetas)
+        spot = None
+        for side in ((-1, 1) if below else (1, -1)):
+            spot = next((c for c in _candidates(x, y, width, side) if _free(c, width, taken, curve_points)), None)
+            if spot:
+                break
+        spot = spot or (x, y)  # both sides full: more points than the plot can label
+        taken.append((*spot, width))
+        placed.append(spot)
+    return placed

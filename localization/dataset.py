@@ -14,6 +14,7 @@ Format (see README, "Traversal format"):
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 import re
@@ -101,10 +102,12 @@ def load_traversal(folder) -> Traversal:
 
 def _rows(path: Path, required: list[str], optional: list[str]):
     try:
-        fh = open(path, newline="", encoding="utf-8-sig")
+        text = path.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise OSError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    with fh:
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start}); save it as UTF-8 CSV") from None
+    with io.StringIO(text, newline="") as fh:
         reader = csv.reader(fh)
         header = next(reader, None)
         if header is None:

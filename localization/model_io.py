@@ -117,21 +117,21 @@ def load_model(path) -> FabMapLocalizer:
         )
         if vocabulary.dimension != loc.extractor.dimension:
             raise ValueError(f"vocabulary of dimension {vocabulary.dimension} for {loc.extractor.kind} features")
+        loc.vocabulary_ = vocabulary
+        loc.tree_ = tree
+        loc.places_ = places
+        loc.place_names_ = names
+        loc.place_frames_ = frames.astype(np.int64)
+        loc.place_positions_ = positions if len(positions) else None
+        loc.samples_ = samples
+        loc.gist_threshold_ = params.get("gist_threshold_")
+        loc.n_training_frames_ = int(arrays["n_training_frames"])
+        loc.skipped_ = []
+        loc._build()  # FabMap checks the parameters it uses (the new-place prior, ...)
     except KeyError as exc:
         raise ValueError(f"{path}: corrupt visilab model file (missing {exc})") from None
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{path}: corrupt visilab model file ({exc})") from None
-    loc.vocabulary_ = vocabulary
-    loc.tree_ = tree
-    loc.places_ = places
-    loc.place_names_ = names
-    loc.place_frames_ = frames.astype(np.int64)
-    loc.place_positions_ = positions if len(positions) else None
-    loc.samples_ = samples
-    loc.gist_threshold_ = params.get("gist_threshold_")
-    loc.n_training_frames_ = int(arrays["n_training_frames"])
-    loc.skipped_ = []
-    loc._build()
     return loc
 
 

@@ -68,8 +68,10 @@ class Frames:
 
 
 def _progress(iterable, desc: str, total: int | None, enabled: bool, unit: str = "img"):
+    # A terminal's bar is cleared when its stage ends; a log file keeps each stage's last line
+    # (cleared, it would show only the stage's first line, "0%", then a blank one).
     return tqdm(iterable, desc=desc, total=total, disable=not enabled, file=sys.stderr,
-                unit=unit, leave=False, dynamic_ncols=True)
+                unit=unit, leave=not sys.stderr.isatty(), dynamic_ncols=True)
 
 
 @contextlib.contextmanager
@@ -118,8 +120,8 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
 
     kept_names, descs, smalls, skipped = [], [], [], []
     with ThreadPoolExecutor(max_workers=n_jobs) as pool:
-        for name, item, result in zip(names, paths,
-                                      _progress(pool.map(work, paths), "features", len(paths), progress)):
+        # The bar first: zip asks it for one more item, so it counts the last image too.
+        for result, name in zip(_progress(pool.map(work, paths), "features", len(paths), progress), names):
             if isinstance(result, Exception):
                 warnings.warn(f"skipped {result}", BadImageWarning, stacklevel=2)
                 skipped.append(str(result))
@@ -251,8 +253,12 @@ class FabMapLocalizer:
             raise ValueError(f"path must be 'full' or 'fast', got {path!r}")
         if not 0 <= accept_threshold <= 1:
             raise ValueError(f"accept_threshold must be in [0, 1], got {accept_threshold}")
-        if (n_words is not None and int(n_words) < 2) or int(n_samples) < 1:
-            raise ValueError("n_words must be None or >= 2, and n_samples >= 1")
+        if n_words is not None and int(n_words) < 2:
+            raise ValueError(f"the vocabulary needs at least 2 words, got {n_words}")
+        if int(n_samples) < 1:
+            raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+        if int(seed) < 0:
+            raise ValueError(f"seed must be >= 0, got {seed}")
         self.method = method
         self.n_words = None if n_words is None else int(n_words)
         self.extractor = FeatureExtractor(features, int(max_features), int(max_side))

@@ -15,6 +15,8 @@ from app.errors import CliError
 from renderer.context import ContextError
 
 USAGE_ERROR = 2
+DESCRIPTION = ("visilab: study stencil shadow volumes and FAB-MAP / FAB-MAP* localisation. "
+               "Without a command it opens the study app.")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -44,7 +46,7 @@ def glue_negative_values(argv: list[str]) -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = OneLineParser(prog="visilab", description=__doc__.splitlines()[0])
+    parser = OneLineParser(prog="visilab", description=DESCRIPTION)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for module in COMMAND_MODULES:
         module.register(commands)
@@ -59,7 +61,9 @@ def main(argv: list[str] | None = None) -> int:
         # its TQDM_* defaults when first imported, which is after this).
         os.environ.setdefault("TQDM_MININTERVAL", "10")
     # No command opens the study app, as a desktop user expects.
-    args = parser.parse_args(argv or ["gui"])
+    args, unknown = parser.parse_known_args(argv or ["gui"])
+    if unknown:  # argparse would blame "visilab", not the sub-command they were given to
+        parser.exit(USAGE_ERROR, f"visilab {args.command}: error: unrecognized arguments: {' '.join(unknown)}\n")
     try:
         return args.run(args) or 0
     except (CliError, ValueError, OSError, ContextError) as exc:

@@ -35,6 +35,13 @@ def whole_number(text: str) -> int:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
 
 
+def seed(text: str) -> int:
+    value = whole_number(text)
+    if not 0 <= value < 2**63:
+        raise argparse.ArgumentTypeError(f"seed must be in 0..2^63-1, got {value}")
+    return value
+
+
 def positive_int(text: str) -> int:
     value = whole_number(text)
     if value <= 0:

@@ -8,7 +8,9 @@ from app.commands.bench_localize import register_bench as register_localize_benc
 
 
 def register(commands) -> None:
-    parser = commands.add_parser("bench", help="measure speed", description=__doc__)
+    parser = commands.add_parser("bench", help="measure speed",
+                                 description="Measure speed (and, for localize, accuracy); print the numbers and "
+                                             "ratios of one run and write them as JSON.")
     benches = parser.add_subparsers(dest="bench", metavar="WHAT", required=True)
     render = benches.add_parser("render", help="frame time per technique, volume building, connectivity")
     render.add_argument("--json", type=arguments.writable_file, metavar="PATH", help="also write the results as JSON")

@@ -17,7 +17,7 @@ def register_bench(bench_subparsers) -> None:
     parser.add_argument("--json", type=writable_file, default="bench_localize.json", metavar="FILE",
                         help="where to write the numbers (default bench_localize.json)")
     parser.add_argument("--data", default=os.environ.get("VISILAB_DATA", str(DEFAULT_DATA)), metavar="DIR",
-                        help="folder holding gardens_point/ (default $VISILAB_DATA or ../shared/data)")
+                        help=f"folder holding gardens_point/ (default $VISILAB_DATA, else {DEFAULT_DATA})")
     parser.add_argument("--words", type=positive_int, default=2600, metavar="K",
                         help="vocabulary size for Gardens Point (default 2600, like the openFABMAP peer)")
     parser.add_argument("--seeds", type=positive_int, default=3, metavar="N",

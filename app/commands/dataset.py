@@ -5,7 +5,7 @@ import argparse
 import sys
 import time
 
-from app.commands.arguments import positive_int, size, whole_number
+from app.commands.arguments import positive_int, seed, size
 from app.commands.progress import progress_bar
 
 
@@ -61,13 +61,6 @@ def frames(text: str) -> int:
     value = positive_int(text)
     if value < 2:
         raise argparse.ArgumentTypeError(f"a traversal needs at least 2 frames, got {value}")
-    return value
-
-
-def seed(text: str) -> int:
-    value = whole_number(text)
-    if not 0 <= value < 2**63:
-        raise argparse.ArgumentTypeError(f"seed must be in 0..2^63-1, got {value}")
     return value
 
 

@@ -6,29 +6,45 @@ import contextlib
 import csv
 import io
 import json
+import os
 import sys
 import warnings
 
-from app.commands.arguments import finite_float, positive_int, writable_file
+from app.commands.arguments import finite_float, positive_int, seed, writable_file
+
+DEFAULT_TOLERANCE = 0.4
 
 
 def _gist_threshold(text: str):
     if text == "auto":
         return "auto"
-    value = finite_float(text)
+    try:
+        value = finite_float(text)
+    except argparse.ArgumentTypeError:
+        value = -1.0
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be 'auto' or a number >= 0, got {text!r}")
     return value
 
 
 def _thresholds(text: str) -> list[float]:
+    """Distinct numbers in [0, 1], in increasing order like the default."""
     try:
-        values = [float(p) for p in text.split(",") if p.strip()]
+        values = [float(p) for p in text.split(",")]
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected numbers like 0.1,0.2,0.5, got {text!r}") from None
-    if not values or not all(0 <= v <= 1 for v in values):
+    if not all(0 <= v <= 1 for v in values):
         raise argparse.ArgumentTypeError(f"thresholds must be numbers in [0, 1], got {text!r}")
-    return values
+    if len(set(values)) != len(values):
+        raise argparse.ArgumentTypeError(f"thresholds must differ from each other, got {text!r}")
+    return sorted(values)
+
+
+def _words(text: str) -> int:
+    value = positive_int(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"the vocabulary needs at least 2 words, got {value}")
+    return value
 
 
 def _tolerance(text: str) -> float:
@@ -49,11 +65,11 @@ def register(subparsers) -> None:
     train.add_argument("--out", type=writable_file, metavar="MODEL", help="model file to write (.npz), with MAP_DIR")
     train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
                        help="fabmap: all frames; fabmap-star: distinct frames only (default)")
-    train.add_argument("--gist-threshold", type=_gist_threshold, default="auto", metavar="X|auto",
+    train.add_argument("--gist-threshold", type=_gist_threshold, default=None, metavar="X|auto",
                        help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance)")
     train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
                        help="compare each frame with the previous frame (paper) or the last kept one")
-    train.add_argument("--words", type=positive_int, default=None, metavar="K",
+    train.add_argument("--words", type=_words, default=None, metavar="K",
                        help="vocabulary size (default 3000, or one word per 5 descriptors for a small map)")
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
     train.add_argument("--max-features", type=positive_int, default=600, metavar="N",
@@ -62,7 +78,7 @@ def register(subparsers) -> None:
                        help="shrink images to this longer side before feature detection (default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
-    train.add_argument("--seed", type=int, default=0, help="seed for k-means and sampling (default 0)")
+    train.add_argument("--seed", type=seed, default=0, metavar="S", help="seed for k-means and sampling (default 0)")
     train.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     train.add_argument("--no-progress", action="store_true", help="no progress bars")
     train.set_defaults(run=run_train)
@@ -84,11 +100,13 @@ def register(subparsers) -> None:
     evaluate.add_argument("model", metavar="MODEL", nargs="?", help="model file from visilab train")
     evaluate.add_argument("query_dir", metavar="QUERY_DIR", nargs="?",
                           help="folder of query images with poses.csv or matches.csv")
-    evaluate.add_argument("--tolerance", type=_tolerance, default=0.4, metavar="METRES",
-                          help="a place within this distance of the query is correct (poses; default 0.4)")
+    evaluate.add_argument("--tolerance", type=_tolerance, default=None, metavar="METRES",
+                          help=f"a place within this distance of the query is correct (poses.csv only; "
+                               f"default {DEFAULT_TOLERANCE:g})")
     evaluate.add_argument("--thresholds", type=_thresholds, default=None, metavar="LIST",
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
-    evaluate.add_argument("--plot", type=writable_file, metavar="PNG", help="write the precision/recall curve")
+    evaluate.add_argument("--plot", type=writable_file, metavar="PNG",
+                          help="write the precision/recall curve (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
     _common_query_options(evaluate)
     evaluate.set_defaults(run=run_evaluate)
@@ -99,6 +117,34 @@ def _common_query_options(parser) -> None:
                         help="likelihood evaluation: full, or the inverted-index fast path (same scores)")
     parser.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def _warn(command: str, text: str) -> None:
+    print(f"visilab {command}: warning: {text}", file=sys.stderr)
+
+
+def _check_outputs(outputs: dict, model=None, traversal=None) -> None:
+    """Refuse an output that would replace an input (the model, an image or the truth
+    file of the folder) or another output, before any work is done."""
+    inputs = {}
+    named = [(model, f"the model {model}")] if model else []
+    if traversal is not None:
+        named += [(traversal.folder / name, f"{name} of {traversal.folder}")
+                  for name in [*traversal.names, "poses.csv", "matches.csv"]]
+    for path, what in named:
+        # Both the path and what a link resolves to: a replaced link loses the input's name.
+        inputs[os.path.abspath(path)] = inputs[os.path.realpath(path)] = what
+    used = {}
+    for option, path in outputs.items():
+        if path is None:
+            continue
+        for key in (os.path.abspath(path), os.path.realpath(path)):
+            if key in inputs:
+                raise ValueError(f"{option} {path} would replace {inputs[key]}; write it elsewhere")
+        key = os.path.realpath(path)
+        if key in used:
+            raise ValueError(f"{used[key]} and {option} name the same file {path}")
+        used[key] = option
 
 
 def _report_skipped(command: str, skipped: list[str]) -> None:
@@ -127,6 +173,13 @@ def _default_study(no_progress: bool):
         return ensure_default_study(None if no_progress else progress)
 
 
+def localizer_options(args) -> dict:
+    """FabMapLocalizer's keyword arguments from ``visilab train``'s options."""
+    return dict(method=args.method, n_words=args.words, features=args.features, max_features=args.max_features,
+                max_side=args.max_side, gist_threshold="auto" if args.gist_threshold is None else args.gist_threshold,
+                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
+
+
 def run_train(args) -> int:
     from localization import FabMapLocalizer, load_traversal, save_model
 
@@ -142,9 +195,10 @@ def run_train(args) -> int:
         raise ValueError("--out MODEL is required with MAP_DIR")
 
     traversal = load_traversal(args.map_dir)
-    localizer = FabMapLocalizer(method=args.method, n_words=args.words, features=args.features,
-                                max_features=args.max_features, max_side=args.max_side, gist_threshold=args.gist_threshold,
-                                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
+    _check_outputs({"--out": args.out}, traversal=traversal)
+    if args.method == "fabmap" and args.gist_threshold is not None:
+        _warn("train", "--gist-threshold is ignored with --method fabmap, which keeps every frame")
+    localizer = FabMapLocalizer(**localizer_options(args))
     with _quiet_bad_images():
         localizer.fit(traversal, progress=not args.no_progress, skip_bad=args.skip_bad)
     save_model(localizer, args.out)
@@ -179,10 +233,12 @@ def run_localize(args) -> int:
     from localization._atomic import write_text
 
     localizer, queries = _localize(args)
+    _check_outputs({"--out": args.out}, args.model, queries)
     results, skipped = _run_queries(args, localizer, queries)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["query_image", "best_image", "best_place", "probability", "new_place_probability", "top5"])
+    # best_place_index counts the model's places from 0, in map order.
+    writer.writerow(["query_image", "best_image", "best_place_index", "probability", "new_place_probability", "top5"])
     for r in results:
         top = ";".join(f"{localizer.place_names_[i]}:{p:.6g}" for i, p in r.top(5))
         writer.writerow([r.query, r.best_name, r.best_place, f"{r.probability:.6g}",
@@ -194,6 +250,18 @@ def run_localize(args) -> int:
     return 0
 
 
+def _tolerance_of(args) -> float:
+    return DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance
+
+
+def _check_evaluate_outputs(args, queries=None) -> None:
+    from localization.pr_plot import plot_format
+
+    if args.plot:
+        plot_format(args.plot)
+    _check_outputs({"--json": args.json, "--plot": args.plot}, args.model, queries)
+
+
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
     from localization import plot_pr
@@ -201,14 +269,16 @@ def run_evaluate_default(args) -> int:
     from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from localization.pipeline import METHOD_LABELS
 
+    _check_evaluate_outputs(args)
+    tolerance = _tolerance_of(args)
     study, _ = _default_study(args.no_progress)
-    evaluations = {method: study.evaluate(method, args.tolerance, args.thresholds or DEFAULT_THRESHOLDS)
+    evaluations = {method: study.evaluate(method, tolerance, args.thresholds or DEFAULT_THRESHOLDS)
                    for method in study.methods}
-    print(f"built-in library, {len(study.queries)} queries, tolerance {args.tolerance:g} m "
+    print(f"built-in library, {len(study.queries)} queries, tolerance {tolerance:g} m "
           f"(places: {', '.join(f'{METHOD_LABELS[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
     print(format_side_by_side({METHOD_LABELS[m]: e for m, e in evaluations.items()}))
     if args.json:
-        payload = {m: e.as_dict(method=m, tolerance=args.tolerance, query_dir="built-in library")
+        payload = {m: e.as_dict(method=m, tolerance=tolerance, query_dir="built-in library")
                    for m, e in evaluations.items()}
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
@@ -219,7 +289,7 @@ def run_evaluate_default(args) -> int:
 def run_evaluate(args) -> int:
     from localization import correctness, plot_pr, summarize
     from localization._atomic import write_text
-    from localization.evaluation import DEFAULT_THRESHOLDS, format_table
+    from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table
     from localization.pipeline import METHOD_LABELS
 
     if args.model is None:
@@ -228,26 +298,35 @@ def run_evaluate(args) -> int:
         raise ValueError("QUERY_DIR is needed with MODEL")
 
     localizer, queries = _localize(args)
+    _check_evaluate_outputs(args, queries)
     if not queries.has_truth:
         raise ValueError(f"{queries.folder}: no poses.csv or matches.csv, nothing to evaluate against")
     if queries.positions is not None and localizer.place_positions_ is None:
         raise ValueError(f"{queries.folder} has poses.csv but the model {args.model} was trained without poses")
+    # matches.csv names the correct map images itself: no distance is involved.
+    tolerance = _tolerance_of(args) if queries.positions is not None else None
+    if tolerance is None and args.tolerance is not None:
+        _warn("evaluate", f"--tolerance is ignored: {queries.folder / 'matches.csv'} lists the correct map images")
     results, skipped = _run_queries(args, localizer, queries)
-    correct, in_map = correctness(localizer, queries, results, args.tolerance)
+    correct, in_map = correctness(localizer, queries, results, tolerance)
+    if not in_map.any():
+        truth = f"within {tolerance:g} of" if tolerance is not None else "listed for"
+        _warn("evaluate", f"no query has a place of {args.model} {truth} it, so nothing can be found: "
+                          "is this the model of the map these queries were recorded against?")
     evaluation = summarize([r.probability for r in results], correct, in_map,
                            args.thresholds or DEFAULT_THRESHOLDS)
     method = localizer.method
     label = METHOD_LABELS[method]
     print(f"{label} on {queries.folder} ({evaluation.queries} queries, {len(localizer.place_names_)} places)")
     print(format_table(evaluation.table))
-    print(f"recall at 100% precision: {evaluation.recall_at_100_precision:.4f}")
-    print(f"area under the PR curve:  {evaluation.auc:.4f}")
+    print(f"recall at 100% precision: {format_metric(evaluation.recall_at_100_precision)}")
+    print(f"area under the PR curve:  {format_metric(evaluation.auc)}")
     print(f"top-1 correct:            {evaluation.top1:.4f}")
     if args.json:
-        payload = evaluation.as_dict(method=method, tolerance=args.tolerance, model=args.model,
+        payload = evaluation.as_dict(method=method, tolerance=tolerance, model=args.model,
                                      query_dir=str(queries.folder), skipped=skipped)
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
-        plot_pr({label: evaluation}, args.plot, title=f"{label}: {queries.folder.name}")
+        plot_pr({label: evaluation}, args.plot, title=f"{label} ({os.path.basename(args.model)}) on {queries.folder}")
     _report_skipped("evaluate", skipped)
     return 0

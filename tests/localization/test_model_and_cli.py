@@ -132,6 +132,55 @@ def test_error_cases_are_one_line_and_status_2(model, folders, tmp_path, capsys)
     assert code == 2 and len(err) == 1 and "thresholds must be numbers in [0, 1]" in err[0]
 
 
+def test_option_mistakes_are_caught_before_any_work(model, folders, tmp_path, capsys):
+    map_dir, query_dir = folders
+    for option, value, message in (("--words", "1", "needs at least 2 words"), ("--seed", "-1", "seed must be in"),
+                                   ("--gist-threshold", "abc", "'auto' or a number")):
+        code, err = run_error(["train", str(map_dir), "--out", str(tmp_path / "x.npz"), option, value], capsys)
+        assert code == 2 and len(err) == 1 and f"argument {option}: " in err[0] and message in err[0]
+    for value, message in (("0.1,,0.2", "expected numbers"), ("0.5,0.5", "must differ")):
+        code, err = run_error(["evaluate", str(model), str(query_dir), "--thresholds", value], capsys)
+        assert code == 2 and len(err) == 1 and message in err[0]
+    code, err = run_error(["train", str(map_dir), "--out", str(tmp_path / "x.npz"), "--bogus"], capsys)
+    assert code == 2 and err == ["visilab train: error: unrecognized arguments: --bogus"]
+    assert not (tmp_path / "x.npz").exists()
+
+
+def test_outputs_never_replace_inputs_or_each_other(model, folders, tmp_path, capsys):
+    map_dir, query_dir = folders
+    before = {p: p.read_bytes() for p in [model, query_dir / "poses.csv", map_dir / "0.png"]}
+    cases = [
+        (["train", str(map_dir), "--out", str(map_dir / "0.png")], "would replace 0.png of"),
+        (["localize", str(model), str(query_dir), "--out", str(model)], "would replace the model"),
+        (["evaluate", str(model), str(query_dir), "--json", str(query_dir / "poses.csv")], "would replace poses.csv of"),
+        (["evaluate", str(model), str(query_dir), "--json", str(tmp_path / "m.png"), "--plot", str(tmp_path / "m.png")],
+         "name the same file"),
+        (["evaluate", str(model), str(query_dir), "--plot", str(tmp_path / "pr.txt")], ".png, .pdf or .svg"),
+    ]
+    for argv, message in cases:
+        code, err = run_error(argv + ["--no-progress"], capsys)
+        assert code == 2 and len(err) == 1 and message in err[0], err
+    assert {p: p.read_bytes() for p in before} == before
+    assert not (tmp_path / "m.png").exists() and not (tmp_path / "pr.txt").exists()
+
+
+def test_evaluate_warns_when_the_truth_does_not_fit_the_model(model, tmp_path, capsys):
+    elsewhere = write_traversal(tmp_path / "elsewhere", [2, 5], truth="poses", positions=[(100.0, 0.0), (101.0, 0.0)])
+    js = tmp_path / "m.json"
+    code, err = run_error(["evaluate", str(model), str(elsewhere), "--json", str(js), "--no-progress"], capsys)
+    assert code == 0 and any("no query has a place of" in line for line in err)
+    data = json.loads(js.read_text())
+    assert data["recall_at_100_precision"] is None and data["auc"] is None
+    assert all(r["tn"] + r["fp"] == 2 for r in data["thresholds"])
+
+
+def test_truth_that_is_not_utf8_is_named(model, tmp_path, capsys):
+    folder = write_traversal(tmp_path / "q", [2])
+    (folder / "matches.csv").write_bytes(b"\xff\xd8\xff\xe0 binary")
+    code, err = run_error(["evaluate", str(model), str(folder), "--no-progress"], capsys)
+    assert code == 2 and len(err) == 1 and "matches.csv: not UTF-8 text" in err[0]
+
+
 def test_bad_image_is_named_or_skipped_with_skip_bad(model, folders, tmp_path, capsys):
     _, query_dir = folders
     bad_dir = tmp_path / "bad"
@@ -152,12 +201,10 @@ def test_train_options_default_to_the_library_defaults():
     import inspect
 
     from app.cli import build_parser
+    from app.commands.localization import localizer_options
 
-    args = build_parser().parse_args(["train", "MAP", "--out", "m.npz"])
+    cli = localizer_options(build_parser().parse_args(["train", "MAP", "--out", "m.npz"]))
     library = {name: p.default for name, p in inspect.signature(FabMapLocalizer).parameters.items()}
-    cli = {"method": args.method, "n_words": args.words, "features": args.features, "max_features": args.max_features,
-           "max_side": args.max_side, "gist_threshold": args.gist_threshold, "gist_reference": args.gist_reference,
-           "new_place": args.new_place, "seed": args.seed}
     assert cli == {name: library[name] for name in cli}
 
 

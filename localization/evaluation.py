@@ -190,7 +190,8 @@ def format_table(table: list[dict]) -> str:
     """The rows as text, like the paper's Table 2; a TN column (correct rejections of
     queries whose place is not in the map) when there are any."""
     with_tn = any(row["tn"] for row in table)
-    lines = [f"{'theta':>6} {'recall':>8} {'precision':>9} {'TP':>5} {'FP':>5} {'FN':>5}" + (f" {'TN':>5}" if with_tn else "")]
+    header = f"{'theta':>6} {'recall':>8} {'precision':>9} {'TP':>5} {'FP':>5} {'FN':>5}"
+    lines = [header + (f" {'TN':>5}" if with_tn else "")]
     for row in table:
         r = "-" if row["recall"] is None else f"{100 * row['recall']:.2f}%"
         p = "-" if row["precision"] is None else f"{100 * row['precision']:.2f}%"

@@ -8,7 +8,7 @@ import numpy as np
 __all__ = ["PLOT_FORMATS", "plot_format", "pr_figure", "plot_pr"]
 
 PLOT_FORMATS = ("png", "pdf", "svg")
-Y_TOP = 1.02
+AXIS_MAX = 1.02
 
 # Label geometry in data units of the 6 x 4.5 inch figure: a 7 pt character is about
 # 0.012 of recall wide, a row of labels 0.05 of precision high.
@@ -61,13 +61,12 @@ def pr_figure(curves: dict, title: str = "Precision / recall"):
         points = operating_points(ev.table)
         ax.plot([p[0] for p in points], [p[1] for p in points], "o", color=color, ms=4)
         for (x, y, thetas), (lx, ly) in zip(points, place_labels(points, taken, curve_points, below=k % 2 == 0)):
-            text = f"{thetas[0]:g}" if len(thetas) == 1 else f"{thetas[0]:g}-{thetas[-1]:g}"
-            ax.annotate(text, (x, y), xytext=(lx, ly), ha="center", va="center", fontsize=7, color=color,
+            ax.annotate(_label_text(thetas), (x, y), xytext=(lx, ly), ha="center", va="center", fontsize=7, color=color,
                         arrowprops=dict(arrowstyle="-", lw=0.5, color=color, alpha=0.6, shrinkA=1, shrinkB=2))
     ax.set_xlabel("recall")
     ax.set_ylabel("precision")
-    ax.set_xlim(0, Y_TOP)
-    ax.set_ylim(0, Y_TOP)
+    ax.set_xlim(0, AXIS_MAX)
+    ax.set_ylim(0, AXIS_MAX)
     ax.grid(True, alpha=0.3)
     ax.set_title(title)
     # Under the axes, so that it covers neither curve nor labels.
@@ -86,9 +85,12 @@ def operating_points(table: list[dict]) -> list[tuple[float, float, list[float]]
     return sorted((r, p, sorted(t)) for (r, p), t in points.items())
 
 
+def _label_text(thetas: list[float]) -> str:
+    return f"{thetas[0]:g}" if len(thetas) == 1 else f"{thetas[0]:g}-{thetas[-1]:g}"
+
+
 def _label_width(thetas: list[float]) -> float:
-    text = f"{thetas[0]:g}" if len(thetas) == 1 else f"{thetas[0]:g}-{thetas[-1]:g}"
-    return CHAR_WIDTH * (len(text) + 1)
+    return CHAR_WIDTH * (len(_label_text(thetas)) + 1)
 
 
 def _candidates(x, y, width, side):
@@ -98,7 +100,7 @@ def _candidates(x, y, width, side):
                      key=lambda o: o[0] + 1.5 * abs(o[1]))
     for row, shift in offsets:
         lx, ly = x + shift * width, y + side * (FIRST_OFFSET + ROW_HEIGHT * row)
-        if width / 2 <= lx <= Y_TOP - width / 2 and ROW_HEIGHT / 2 <= ly <= Y_TOP - ROW_HEIGHT / 2:
+        if width / 2 <= lx <= AXIS_MAX - width / 2 and ROW_HEIGHT / 2 <= ly <= AXIS_MAX - ROW_HEIGHT / 2:
             yield lx, ly
 
 
@@ -114,8 +116,10 @@ def _step_points(recall, precision, step: float = 0.004) -> np.ndarray:
 
 def _free(spot, width, taken, curve_points) -> bool:
     """No curve passes through the label's box and no earlier label overlaps it."""
-    inside = (np.abs(curve_points[:, 0] - spot[0]) < width / 2) & (np.abs(curve_points[:, 1] - spot[1]) < ROW_HEIGHT / 2)
-    return not inside.any() and all(abs(spot[0] - tx) >= (width + tw) / 2 or abs(spot[1] - ty) >= ROW_HEIGHT for tx, ty, tw in taken)
+    x, y = spot
+    inside = (np.abs(curve_points[:, 0] - x) < width / 2) & (np.abs(curve_points[:, 1] - y) < ROW_HEIGHT / 2)
+    return not inside.any() and all(abs(x - tx) >= (width + tw) / 2 or abs(y - ty) >= ROW_HEIGHT
+                                    for tx, ty, tw in taken)
 
 
 def place_labels(points, taken: list, curve_points: np.ndarray, below: bool) -> list[tuple[float, float]]:

@@ -23,7 +23,8 @@ def add_gui_arguments(parser) -> None:
 
 
 def register(commands) -> None:
-    parser = commands.add_parser("gui", help="open the study app", description=__doc__)
+    parser = commands.add_parser("gui", help="open the study app",
+                                 description="Open the study app with both labs (plain `visilab` opens it too).")
     add_gui_arguments(parser)
     parser.set_defaults(run=run)
 

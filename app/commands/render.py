@@ -63,7 +63,8 @@ def render_options(args):
 
 def register(commands) -> None:
     parser = commands.add_parser("render", help="render one frame of the rendering lab headless",
-                                 description=__doc__)
+                                 description="Render one frame of the rendering lab headless (EGL) to a PNG, and optionally "
+                                             "its buffers and matrices.")
     add_scene_arguments(parser)
     parser.add_argument("--size", type=arguments.size, default=(800, 600), metavar="WxH", help="image size (default 800x600)")
     parser.add_argument("--out", type=arguments.writable_file, required=True, help="PNG to write")

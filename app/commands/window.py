@@ -6,7 +6,8 @@ from app.commands import arguments
 
 def register(commands) -> None:
     parser = commands.add_parser("window", help="the rendering lab in a window of its own (keys on screen)",
-                                 description=__doc__)
+                                 description="The rendering lab alone in a window, at full frame rate, driven by the "
+                                             "keyboard (keys on screen).")
     parser.add_argument("--size", type=arguments.size, default=(1280, 720), metavar="WxH")
     parser.add_argument("--frames", type=arguments.positive_int, help="close after this many frames")
     parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",

@@ -105,7 +105,7 @@ def register(subparsers) -> None:
                                f"default {DEFAULT_TOLERANCE:g})")
     evaluate.add_argument("--thresholds", type=_thresholds, default=None, metavar="LIST",
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
-    evaluate.add_argument("--plot", type=writable_file, metavar="PNG",
+    evaluate.add_argument("--plot", type=writable_file, metavar="FILE",
                           help="write the precision/recall curve (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
     _common_query_options(evaluate)

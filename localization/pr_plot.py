@@ -93,12 +93,14 @@ def _label_width(thetas: list[float]) -> float:
     return CHAR_WIDTH * (len(_label_text(thetas)) + 1)
 
 
+# (rows away, label widths sideways) to try, nearest first: a step sideways costs a row and a half.
+_OFFSETS = sorted(((row, shift) for row in range(20) for shift in (0, 1, -1, 2, -2, 3, -3)),
+                  key=lambda o: o[0] + 1.5 * abs(o[1]))
+
+
 def _candidates(x, y, width, side):
-    """Label centres by distance from the point: rows away on one side, a label's width
-    left or right (a step sideways costs a row and a half), inside the axes."""
-    offsets = sorted(((row, shift) for row in range(20) for shift in (0, 1, -1, 2, -2, 3, -3)),
-                     key=lambda o: o[0] + 1.5 * abs(o[1]))
-    for row, shift in offsets:
+    """Label centres by distance from the point, on one side of it, inside the axes."""
+    for row, shift in _OFFSETS:
         lx, ly = x + shift * width, y + side * (FIRST_OFFSET + ROW_HEIGHT * row)
         if width / 2 <= lx <= AXIS_MAX - width / 2 and ROW_HEIGHT / 2 <= ly <= AXIS_MAX - ROW_HEIGHT / 2:
             yield lx, ly
@@ -123,9 +125,10 @@ def _free(spot, width, taken, curve_points) -> bool:
 
 
 def place_labels(points, taken: list, curve_points: np.ndarray, below: bool) -> list[tuple[float, float]]:
-    """Where each point's label goes: the nearest row below (or above) the point whose
-    box overlaps no label placed before, inside the axes; operating points bunched
-    together get their labels stacked, each with a leader line to its point.
+    """Where each point's label goes: the spot nearest the point, below (or above) it,
+    whose box overlaps no label placed before and no curve, inside the axes; operating
+    points bunched together get their labels stacked beside each other, each with a
+    leader line to its point.
 
     ``taken`` holds (x, y, width) of earlier labels (other curves too) and is extended;
     ``curve_points`` are points along every curve drawn, which no label may cover.

@@ -21,8 +21,8 @@ def _gist_threshold(text: str):
     try:
         value = finite_float(text)
     except argparse.ArgumentTypeError:
-        value = -1.0
-    if value < 0:
+        value = None
+    if value is None or value < 0:
         raise argparse.ArgumentTypeError(f"must be 'auto' or a number >= 0, got {text!r}")
     return value
 

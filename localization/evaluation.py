@@ -21,7 +21,7 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correctness", "pr_table", "pr_curve", "summarize", "Evaluation",
+__all__ = ["DEFAULT_THRESHOLDS", "correctness", "unknown_map_images", "pr_table", "pr_curve", "summarize", "Evaluation",
            "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
@@ -74,6 +74,20 @@ def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
             correct[r] = res.best_name in truth
             in_map[r] = bool(truth & names)
     return correct, in_map
+
+
+def unknown_map_images(localizer, queries: Traversal) -> list[tuple[str, str]]:
+    """The ``(query, map image)`` rows of ``matches.csv`` whose map image the model was
+    not trained on (a typo, an image of another map, or one skipped as unreadable).
+
+    Such a row can never be a correct answer, so a query with only such rows counts as
+    having no place in the map. Empty for poses, and for a model file that does not list
+    its map frames (``frame_names_`` is None).
+    """
+    if queries.matches is None or localizer.frame_names_ is None:
+        return []
+    known = set(localizer.frame_names_)
+    return [(q, m) for q in queries.names for m in sorted(queries.matches.get(q, ())) if m not in known]
 
 
 def _counts(prob, correct, in_map, theta):

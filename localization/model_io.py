@@ -7,7 +7,10 @@ constructor parameters plus the learned theta_GIST), ``vocabulary`` (K, D) float
 ``tree_parents`` (K,), ``tree_marginals`` (K,), ``tree_conditionals`` (K, 2),
 ``places`` (N, ceil(K / 8)) uint8 (bit-packed word presences), ``place_names`` (N,) str,
 ``place_frames`` (N,), ``place_positions`` (N, 3) or (0, 3) when unknown,
-``samples`` (S, ceil(K / 8)) uint8, ``n_training_frames`` ().
+``samples`` (S, ceil(K / 8)) uint8, ``n_training_frames`` (), ``frame_names``
+(n_training_frames,) str: every map frame read, so that an evaluation can tell a map image
+that was never trained on from one FAB-MAP* left out (optional: files written before it
+was added load with ``frame_names_ = None``).
 """
 from __future__ import annotations
 
@@ -48,6 +51,8 @@ def save_model(localizer: FabMapLocalizer, path) -> None:
         "samples": np.packbits(localizer.samples_, axis=1),
         "n_training_frames": np.array(localizer.n_training_frames_),
     }
+    if localizer.frame_names_ is not None:
+        arrays["frame_names"] = np.array(localizer.frame_names_, dtype=str)
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             np.savez_compressed(fh, **arrays)
@@ -106,6 +111,11 @@ def load_model(path) -> FabMapLocalizer:
             raise ValueError(f"{n} places but {len(names)} names and {frames.shape} frame indices")
         if positions.shape not in ((0, 3), (n, 3)) or not np.isfinite(positions).all():
             raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
+        n_frames = int(arrays["n_training_frames"])
+        frame_names = [str(f) for f in arrays["frame_names"]] if "frame_names" in arrays else None
+        if frame_names is not None and (len(frame_names) != n_frames or not set(names) <= set(frame_names)):
+            raise ValueError(f"{len(frame_names)} frame names for {n_frames} map frames, "
+                             "or place names that are not among them")
         loc = FabMapLocalizer(
             method=params["method"], n_words=params["n_words"], features=params["features"],
             max_features=params["max_features"], max_side=params["max_side"], gist_threshold=params["gist_threshold"],
@@ -125,7 +135,8 @@ def load_model(path) -> FabMapLocalizer:
         loc.place_positions_ = positions if len(positions) else None
         loc.samples_ = samples
         loc.gist_threshold_ = params.get("gist_threshold_")
-        loc.n_training_frames_ = int(arrays["n_training_frames"])
+        loc.n_training_frames_ = n_frames
+        loc.frame_names_ = frame_names
         loc.skipped_ = []
         loc._build()  # FabMap checks the parameters it uses (the new-place prior, ...)
     except KeyError as exc:

@@ -230,6 +230,8 @@ class FabMapLocalizer:
         The theta_GIST used (None for FAB-MAP).
     n_training_frames_ : int
         Map frames that were read.
+    frame_names_ : list of str or None
+        Their names (places are a subset); None for a model file written without them.
     skipped_ : list of str
         Unreadable map images that ``fit(skip_bad=True)`` skipped.
     """
@@ -335,6 +337,7 @@ class FabMapLocalizer:
         count = min(self.n_samples, len(observations))
         self.samples_ = observations[np.sort(rng.choice(len(observations), count, replace=False))]
         self.n_training_frames_ = len(frames.names)
+        self.frame_names_ = list(frames.names)
         self.skipped_ = list(frames.skipped)
         self._build()
         return self

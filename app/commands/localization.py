@@ -289,7 +289,7 @@ def run_evaluate_default(args) -> int:
 def run_evaluate(args) -> int:
     from localization import correctness, plot_pr, summarize
     from localization._atomic import write_text
-    from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table
+    from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table, unknown_map_images
     from localization.pipeline import METHOD_LABELS
 
     if args.model is None:
@@ -307,6 +307,11 @@ def run_evaluate(args) -> int:
     tolerance = _tolerance_of(args) if queries.positions is not None else None
     if tolerance is None and args.tolerance is not None:
         _warn("evaluate", f"--tolerance is ignored: {queries.folder / 'matches.csv'} lists the correct map images")
+    unknown = unknown_map_images(localizer, queries)
+    if unknown:
+        shown = ", ".join(f"{q} -> {m}" for q, m in unknown[:3]) + (f", ... ({len(unknown) - 3} more)" if len(unknown) > 3 else "")
+        _warn("evaluate", f"{queries.folder / 'matches.csv'}: {len(unknown)} row(s) name a map image that "
+                          f"{args.model} was not trained on, so they can never be found: {shown}")
     results, skipped = _run_queries(args, localizer, queries)
     correct, in_map = correctness(localizer, queries, results, tolerance)
     if not in_map.any():

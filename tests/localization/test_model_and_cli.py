@@ -45,6 +45,7 @@ def test_model_round_trip_keeps_every_learned_attribute(folders, tmp_path):
     np.testing.assert_array_equal(back.tree_.parents_, loc.tree_.parents_)
     np.testing.assert_array_equal(back.places_, loc.places_)
     assert back.place_names_ == loc.place_names_ and back.gist_threshold_ == loc.gist_threshold_
+    assert back.frame_names_ == loc.frame_names_ == [f"{i}.png" for i in range(len(MAP_SEEDS))]
     np.testing.assert_array_equal(back.place_positions_, loc.place_positions_)
     q = load_traversal(query_dir).paths[0]
     np.testing.assert_allclose(back.localize(q).posterior, loc.localize(q).posterior)
@@ -66,6 +67,13 @@ def test_corrupt_and_foreign_model_files_are_refused(model, tmp_path):
     with pytest.raises(ValueError, match="version 99"):
         load_model(tmp_path / "v99.npz")
     arrays["version"] = np.array(1)
+    arrays["frame_names"] = arrays["frame_names"][1:]
+    np.savez(tmp_path / "names.npz", **arrays)
+    with pytest.raises(ValueError, match="corrupt.*frame names"):
+        load_model(tmp_path / "names.npz")
+    del arrays["frame_names"]  # as written before frame names were stored: still readable
+    np.savez(tmp_path / "old.npz", **arrays)
+    assert load_model(tmp_path / "old.npz").frame_names_ is None
     arrays["tree_parents"] = arrays["tree_parents"][:-1]
     np.savez(tmp_path / "shape.npz", **arrays)
     with pytest.raises(ValueError, match="corrupt"):
@@ -172,6 +180,14 @@ def test_evaluate_warns_when_the_truth_does_not_fit_the_model(model, tmp_path, c
     data = json.loads(js.read_text())
     assert data["recall_at_100_precision"] is None and data["auc"] is None
     assert all(r["tn"] + r["fp"] == 2 for r in data["thresholds"])
+
+
+def test_evaluate_names_matches_rows_whose_map_image_the_model_never_saw(model, tmp_path, capsys):
+    rows = [("q0.png", "2.png"), ("q1.png", "5.PNG"), ("q1.png", "5.png")]
+    folder = write_traversal(tmp_path / "q", [2, 5], names=["q0.png", "q1.png"], truth="matches", matches=rows)
+    code, err = run_error(["evaluate", str(model), str(folder), "--no-progress"], capsys)
+    assert code == 0 and len(err) == 1
+    assert "matches.csv: 1 row(s) name a map image" in err[0] and "q1.png -> 5.PNG" in err[0]
 
 
 def test_truth_that_is_not_utf8_is_named(model, tmp_path, capsys):

@@ -1,6 +1,7 @@
 """The precision/recall curve as a picture, with the table's thresholds marked and labelled."""
 from __future__ import annotations
 
+import itertools
 import os
 
 import numpy as np
@@ -94,7 +95,9 @@ def _label_width(thetas: list[float]) -> float:
 
 
 # (rows away, label widths sideways) to try, nearest first: a step sideways costs a row and a half.
-_OFFSETS = sorted(((row, shift) for row in range(20) for shift in (0, 1, -1, 2, -2, 3, -3)),
+# Up to 5 widths sideways, so that near the top of the axes (two rows above a curve at
+# precision 0.85) nine bunched labels still fit on their curve's own side.
+_OFFSETS = sorted(((row, shift) for row in range(20) for shift in range(-5, 6)),
                   key=lambda o: o[0] + 1.5 * abs(o[1]))
 
 
@@ -128,12 +131,12 @@ def place_labels(points, taken: list, curve_points: np.ndarray, below: bool) -> 
     """Where each point's label goes: the spot nearest the point, below (or above) it,
     whose box overlaps no label placed before and no curve, inside the axes; operating
     points bunched together get their labels stacked beside each other, each with a
-    leader line to its point.
+    leader line to its point, and labels are then swapped until no two of these lines cross.
 
     ``taken`` holds (x, y, width) of earlier labels (other curves too) and is extended;
     ``curve_points`` are points along every curve drawn, which no label may cover.
     """
-    placed = []
+    first = len(taken)
     for x, y, thetas in points:
         width = _label_width(thetas)
         spot = None
@@ -143,5 +146,33 @@ def place_labels(points, taken: list, curve_points: np.ndarray, below: bool) -> 
                 break
         spot = spot or (x, y)  # both sides full: more points than the plot can label
         taken.append((*spot, width))
-        placed.append(spot)
-    return placed
+    _uncross([p[:2] for p in points], taken, first, curve_points)
+    return [(lx, ly) for lx, ly, _ in taken[first:]]
+
+
+def _uncross(anchors, taken, first: int, curve_points) -> None:
+    """Swap the labels of two points whose leader lines cross, where both still fit.
+
+    Greedy placement can put a later point's label on the far side of an earlier one's.
+    Each swap shortens the two lines together (the diagonals of a quadrilateral are longer
+    than either pair of its opposite sides), so the loop ends.
+    """
+    swapped = True
+    while swapped:
+        swapped = False
+        for i, j in itertools.combinations(range(len(anchors)), 2):
+            (xi, yi, wi), (xj, yj, wj) = taken[first + i], taken[first + j]
+            if not _segments_cross(anchors[i], (xi, yi), anchors[j], (xj, yj)):
+                continue
+            others = [t for k, t in enumerate(taken) if k not in (first + i, first + j)]
+            if _free((xj, yj), wi, others, curve_points) and \
+                    _free((xi, yi), wj, others + [(xj, yj, wi)], curve_points):
+                taken[first + i], taken[first + j] = (xj, yj, wi), (xi, yi, wj)
+                swapped = True
+
+
+def _segments_cross(a, b, c, d) -> bool:
+    """Whether segments ab and cd cross at a point inside both (touching does not count)."""
+    def turn(p, q, r):
+        return np.sign((q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]))
+    return turn(a, b, c) * turn(a, b, d) < 0 and turn(c, d, a) * turn(c, d, b) < 0

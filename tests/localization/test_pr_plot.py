@@ -72,3 +72,23 @@ def test_an_unknown_extension_is_refused_naming_the_file(tmp_path):
     with pytest.raises(ValueError, match=r"pr\.txt.*\.png, \.pdf or \.svg"):
         plot_pr({"FAB-MAP": _bunched(0)}, tmp_path / "pr.txt")
     assert not list(tmp_path.iterdir())
+
+
+def test_leader_lines_of_one_curve_never_cross():
+    fig = pr_figure({"FAB-MAP": _bunched(0), "FAB-MAP*": _bunched(1)})
+    by_curve = {}
+    for t in fig.axes[0].texts:
+        by_curve.setdefault(t.get_color(), []).append((t.get_text(), t.xy, t.xyann))
+    assert len(by_curve) == 2
+    for lines in by_curve.values():
+        for (a, p, q), (b, r, s) in itertools.combinations(lines, 2):
+            assert not _cross(p, q, r, s), (a, b)
+
+
+def _cross(a, b, c, d) -> bool:
+    """Segments ab and cd intersect in their interiors (written apart from pr_plot's own test)."""
+    m = np.array([[b[0] - a[0], c[0] - d[0]], [b[1] - a[1], c[1] - d[1]]])
+    if abs(np.linalg.det(m)) < 1e-12:
+        return False
+    s, t = np.linalg.solve(m, [c[0] - a[0], c[1] - a[1]])
+    return 1e-9 < s < 1 - 1e-9 and 1e-9 < t < 1 - 1e-9

@@ -105,8 +105,13 @@ def _candidates(x, y, width, side):
     """Label centres by distance from the point, on one side of it, inside the axes."""
     for row, shift in _OFFSETS:
         lx, ly = x + shift * width, y + side * (FIRST_OFFSET + ROW_HEIGHT * row)
-        if width / 2 <= lx <= AXIS_MAX - width / 2 and ROW_HEIGHT / 2 <= ly <= AXIS_MAX - ROW_HEIGHT / 2:
+        if _inside_axes((lx, ly), width):
             yield lx, ly
+
+
+def _inside_axes(spot, width) -> bool:
+    x, y = spot
+    return width / 2 <= x <= AXIS_MAX - width / 2 and ROW_HEIGHT / 2 <= y <= AXIS_MAX - ROW_HEIGHT / 2
 
 
 def _step_points(recall, precision, step: float = 0.004) -> np.ndarray:
@@ -165,7 +170,8 @@ def _uncross(anchors, taken, first: int, curve_points) -> None:
             if not _segments_cross(anchors[i], (xi, yi), anchors[j], (xj, yj)):
                 continue
             others = [t for k, t in enumerate(taken) if k not in (first + i, first + j)]
-            if _free((xj, yj), wi, others, curve_points) and \
+            fits = _inside_axes((xj, yj), wi) and _inside_axes((xi, yi), wj)
+            if fits and _free((xj, yj), wi, others, curve_points) and \
                     _free((xi, yi), wj, others + [(xj, yj, wi)], curve_points):
                 taken[first + i], taken[first + j] = (xj, yj, wi), (xi, yi, wj)
                 swapped = True

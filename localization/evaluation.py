@@ -76,17 +76,16 @@ def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
     return correct, in_map
 
 
-def unknown_map_images(localizer, queries: Traversal) -> list[tuple[str, str]]:
-    """The ``(query, map image)`` rows of ``matches.csv`` whose map image the model was
-    not trained on (a typo, an image of another map, or one skipped as unreadable).
+def unknown_map_images(map_names, queries: Traversal) -> list[tuple[str, str]]:
+    """The ``(query, map image)`` rows of ``matches.csv`` whose map image is not among
+    ``map_names`` (a typo, an image of another map, or one skipped as unreadable).
 
     Such a row can never be a correct answer, so a query with only such rows counts as
-    having no place in the map. Empty for poses, and for a model file that does not list
-    its map frames (``frame_names_`` is None).
+    having no place in the map. Empty for poses.
     """
-    if queries.matches is None or localizer.frame_names_ is None:
+    if queries.matches is None:
         return []
-    known = set(localizer.frame_names_)
+    known = set(map_names)
     return [(q, m) for q in queries.names for m in sorted(queries.matches.get(q, ())) if m not in known]
 
 

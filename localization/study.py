@@ -18,7 +18,7 @@ import numpy as np
 
 from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
-from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, summarize
+from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model
 from . import pipeline
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
@@ -81,7 +81,13 @@ def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
     queries = load_traversal(folder / "query")
     if not queries.has_truth:
         raise ValueError(f"{folder / 'query'}: no ground truth (poses.csv or matches.csv) to score the queries")
-    return load_traversal(folder / "map"), queries
+    map_traversal = load_traversal(folder / "map")
+    unknown = unknown_map_images(map_traversal.names, queries)
+    if unknown:
+        shown = ", ".join(f"{q} -> {m}" for q, m in unknown[:3]) + (", ..." if len(unknown) > 3 else "")
+        raise ValueError(f"{folder / 'query' / 'matches.csv'}: {len(unknown)} row(s) name a map image "
+                         f"that is not in {folder / 'map'}: {shown}")
+    return map_traversal, queries
 
 
 def build_study(folder, progress: Progress | None = None, training: dict = DEFAULT_TRAINING) -> Study:

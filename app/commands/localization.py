@@ -307,7 +307,8 @@ def run_evaluate(args) -> int:
     tolerance = _tolerance_of(args) if queries.positions is not None else None
     if tolerance is None and args.tolerance is not None:
         _warn("evaluate", f"--tolerance is ignored: {queries.folder / 'matches.csv'} lists the correct map images")
-    unknown = unknown_map_images(localizer, queries)
+    # A model file written before frame names were stored has none to check against.
+    unknown = [] if localizer.frame_names_ is None else unknown_map_images(localizer.frame_names_, queries)
     if unknown:
         shown = ", ".join(f"{q} -> {m}" for q, m in unknown[:3]) + (f", ... ({len(unknown) - 3} more)" if len(unknown) > 3 else "")
         _warn("evaluate", f"{queries.folder / 'matches.csv'}: {len(unknown)} row(s) name a map image that "

@@ -83,3 +83,16 @@ def test_folder_errors(tmp_path):
     (tmp_path / "matches.csv").write_text("query_image,map_image\n1.png,\n")
     with pytest.raises(ValueError, match="both poses.csv and matches.csv"):
         load_traversal(tmp_path)
+
+
+def test_a_dataset_folder_refuses_matches_naming_an_image_not_in_its_map(tmp_path):
+    from localization.study import dataset_traversals
+
+    touch_images(tmp_path / "map", ["1.png", "2.png"])
+    touch_images(tmp_path / "query", ["q1.png", "q2.png"])
+    (tmp_path / "query" / "matches.csv").write_text("query_image,map_image\nq1.png,1.png\nq2.png,2.PNG\n")
+    with pytest.raises(ValueError, match=r"query/matches.csv: 1 row\(s\) name a map image that is not in .*map: q2.png -> 2.PNG"):
+        dataset_traversals(tmp_path)
+    (tmp_path / "query" / "matches.csv").write_text("query_image,map_image\nq1.png,1.png\nq2.png,2.png\n")
+    map_traversal, queries = dataset_traversals(tmp_path)
+    assert map_traversal.names == ["1.png", "2.png"] and queries.matches["q2.png"] == {"2.png"}

@@ -58,7 +58,6 @@ def test_no_perfect_operating_point_gives_zero():
 
 class _Model:
     place_names_ = ["a.png", "b.png", "c.png"]
-    frame_names_ = ["a.png", "a2.png", "b.png", "c.png"]  # a2.png: a map frame that is not a place
     place_positions_ = np.array([[0.0, 0, 0], [1.0, 0, 0], [5.0, 0, 0]])
 
 
@@ -77,11 +76,8 @@ def test_correctness_by_distance_and_by_matches():
         correctness(_Model(), Traversal(Path("q"), ["1.png"]), [_result("1.png", 0)])
 
 
-def test_unknown_map_images_are_rows_naming_no_map_frame_but_not_frames_left_out_of_the_places():
+def test_unknown_map_images_are_rows_naming_no_map_frame():
     q = Traversal(Path("q"), ["1.png", "2.png", "3.png"],
                   matches={"1.png": frozenset({"b.png", "B.png"}), "2.png": frozenset({"a2.png"}), "3.png": frozenset({"zz.png"})})
-    assert unknown_map_images(_Model(), q) == [("1.png", "B.png"), ("3.png", "zz.png")]
-    old_file = _Model()
-    old_file.frame_names_ = None  # a model file written before frame names were stored: nothing to check against
-    assert unknown_map_images(old_file, q) == []
-    assert unknown_map_images(_Model(), Traversal(Path("q"), ["1.png"], positions=np.zeros((1, 3)))) == []
+    assert unknown_map_images(["a.png", "a2.png", "b.png"], q) == [("1.png", "B.png"), ("3.png", "zz.png")]
+    assert unknown_map_images(["a.png"], Traversal(Path("q"), ["1.png"], positions=np.zeros((1, 3)))) == []

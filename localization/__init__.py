@@ -11,17 +11,19 @@ Public API (everything else is private to its module):
 - :class:`FabMapLocalizer`, :class:`Localization`, :func:`extract_frames` (``.pipeline``: the estimator)
 - :class:`Traversal`, :func:`load_traversal`, :func:`read_image` (``.dataset``)
 - :func:`save_model`, :func:`load_model`, :data:`FORMAT_VERSION` (``.model_io``)
-- :func:`correctness`, :func:`pr_table`, :func:`summarize` (``.evaluation``); :func:`plot_pr` (``.pr_plot``)
+- :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize` (``.evaluation``)
+- :func:`plot_pr` (``.pr_plot``); :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
 """
 from .chow_liu import ChowLiuTree, learn_chow_liu, mutual_information
 from .dataset import Traversal, load_traversal, read_image
 from .distinct import auto_threshold, consecutive_distances, select_distinct
-from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, pr_table, summarize
+from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correct_places, correctness, pr_table, summarize
 from .fabmap import DetectorModel, FabMap
 from .features import FeatureExtractor, available_features
 from .gist import gabor_bank, gist_descriptor, gist_descriptors
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, BadImageWarning, FabMapLocalizer, Frames, Localization, extract_frames
+from .match_plot import match_panel, plot_matches
 from .pr_plot import plot_pr
 from .vocabulary import Vocabulary, learn_vocabulary, presence_matrix
 
@@ -35,5 +37,6 @@ __all__ = [
     "METHODS", "FabMapLocalizer", "Localization", "Frames", "extract_frames", "BadImageWarning",
     "Traversal", "load_traversal", "read_image",
     "FORMAT_VERSION", "save_model", "load_model",
-    "DEFAULT_THRESHOLDS", "Evaluation", "correctness", "pr_table", "summarize", "plot_pr",
+    "DEFAULT_THRESHOLDS", "Evaluation", "correct_places", "correctness", "pr_table", "summarize",
+    "plot_pr", "match_panel", "plot_matches",
 ]

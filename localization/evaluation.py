@@ -21,14 +21,14 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correctness", "unknown_map_images", "pr_table", "pr_curve", "summarize", "Evaluation",
+__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "pr_table", "pr_curve", "summarize", "Evaluation",
            "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
 
 
-def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
-    """Which best places are correct, and which queries have a correct place at all.
+def correct_places(localizer, queries: Traversal, results, tolerance: float = 0.4) -> list[np.ndarray]:
+    """For each result, the indices of the model's places that are correct for its query.
 
     Parameters
     ----------
@@ -43,16 +43,13 @@ def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
 
     Returns
     -------
-    correct : ndarray of shape (Q,), bool
-    in_map : ndarray of shape (Q,), bool
+    places : list of ndarray of int, one per result (empty: its place is not in the map)
     """
     if not queries.has_truth:
         raise ValueError(
             f"{queries.folder}: no ground truth (poses.csv or matches.csv) to evaluate against"
         )
     index = {n: i for i, n in enumerate(queries.names)}
-    correct = np.zeros(len(results), dtype=bool)
-    in_map = np.zeros(len(results), dtype=bool)
     if queries.positions is not None:
         if localizer.place_positions_ is None:
             raise ValueError(
@@ -62,17 +59,25 @@ def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
         if not (np.isfinite(tolerance) and tolerance >= 0):
             raise ValueError(f"tolerance must be a number >= 0, got {tolerance}")
         places = localizer.place_positions_
-        for r, res in enumerate(results):
-            q = queries.positions[index[res.query]]
-            dist = np.linalg.norm(places - q, axis=1)
-            correct[r] = dist[res.best_place] <= tolerance
-            in_map[r] = bool((dist <= tolerance).any())
-    else:
-        names = set(localizer.place_names_)
-        for r, res in enumerate(results):
-            truth = queries.matches[res.query]
-            correct[r] = res.best_name in truth
-            in_map[r] = bool(truth & names)
+        return [np.flatnonzero(np.linalg.norm(places - queries.positions[index[res.query]], axis=1) <= tolerance)
+                for res in results]
+    place_of = {n: i for i, n in enumerate(localizer.place_names_)}
+    return [np.array(sorted(place_of[n] for n in queries.matches[res.query] if n in place_of), dtype=np.int64)
+            for res in results]
+
+
+def correctness(localizer, queries: Traversal, results, tolerance: float = 0.4):
+    """Which best places are correct, and which queries have a correct place at all
+    (parameters as :func:`correct_places`).
+
+    Returns
+    -------
+    correct : ndarray of shape (Q,), bool
+    in_map : ndarray of shape (Q,), bool
+    """
+    places = correct_places(localizer, queries, results, tolerance)
+    correct = np.array([res.best_place in p for res, p in zip(results, places)], dtype=bool)
+    in_map = np.array([len(p) > 0 for p in places], dtype=bool)
     return correct, in_map
 
 

@@ -2,13 +2,13 @@
 from __future__ import annotations
 
 import itertools
-import os
 
 import numpy as np
 
-__all__ = ["PLOT_FORMATS", "plot_format", "pr_figure", "plot_pr"]
+from .figures import new_figure, save_figure
 
-PLOT_FORMATS = ("png", "pdf", "svg")
+__all__ = ["pr_figure", "plot_pr"]
+
 AXIS_MAX = 1.02
 
 # Label geometry in data units of the 6 x 4.5 inch figure: a 7 pt character is about
@@ -16,15 +16,6 @@ AXIS_MAX = 1.02
 CHAR_WIDTH = 0.012
 ROW_HEIGHT = 0.05
 FIRST_OFFSET = 0.07
-
-
-def plot_format(path) -> str:
-    """The file format the path's extension asks for; a clear error for one not offered."""
-    extension = os.path.splitext(os.fspath(path))[1].lower().lstrip(".")
-    if extension not in PLOT_FORMATS:
-        given = f".{extension}" if extension else "no extension"
-        raise ValueError(f"{path}: a plot is written as .png, .pdf or .svg, not {given}")
-    return extension
 
 
 def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
@@ -35,21 +26,12 @@ def plot_pr(curves: dict, path, title: str = "Precision / recall") -> None:
     curves : dict of str to Evaluation
         Label -> evaluation; each is drawn as its full curve plus the table's thresholds.
     """
-    from ._atomic import atomic_path
-
-    fmt = plot_format(path)
-    fig = pr_figure(curves, title)
-    with atomic_path(path, suffix="." + fmt) as tmp:
-        fig.savefig(tmp, format=fmt)
+    save_figure(pr_figure(curves, title), path)
 
 
 def pr_figure(curves: dict, title: str = "Precision / recall"):
     """The matplotlib Figure of :func:`plot_pr` (no window, no pyplot state)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(6, 4.5), dpi=100)
-    FigureCanvasAgg(fig)
+    fig = new_figure(6, 4.5)
     ax = fig.add_subplot()
     taken: list[tuple[float, float, float]] = []  # (x, y, width) of every label placed so far
     curve_points = np.concatenate([_step_points(*ev.curve[1:]) for ev in curves.values()])

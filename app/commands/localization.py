@@ -107,6 +107,8 @@ def register(subparsers) -> None:
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
     evaluate.add_argument("--plot", type=writable_file, metavar="FILE",
                           help="write the precision/recall curve (.png, .pdf or .svg)")
+    evaluate.add_argument("--match-plot", type=writable_file, metavar="FILE",
+                          help="write each query's chosen map frame against the truth (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
     _common_query_options(evaluate)
     evaluate.set_defaults(run=run_evaluate)
@@ -255,16 +257,18 @@ def _tolerance_of(args) -> float:
 
 
 def _check_evaluate_outputs(args, queries=None) -> None:
-    from localization.pr_plot import plot_format
+    from localization.figures import plot_format
 
-    if args.plot:
-        plot_format(args.plot)
-    _check_outputs({"--json": args.json, "--plot": args.plot}, args.model, queries)
+    for path in (args.plot, args.match_plot):
+        if path:
+            plot_format(path)
+    _check_outputs({"--json": args.json, "--plot": args.plot, "--match-plot": args.match_plot}, args.model, queries)
 
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
     from localization import plot_pr
+    from localization import match_panel, plot_matches
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from localization.pipeline import METHOD_LABELS
@@ -283,6 +287,10 @@ def run_evaluate_default(args) -> int:
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+    if args.match_plot:
+        panels = [match_panel(METHOD_LABELS[m], r.localizer, study.queries, study.localizations(m), tolerance)
+                  for m, r in study.methods.items()]
+        plot_matches(panels, args.match_plot, title=f"Answers on the built-in library (tolerance {tolerance:g} m)")
     return 0
 
 
@@ -290,6 +298,7 @@ def run_evaluate(args) -> int:
     from localization import correctness, plot_pr, summarize
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table, unknown_map_images
+    from localization import match_panel, plot_matches
     from localization.pipeline import METHOD_LABELS
 
     if args.model is None:
@@ -334,5 +343,9 @@ def run_evaluate(args) -> int:
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({label: evaluation}, args.plot, title=f"{label} ({os.path.basename(args.model)}) on {queries.folder}")
+    if args.match_plot:
+        plot_matches([match_panel(label, localizer, queries, results, tolerance)], args.match_plot,
+                     title=f"{os.path.basename(args.model)} on {queries.folder} ("
+                           + ("truth: matches.csv)" if tolerance is None else f"tolerance {tolerance:g})"))
     _report_skipped("evaluate", skipped)
     return 0

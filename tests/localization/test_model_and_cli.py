@@ -95,9 +95,9 @@ def test_localize_writes_best_place_probabilities_and_top5(model, folders, tmp_p
 
 def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_path, capsys):
     _, query_dir = folders
-    js, png = tmp_path / "m.json", tmp_path / "pr.png"
+    js, png, svg = tmp_path / "m.json", tmp_path / "pr.png", tmp_path / "matches.svg"
     assert main(["evaluate", str(model), str(query_dir), "--tolerance", "0.4", "--json", str(js),
-                 "--plot", str(png), "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
+                 "--plot", str(png), "--match-plot", str(svg), "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "recall" in text and "precision" in text and "recall at 100% precision" in text
     data = json.loads(js.read_text())
@@ -105,6 +105,7 @@ def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_
     assert [r["threshold"] for r in data["thresholds"]] == [0.2, 0.5, 0.9]
     assert data["top1"] == pytest.approx(0.75)  # the unseen place cannot be right
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert svg.read_bytes()[:5] == b"<?xml" and b"query frame" in svg.read_bytes()
 
 
 def run_error(argv, capsys):
@@ -164,6 +165,9 @@ def test_outputs_never_replace_inputs_or_each_other(model, folders, tmp_path, ca
         (["evaluate", str(model), str(query_dir), "--json", str(tmp_path / "m.png"), "--plot", str(tmp_path / "m.png")],
          "name the same file"),
         (["evaluate", str(model), str(query_dir), "--plot", str(tmp_path / "pr.txt")], ".png, .pdf or .svg"),
+        (["evaluate", str(model), str(query_dir), "--match-plot", str(tmp_path / "m.jpg")], ".png, .pdf or .svg"),
+        (["evaluate", str(model), str(query_dir), "--plot", str(tmp_path / "m.png"), "--match-plot", str(tmp_path / "m.png")],
+         "name the same file"),
     ]
     for argv, message in cases:
         code, err = run_error(argv + ["--no-progress"], capsys)

@@ -62,4 +62,7 @@ LOCALIZE_HELP = {
     "gist": "GIST distance between consecutive map frames, the threshold, and the frames FAB-MAP* keeps.",
     "pr": "Precision against recall as theta_FABMAP sweeps from 1 down to 0; the dots are the current theta.",
     "table": "Recall / precision at the paper's thresholds (its Table 2), for both methods on this data.",
+    "matches": "Every answer of the method: across, the query frame; up, the map frame of the place it chose.\n"
+               "Grey: the correct places. Filled: accepted at theta_FABMAP; hollow or faint: rejected.\n"
+               "Green: right, red: wrong. The vertical line is the query being stepped through.",
 }

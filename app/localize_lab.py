@@ -8,6 +8,7 @@ thread, so the window stays responsive.
 """
 from __future__ import annotations
 
+import dataclasses
 import threading
 from dataclasses import dataclass
 from functools import cached_property
@@ -17,7 +18,8 @@ import numpy as np
 
 from localization.distinct import consecutive_distances, select_distinct
 from localization.evaluation import DEFAULT_THRESHOLDS, correctness, pr_table, summarize
-from localization.pipeline import METHODS
+from localization.match_plot import MatchPanel, match_panel
+from localization.pipeline import METHOD_LABELS, METHODS
 from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
 from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
 
@@ -40,6 +42,8 @@ class MethodView:
         # Scored once here; Study.evaluate would rebuild the localizations and their scores.
         self.correct, self.in_map = correctness(self.results.localizer, study.queries, self.localizations, tolerance)
         self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
+        self.matches = match_panel(METHOD_LABELS[method], self.results.localizer, study.queries,
+                                   self.localizations, tolerance)
 
     def operating_point(self, theta: float) -> dict:
         """Recall and precision when queries below ``theta`` are declared "not in the map"."""
@@ -209,6 +213,10 @@ class LocalizeLab:
         for i, theta in enumerate(DEFAULT_THRESHOLDS):
             rows.append((theta, *[(tables[m][i]["recall"], tables[m][i]["precision"]) for m in METHODS]))
         return rows
+
+    def matches(self) -> MatchPanel:
+        """The current method's answers against the truth, accepted at the current theta_FABMAP."""
+        return dataclasses.replace(self.view.matches, theta=self.theta_fabmap)
 
     def curves(self) -> dict:
         """Method -> (recall, precision) arrays of its PR curve, and its point at theta_FABMAP."""

@@ -15,7 +15,15 @@ from localization.dataset import read_image
 from localization.pipeline import METHOD_LABELS, METHODS
 
 THUMB = (240, 180)
-COLORS = {"fabmap": (230, 150, 60), "fabmap-star": (80, 170, 255)}
+# The match plot's series: (marker, size, fill, outline), as the CLI's match plot draws them.
+RIGHT, WRONG, GREY, NONE = (26, 150, 65, 255), (215, 25, 28, 255), (150, 150, 150, 160), (0, 0, 0, 0)
+MATCH_STYLES = {
+    "correct places": (dpg.mvPlotMarker_Square, 2, GREY, GREY),
+    "accepted, right": (dpg.mvPlotMarker_Circle, 3, RIGHT, RIGHT),
+    "accepted, wrong": (dpg.mvPlotMarker_Cross, 4, WRONG, WRONG),
+    "rejected, was right": (dpg.mvPlotMarker_Circle, 3, NONE, RIGHT),
+    "rejected, was wrong": (dpg.mvPlotMarker_Cross, 2.5, WRONG, (215, 25, 28, 130)),
+}
 
 
 def thumbnail(path: Path) -> np.ndarray:
@@ -137,6 +145,16 @@ class LocalizePanel:
                     for method in METHODS:
                         dpg.add_table_column(label=f"{METHOD_LABELS[method]} R / P")
             with_help(table_group, "table", LOCALIZE_HELP)
+        with dpg.group() as matches:
+            self.match_summary = dpg.add_text("")
+            with dpg.plot(height=220, width=width - 20, no_menus=True, no_mouse_pos=True):
+                dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)  # off the bands
+                self.match_x = dpg.add_plot_axis(dpg.mvXAxis, label="query frame")
+                with dpg.plot_axis(dpg.mvYAxis, label="map frame chosen") as self.match_y:
+                    self.match_series = {label: _styled_scatter(label, *style) for label, style in MATCH_STYLES.items()}
+                self.match_cursor = dpg.add_drag_line(vertical=True, default_value=0.0, color=(255, 255, 255, 120),
+                                                      no_inputs=True)
+        with_help(matches, "matches", LOCALIZE_HELP)
 
     # -- callbacks ---------------------------------------------------------------------
     def _on_method(self, sender, label) -> None:
@@ -213,10 +231,23 @@ class LocalizePanel:
         dpg.set_value(self.gist_kept, [kept[1:].tolist(), lab.gist_distances[kept[1:] - 1].tolist()])
         dpg.set_value(self.gist_threshold, lab.theta_gist)
         dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
+        self._show_matches(new_study)
         for method, (recall, precision, point) in lab.curves().items():
             dpg.set_value(self.pr_lines[method], [recall.tolist(), precision.tolist()])
             if point["recall"] is not None and point["precision"] is not None:
                 dpg.set_value(self.pr_points[method], [[point["recall"]], [point["precision"]]])
+
+    def _show_matches(self, new_study: bool) -> None:
+        panel = self.lab.matches()
+        dpg.set_value(self.match_summary, f"{panel.label} at theta_FABMAP {panel.theta:.2f}: {panel.summary()}")
+        dpg.set_value(self.match_series["correct places"], [panel.truth[:, 0].tolist(), panel.truth[:, 1].tolist()])
+        for label, mask in panel.groups().items():
+            dpg.set_value(self.match_series[label],
+                          [panel.query_frames[mask].tolist(), panel.chosen_frames[mask].tolist()])
+        dpg.set_value(self.match_cursor, float(self.lab.index))
+        if new_study:
+            dpg.set_axis_limits(self.match_x, -0.5, panel.n_queries - 0.5)
+            dpg.set_axis_limits(self.match_y, -0.5, panel.n_map_frames - 0.5)
 
     def _fill_table(self) -> None:
         dpg.delete_item(self.table, children_only=True, slot=1)
@@ -225,3 +256,15 @@ class LocalizePanel:
                 dpg.add_text(f"{theta:.1f}")
                 for recall, precision in cells:
                     dpg.add_text("-" if recall is None or precision is None else f"{100 * recall:.1f}% / {100 * precision:.1f}%")
+
+
+def _styled_scatter(label: str, marker: int, size: float, fill, outline) -> int:
+    """A scatter series drawn with its own marker, size and colours."""
+    series = dpg.add_scatter_series([], [], label=label)
+    with dpg.theme() as theme, dpg.theme_component(dpg.mvScatterSeries):
+        dpg.add_theme_style(dpg.mvPlotStyleVar_Marker, marker, category=dpg.mvThemeCat_Plots)
+        dpg.add_theme_style(dpg.mvPlotStyleVar_MarkerSize, size, category=dpg.mvThemeCat_Plots)
+        dpg.add_theme_color(dpg.mvPlotCol_MarkerFill, fill, category=dpg.mvThemeCat_Plots)
+        dpg.add_theme_color(dpg.mvPlotCol_MarkerOutline, outline, category=dpg.mvThemeCat_Plots)
+    dpg.bind_item_theme(series, theme)
+    return series

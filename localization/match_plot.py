@@ -17,6 +17,12 @@ from .figures import new_figure, save_figure
 __all__ = ["MatchPanel", "match_panel", "match_figure", "plot_matches"]
 
 RIGHT, WRONG, TRUTH = "#1a9641", "#d7191c", "0.80"
+STYLES = {
+    "accepted, right": dict(marker="o", s=12, c=RIGHT),
+    "accepted, wrong": dict(marker="X", s=22, c=WRONG),
+    "rejected, was right": dict(marker="o", s=12, facecolors="none", edgecolors=RIGHT),
+    "rejected, was wrong": dict(marker="x", s=12, c=WRONG, alpha=0.55),
+}
 
 
 @dataclass
@@ -26,12 +32,28 @@ class MatchPanel:
     label: str
     query_frames: np.ndarray  # (Q,) each answered query's index in the query traversal
     chosen_frames: np.ndarray  # (Q,) map frame index of its best place
-    accepted: np.ndarray  # (Q,) bool: best probability >= theta
+    probability: np.ndarray  # (Q,) of the best place
     correct: np.ndarray  # (Q,) bool: the best place is correct
     truth: np.ndarray  # (T, 2) (query frame, map frame) of every correct place
-    theta: float
+    theta: float  # answers with probability >= theta are accepted (dataclasses.replace to move it)
     n_queries: int
     n_map_frames: int
+
+    @property
+    def accepted(self) -> np.ndarray:
+        return self.probability >= self.theta
+
+    def groups(self) -> dict[str, np.ndarray]:
+        """Label -> mask of the answers drawn in that style: accepted or rejected, right or wrong."""
+        accepted, correct = self.accepted, self.correct
+        return {"accepted, right": accepted & correct, "accepted, wrong": accepted & ~correct,
+                "rejected, was right": ~accepted & correct, "rejected, was wrong": ~accepted & ~correct}
+
+    def summary(self) -> str:
+        """"29 right, 5 wrong, 166 rejected": the answers accepted right and wrong, and the rest."""
+        accepted = self.accepted
+        right, wrong = int(np.sum(accepted & self.correct)), int(np.sum(accepted & ~self.correct))
+        return f"{right} right, {wrong} wrong, {int(np.sum(~accepted))} rejected"
 
 
 def match_panel(label: str, localizer, queries, results, tolerance=None, theta: float | None = None) -> MatchPanel:
@@ -39,7 +61,6 @@ def match_panel(label: str, localizer, queries, results, tolerance=None, theta: 
 
     ``theta`` defaults to the localizer's theta_FABMAP (``accept_threshold``).
     """
-    theta = localizer.accept_threshold if theta is None else float(theta)
     row_of = {n: i for i, n in enumerate(queries.names)}
     query_frames = np.array([row_of[r.query] for r in results], dtype=np.int64)
     place_frames = np.asarray(localizer.place_frames_)
@@ -49,9 +70,10 @@ def match_panel(label: str, localizer, queries, results, tolerance=None, theta: 
     best = np.array([r.best_place for r in results], dtype=np.int64)
     return MatchPanel(
         label=label, query_frames=query_frames, chosen_frames=place_frames[best],
-        accepted=np.array([r.probability >= theta for r in results], dtype=bool),
+        probability=np.array([r.probability for r in results], dtype=np.float64),
         correct=np.array([r.best_place in p for r, p in zip(results, places)], dtype=bool),
-        truth=truth, theta=theta, n_queries=len(queries.names), n_map_frames=localizer.n_training_frames_,
+        truth=truth, theta=localizer.accept_threshold if theta is None else float(theta),
+        n_queries=len(queries.names), n_map_frames=localizer.n_training_frames_,
     )
 
 
@@ -76,17 +98,9 @@ def _draw(ax, panel: MatchPanel) -> None:
     x, y = panel.query_frames, panel.chosen_frames
     ax.scatter(panel.truth[:, 0], panel.truth[:, 1], marker="s", s=8, c=TRUTH, linewidths=0,
                label="correct places", zorder=1)
-    groups = [
-        (panel.accepted & panel.correct, dict(marker="o", s=12, c=RIGHT), "accepted, right"),
-        (panel.accepted & ~panel.correct, dict(marker="X", s=22, c=WRONG), "accepted, wrong"),
-        (~panel.accepted & panel.correct, dict(marker="o", s=12, facecolors="none", edgecolors=RIGHT), "rejected, was right"),
-        (~panel.accepted & ~panel.correct, dict(marker="x", s=12, c=WRONG, alpha=0.55), "rejected, was wrong"),
-    ]
-    for mask, style, label in groups:
-        ax.scatter(x[mask], y[mask], linewidths=0.8, label=label, zorder=2, **style)
-    right, wrong = int(np.sum(panel.accepted & panel.correct)), int(np.sum(panel.accepted & ~panel.correct))
-    ax.set_title(f"{panel.label}: {right} right, {wrong} wrong, {int(np.sum(~panel.accepted))} rejected "
-                 f"(p < {panel.theta:g})", fontsize=9)
+    for label, mask in panel.groups().items():
+        ax.scatter(x[mask], y[mask], linewidths=0.8, label=label, zorder=2, **STYLES[label])
+    ax.set_title(f"{panel.label}: {panel.summary()} (p < {panel.theta:g})", fontsize=9)
     ax.set_xlabel("query frame")
     ax.set_xlim(-0.5, panel.n_queries - 0.5)
     ax.set_ylim(-0.5, panel.n_map_frames - 0.5)

@@ -69,6 +69,22 @@ def test_the_current_answer_is_judged_with_the_papers_rules(lab):
     assert route["route"].shape == (40, 2) and route["query"].shape == (2,)
 
 
+def test_the_match_view_counts_what_the_table_counts_at_the_current_theta(lab):
+    for method in ("fabmap", "fabmap-star"):
+        lab.method = method
+        for theta in (0.0, 0.4, 0.9):
+            lab.theta_fabmap = theta
+            panel, point = lab.matches(), lab.view.operating_point(theta)
+            groups = panel.groups()
+            assert (groups["accepted, right"].sum(), groups["accepted, wrong"].sum()) == (point["tp"], point["fp"])
+            assert sum(g.sum() for g in groups.values()) == len(lab.study.queries)
+            assert panel.query_frames.tolist() == list(range(len(lab.study.queries)))
+            # The chosen map frame is the frame of the place shown beside the query.
+            lab.index = 7
+            assert lab.study.map.paths[panel.chosen_frames[7]] == lab.current()["place_image"]
+    lab.method, lab.theta_fabmap = "fabmap-star", 0.4
+
+
 def test_theta_gist_moves_the_kept_frames(lab):
     lab.theta_gist = 0.0
     assert len(lab.kept_frames()) == 40

@@ -86,11 +86,11 @@ def match_figure(panels: list[MatchPanel], title: str = "Answers against the tru
     axes[0].set_ylabel("map frame of the chosen place")
     handles, labels = axes[0].get_legend_handles_labels()
     fig.suptitle(title)
-    # Under the panels; two rows when one panel leaves no room for five entries side by side.
-    one_row = len(panels) > 1
-    fig.legend(handles, labels, loc="lower center", ncol=5 if one_row else 3, frameon=False, fontsize=8,
+    # Under the panels: one row of five entries, or two rows under a single narrow panel.
+    wide = len(panels) > 1
+    fig.legend(handles, labels, loc="lower center", ncol=5 if wide else 3, frameon=False, fontsize=8,
                markerscale=1.5)
-    fig.tight_layout(rect=(0, 0.07 if one_row else 0.1, 1, 1))
+    fig.tight_layout(rect=(0, 0.07 if wide else 0.1, 1, 1))
     return fig
 
 

@@ -267,8 +267,7 @@ def _check_evaluate_outputs(args, queries=None) -> None:
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
-    from localization import plot_pr
-    from localization import match_panel, plot_matches
+    from localization import match_panel, plot_matches, plot_pr
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from localization.pipeline import METHOD_LABELS
@@ -295,10 +294,9 @@ def run_evaluate_default(args) -> int:
 
 
 def run_evaluate(args) -> int:
-    from localization import correctness, plot_pr, summarize
+    from localization import correctness, match_panel, plot_matches, plot_pr, summarize
     from localization._atomic import write_text
     from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table, unknown_map_images
-    from localization import match_panel, plot_matches
     from localization.pipeline import METHOD_LABELS
 
     if args.model is None:

@@ -21,7 +21,7 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "pr_table", "pr_curve", "summarize", "Evaluation",
+__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "format_rows", "pr_table", "pr_curve", "summarize", "Evaluation",
            "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
@@ -92,6 +92,12 @@ def unknown_map_images(map_names, queries: Traversal) -> list[tuple[str, str]]:
         return []
     known = set(map_names)
     return [(q, m) for q in queries.names for m in sorted(queries.matches.get(q, ())) if m not in known]
+
+
+def format_rows(rows: list[tuple[str, str]], shown: int = 3) -> str:
+    """``(query, map image)`` rows as a message lists them: the first few, then a count."""
+    text = ", ".join(f"{q} -> {m}" for q, m in rows[:shown])
+    return text + (f", ... ({len(rows) - shown} more)" if len(rows) > shown else "")
 
 
 def _counts(prob, correct, in_map, theta):

@@ -18,7 +18,7 @@ import numpy as np
 
 from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
-from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, summarize, unknown_map_images
+from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model
 from . import pipeline
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
@@ -84,9 +84,8 @@ def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
     map_traversal = load_traversal(folder / "map")
     unknown = unknown_map_images(map_traversal.names, queries)
     if unknown:
-        shown = ", ".join(f"{q} -> {m}" for q, m in unknown[:3]) + (", ..." if len(unknown) > 3 else "")
         raise ValueError(f"{folder / 'query' / 'matches.csv'}: {len(unknown)} row(s) name a map image "
-                         f"that is not in {folder / 'map'}: {shown}")
+                         f"that is not in {folder / 'map'}: {format_rows(unknown)}")
     return map_traversal, queries
 
 

@@ -296,7 +296,8 @@ def run_evaluate_default(args) -> int:
 def run_evaluate(args) -> int:
     from localization import correctness, match_panel, plot_matches, plot_pr, summarize
     from localization._atomic import write_text
-    from localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_table, unknown_map_images
+    from localization.evaluation import (DEFAULT_THRESHOLDS, format_metric, format_rows, format_table,
+                                         unknown_map_images)
     from localization.pipeline import METHOD_LABELS
 
     if args.model is None:
@@ -317,9 +318,8 @@ def run_evaluate(args) -> int:
     # A model file written before frame names were stored has none to check against.
     unknown = [] if localizer.frame_names_ is None else unknown_map_images(localizer.frame_names_, queries)
     if unknown:
-        shown = ", ".join(f"{q} -> {m}" for q, m in unknown[:3]) + (f", ... ({len(unknown) - 3} more)" if len(unknown) > 3 else "")
         _warn("evaluate", f"{queries.folder / 'matches.csv'}: {len(unknown)} row(s) name a map image that "
-                          f"{args.model} was not trained on, so they can never be found: {shown}")
+                          f"{args.model} was not trained on, so they can never be found: {format_rows(unknown)}")
     results, skipped = _run_queries(args, localizer, queries)
     correct, in_map = correctness(localizer, queries, results, tolerance)
     if not in_map.any():

@@ -9,7 +9,7 @@ import pytest
 
 from localization import pr_table, summarize
 from localization.dataset import Traversal
-from localization.evaluation import correctness, unknown_map_images
+from localization.evaluation import correctness, format_rows, unknown_map_images
 from localization.pipeline import Localization
 
 PROB = np.array([0.95, 0.85, 0.6, 0.45, 0.3, 0.05])
@@ -81,3 +81,9 @@ def test_unknown_map_images_are_rows_naming_no_map_frame():
                   matches={"1.png": frozenset({"b.png", "B.png"}), "2.png": frozenset({"a2.png"}), "3.png": frozenset({"zz.png"})})
     assert unknown_map_images(["a.png", "a2.png", "b.png"], q) == [("1.png", "B.png"), ("3.png", "zz.png")]
     assert unknown_map_images(["a.png"], Traversal(Path("q"), ["1.png"], positions=np.zeros((1, 3)))) == []
+
+
+def test_rows_are_listed_first_few_then_counted():
+    rows = [(f"q{i}.png", f"m{i}.png") for i in range(5)]
+    assert format_rows(rows[:2]) == "q0.png -> m0.png, q1.png -> m1.png"
+    assert format_rows(rows) == "q0.png -> m0.png, q1.png -> m1.png, q2.png -> m2.png, ... (2 more)"

@@ -8,16 +8,15 @@ thread, so the window stays responsive.
 """
 from __future__ import annotations
 
-import dataclasses
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
 from localization.distinct import consecutive_distances, select_distinct
-from localization.evaluation import DEFAULT_THRESHOLDS, correctness, pr_table, summarize
+from localization.evaluation import DEFAULT_THRESHOLDS, pr_table, summarize
 from localization.match_plot import MatchPanel, match_panel
 from localization.pipeline import METHOD_LABELS, METHODS
 from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
@@ -39,11 +38,12 @@ class MethodView:
     def __init__(self, study: Study, method: str, tolerance: float):
         self.results = study.methods[method]
         self.localizations = study.localizations(method)
-        # Scored once here; Study.evaluate would rebuild the localizations and their scores.
-        self.correct, self.in_map = correctness(self.results.localizer, study.queries, self.localizations, tolerance)
-        self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
+        # Scored once here, with every correct place (the match view draws them);
+        # Study.evaluate would rebuild the localizations and their scores.
         self.matches = match_panel(METHOD_LABELS[method], self.results.localizer, study.queries,
                                    self.localizations, tolerance)
+        self.correct, self.in_map = self.matches.correct, self.matches.in_map
+        self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
 
     def operating_point(self, theta: float) -> dict:
         """Recall and precision when queries below ``theta`` are declared "not in the map"."""
@@ -216,7 +216,7 @@ class LocalizeLab:
 
     def matches(self) -> MatchPanel:
         """The current method's answers against the truth, accepted at the current theta_FABMAP."""
-        return dataclasses.replace(self.view.matches, theta=self.theta_fabmap)
+        return replace(self.view.matches, theta=self.theta_fabmap)
 
     def curves(self) -> dict:
         """Method -> (recall, precision) arrays of its PR curve, and its point at theta_FABMAP."""

@@ -43,6 +43,11 @@ class MatchPanel:
     def accepted(self) -> np.ndarray:
         return self.probability >= self.theta
 
+    @property
+    def in_map(self) -> np.ndarray:
+        """(Q,) bool: the query has a correct place in the map at all."""
+        return np.isin(self.query_frames, self.truth[:, 0])
+
     def groups(self) -> dict[str, np.ndarray]:
         """Label -> mask of the answers drawn in that style: accepted or rejected, right or wrong."""
         accepted, correct = self.accepted, self.correct

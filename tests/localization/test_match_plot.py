@@ -39,6 +39,7 @@ def test_the_panel_holds_frames_answers_and_every_correct_place():
     assert panel.chosen_frames.tolist() == [0, 0, 2]
     assert panel.accepted.tolist() == [True, True, False] and panel.theta == 0.5
     assert panel.correct.tolist() == [True, False, False]
+    assert panel.in_map.tolist() == [True, True, False]  # q3.png lists no map image
     assert sorted(map(tuple, panel.truth.tolist())) == [(0, 0), (2, 2), (2, 4)]
     assert (panel.n_queries, panel.n_map_frames) == (4, 5)
 

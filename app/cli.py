@@ -1,4 +1,4 @@
-"""The ``visilab`` command: one sub-command per module in ``app.commands``.
+"""The ``visilab`` command: one sub-command per module in ``visilab.app.commands``.
 
 Every user mistake ends as one line on stderr and exit status 2; set
 ``VISILAB_DEBUG=1`` to get the traceback instead.
@@ -10,9 +10,9 @@ import os
 import re
 import sys
 
-from app.commands import COMMAND_MODULES
-from app.errors import CliError
-from renderer.context import ContextError
+from visilab.app.commands import COMMAND_MODULES
+from visilab.app.errors import CliError
+from visilab.renderer.context import ContextError
 
 USAGE_ERROR = 2
 DESCRIPTION = ("visilab: study stencil shadow volumes and FAB-MAP / FAB-MAP* localisation. "

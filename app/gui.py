@@ -14,13 +14,13 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
-from app.errors import CliError
-from app.localize_lab import LocalizeLab
-from app.localize_panel import LocalizePanel
-from app.render_lab import RenderLab
-from app.render_panel import CONTROLS_WIDTH, TOOLTIP_DELAY, RenderPanel
-from renderer.context import create_context, set_shared_context
-from renderer.files import write_atomically
+from visilab.app.errors import CliError
+from visilab.app.localize_lab import LocalizeLab
+from visilab.app.localize_panel import LocalizePanel
+from visilab.app.render_lab import RenderLab
+from visilab.app.render_panel import CONTROLS_WIDTH, TOOLTIP_DELAY, RenderPanel
+from visilab.renderer.context import create_context, set_shared_context
+from visilab.renderer.files import write_atomically
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 

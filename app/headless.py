@@ -6,7 +6,7 @@ import os
 import shutil
 import subprocess
 
-from app.errors import CliError
+from visilab.app.errors import CliError
 
 
 @contextlib.contextmanager

@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from localization.distinct import consecutive_distances, select_distinct
-from localization.evaluation import DEFAULT_THRESHOLDS, pr_table, summarize
-from localization.match_plot import MatchPanel, match_panel
-from localization.pipeline import METHOD_LABELS, METHODS
-from localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
-from localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
+from visilab.localization.distinct import consecutive_distances, select_distinct
+from visilab.localization.evaluation import DEFAULT_THRESHOLDS, pr_table, summarize
+from visilab.localization.match_plot import MatchPanel, match_panel
+from visilab.localization.pipeline import METHOD_LABELS, METHODS
+from visilab.localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
+from visilab.localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
 
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
 MAX_PLAY_RATE = 30.0

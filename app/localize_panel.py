@@ -8,11 +8,11 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from app.help_text import LOCALIZE_HELP
-from app.localize_lab import MAX_PLAY_RATE, LocalizeLab
-from app.render_panel import rgba_float, with_help
-from localization.dataset import read_image
-from localization.pipeline import METHOD_LABELS, METHODS
+from visilab.app.help_text import LOCALIZE_HELP
+from visilab.app.localize_lab import MAX_PLAY_RATE, LocalizeLab
+from visilab.app.render_panel import rgba_float, with_help
+from visilab.localization.dataset import read_image
+from visilab.localization.pipeline import METHOD_LABELS, METHODS
 
 THUMB = (240, 180)
 # The match plot's series: (marker, size, fill, outline), as the CLI's match plot draws them.

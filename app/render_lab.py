@@ -11,13 +11,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from renderer.annotate import compose
-from renderer.camera import Camera, preset_camera
-from renderer.compare import compare, compose_comparison
-from renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
-from renderer.passes import TECHNIQUES, Pass
-from renderer.scene import DEFAULT_LIGHT, Scene
-from renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from visilab.renderer.annotate import compose
+from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.compare import compare, compose_comparison
+from visilab.renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
+from visilab.renderer.passes import TECHNIQUES, Pass
+from visilab.renderer.scene import DEFAULT_LIGHT, Scene
+from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
 
@@ -32,7 +32,7 @@ class Orbit:
     pitch: float  # radians above the horizon
 
     @classmethod
-    def from_camera(cls, camera: Camera) -> "Orbit":
+    def from_camera(cls, camera: Camera) -> Orbit:
         offset = np.asarray(camera.eye, float) - np.asarray(camera.target, float)
         distance = float(np.linalg.norm(offset))
         return cls(np.asarray(camera.target, float), distance, float(np.arctan2(offset[0], offset[2])),

@@ -4,10 +4,10 @@ from __future__ import annotations
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from app.help_text import RENDER_HELP
-from app.render_lab import RenderLab
-from renderer.obj import SHIPPED_MESHES
-from renderer.passes import TECHNIQUES
+from visilab.app.help_text import RENDER_HELP
+from visilab.app.render_lab import RenderLab
+from visilab.renderer.obj import SHIPPED_MESHES
+from visilab.renderer.passes import TECHNIQUES
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
 CONTROLS_WIDTH = 230

@@ -12,14 +12,14 @@ import glfw
 import moderngl
 import numpy as np
 
-import assets
-from app.errors import CliError
-from app.render_lab import RenderLab
-from renderer.annotate import compose, draw_info, line_height
-from renderer.context import create_context, set_shared_context
-from renderer.files import write_png
-from renderer.gl_stencil import read_screen
-from renderer.passes import TECHNIQUES
+from visilab import assets
+from visilab.app.errors import CliError
+from visilab.app.render_lab import RenderLab
+from visilab.renderer.annotate import compose, draw_info, line_height
+from visilab.renderer.context import create_context, set_shared_context
+from visilab.renderer.files import write_png
+from visilab.renderer.gl_stencil import read_screen
+from visilab.renderer.passes import TECHNIQUES
 
 KEYS = (
     ("T", "technique"), ("C", "caps"), ("S", "silhouettes"), ("V", "volumes"), ("H", "stencil heat map"),

@@ -2,7 +2,7 @@
 
 Public API (everything else is private to its module):
 
-- :func:`gist_descriptor`, :func:`gist_descriptors`, :func:`gabor_bank` (``localization.gist``)
+- :func:`gist_descriptor`, :func:`gist_descriptors`, :func:`gabor_bank` (``visilab.localization.gist``)
 - :func:`select_distinct`, :func:`auto_threshold`, :func:`consecutive_distances` (``.distinct``)
 - :class:`FeatureExtractor`, :func:`available_features` (``.features``)
 - :class:`Vocabulary`, :func:`learn_vocabulary`, :func:`presence_matrix` (``.vocabulary``)
@@ -14,29 +14,62 @@ Public API (everything else is private to its module):
 - :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize` (``.evaluation``)
 - :func:`plot_pr` (``.pr_plot``); :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
 """
-from .chow_liu import ChowLiuTree, learn_chow_liu, mutual_information
-from .dataset import Traversal, load_traversal, read_image
-from .distinct import auto_threshold, consecutive_distances, select_distinct
-from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correct_places, correctness, pr_table, summarize
-from .fabmap import DetectorModel, FabMap
-from .features import FeatureExtractor, available_features
-from .gist import gabor_bank, gist_descriptor, gist_descriptors
-from .model_io import FORMAT_VERSION, load_model, save_model
-from .pipeline import METHODS, BadImageWarning, FabMapLocalizer, Frames, Localization, extract_frames
-from .match_plot import match_panel, plot_matches
-from .pr_plot import plot_pr
-from .vocabulary import Vocabulary, learn_vocabulary, presence_matrix
 
-__all__ = [
-    "gist_descriptor", "gist_descriptors", "gabor_bank",
-    "select_distinct", "auto_threshold", "consecutive_distances",
-    "FeatureExtractor", "available_features",
-    "Vocabulary", "learn_vocabulary", "presence_matrix",
-    "ChowLiuTree", "learn_chow_liu", "mutual_information",
-    "DetectorModel", "FabMap",
-    "METHODS", "FabMapLocalizer", "Localization", "Frames", "extract_frames", "BadImageWarning",
-    "Traversal", "load_traversal", "read_image",
-    "FORMAT_VERSION", "save_model", "load_model",
-    "DEFAULT_THRESHOLDS", "Evaluation", "correct_places", "correctness", "pr_table", "summarize",
-    "plot_pr", "match_panel", "plot_matches",
-]
+# Names load their module on first use (PEP 562), so the FAB-MAP and Chow-Liu maths
+# import without OpenCV, matplotlib or GL: ``from visilab.localization import FabMap``
+# loads fabmap.py alone.
+import importlib
+
+_MODULE_OF = {
+    "ChowLiuTree": "chow_liu",
+    "learn_chow_liu": "chow_liu",
+    "mutual_information": "chow_liu",
+    "Traversal": "dataset",
+    "load_traversal": "dataset",
+    "read_image": "dataset",
+    "auto_threshold": "distinct",
+    "consecutive_distances": "distinct",
+    "select_distinct": "distinct",
+    "DEFAULT_THRESHOLDS": "evaluation",
+    "Evaluation": "evaluation",
+    "correct_places": "evaluation",
+    "correctness": "evaluation",
+    "pr_table": "evaluation",
+    "summarize": "evaluation",
+    "DetectorModel": "fabmap",
+    "FabMap": "fabmap",
+    "FeatureExtractor": "features",
+    "available_features": "features",
+    "gabor_bank": "gist",
+    "gist_descriptor": "gist",
+    "gist_descriptors": "gist",
+    "FORMAT_VERSION": "model_io",
+    "load_model": "model_io",
+    "save_model": "model_io",
+    "METHODS": "pipeline",
+    "BadImageWarning": "pipeline",
+    "FabMapLocalizer": "pipeline",
+    "Frames": "pipeline",
+    "Localization": "pipeline",
+    "extract_frames": "pipeline",
+    "match_panel": "match_plot",
+    "plot_matches": "match_plot",
+    "plot_pr": "pr_plot",
+    "Vocabulary": "vocabulary",
+    "learn_vocabulary": "vocabulary",
+    "presence_matrix": "vocabulary",
+}
+
+__all__ = list(_MODULE_OF)
+
+
+def __getattr__(name: str):
+    if name not in _MODULE_OF:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_MODULE_OF[name]}", __name__), name)
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__():
+    return sorted([*globals(), *_MODULE_OF])

@@ -21,7 +21,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 __all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES"]
@@ -192,6 +191,8 @@ def _read_matches(path: Path, names: list[str]):
 
 def read_image(path) -> np.ndarray:
     """Read an image as uint8 BGR (H, W, 3), or raise ValueError naming the file."""
+    import cv2  # here, not at the top: the format and the evaluation need no OpenCV
+
     path = os.fspath(path)
     try:
         data = np.fromfile(path, dtype=np.uint8)

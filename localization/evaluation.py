@@ -21,7 +21,8 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "format_rows", "pr_table", "pr_curve", "summarize", "Evaluation",
+__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "format_rows", "pr_table", "pr_curve",
+           "summarize", "Evaluation",
            "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))

@@ -104,8 +104,8 @@ def _prefilter_basis(n: int):
 
     The 2-D low-pass of the reference (FFT, multiply by ``exp(-(fx**2 + fy**2) / s1**2)``
     over the integer frequency bins, ``s1 = fc / sqrt(ln 2)``, inverse FFT) is
-    ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian ``g_k = exp(-k**2 / s1**2)``; ``C = B diag(w) B.T`` with ``B`` the columns 1,
-    cos(2 pi k x / n), sin(2 pi k x / n) for k = 1..K and ``w = (1, 2 g_k, 2 g_k) / n``.
+    ``C @ img @ C`` with ``C`` the circulant matrix of the 1-D Gaussian ``g_k = exp(-k**2 / s1**2)``;
+    ``C = B diag(w) B.T`` with ``B`` the columns 1, cos(2 pi k x / n), sin(2 pi k x / n) for k = 1..K and ``w = (1, 2 g_k, 2 g_k) / n``.
     """
     s1 = FC_PREFILTER / math.sqrt(math.log(2.0))
     x = np.arange(n, dtype=np.float64)[:, None]

@@ -61,7 +61,7 @@ class Frames:
     gist: np.ndarray | None
     skipped: list[str]
 
-    def subset(self, index) -> "Frames":
+    def subset(self, index) -> Frames:
         index = list(map(int, index))
         return Frames([self.names[i] for i in index], [self.descriptors[i] for i in index],
                       None if self.gist is None else self.gist[index], list(self.skipped))
@@ -196,7 +196,7 @@ class FabMapLocalizer:
         Images are shrunk to this longer side before feature detection.
     gist_threshold : float or "auto"
         theta_GIST for FAB-MAP* (ignored by FAB-MAP); "auto" is half the median
-        consecutive distance (:func:`localization.distinct.auto_threshold`).
+        consecutive distance (:func:`visilab.localization.distinct.auto_threshold`).
     gist_reference : {"previous", "last-kept"}
         Compare frame i with frame i - 1 (the paper) or with the last kept frame.
     detector : DetectorModel

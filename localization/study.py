@@ -4,23 +4,23 @@ every query frame localised by both, and the built-in default of it cached once.
 A dataset folder holds a ``map/`` and a ``query/`` traversal (the synthetic library's
 layout). The default study is the synthetic library with both models trained on it,
 built into the user's cache the first time and loaded afterwards; an interrupted
-build is never loaded (see ``localization.synthetic.cache``).
+build is never loaded (see ``visilab.localization.synthetic.cache``).
 """
 from __future__ import annotations
 
 import json
 import zipfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
+from . import pipeline
 from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model
-from . import pipeline
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
 

@@ -1,1 +1,6 @@
-"""Rendering lab: scene, meshes, shadow volumes and their passes, on one ModernGL context."""
+"""Rendering lab: scene, meshes, shadow volumes and their passes, on one ModernGL context.
+
+Geometry (`scene`, `mesh`, `connectivity`, `shadow_volume`, `raycast`) is plain numpy; the
+passes are data (`passes`); only `gl_stencil` calls PyOpenGL; `context` makes the one
+ModernGL context; `shadow_renderer` runs a frame on it.
+"""

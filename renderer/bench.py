@@ -10,12 +10,12 @@ import time
 
 from tqdm import tqdm
 
-from renderer.camera import preset_camera
-from renderer.connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
-from renderer.mesh import torus
-from renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.camera import preset_camera
+from visilab.renderer.connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
+from visilab.renderer.mesh import torus
+from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0

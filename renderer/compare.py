@@ -9,9 +9,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from renderer.annotate import compose, draw_info
-from renderer.passes import VOLUME_TECHNIQUES
-from renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from visilab.renderer.annotate import compose, draw_info
+from visilab.renderer.passes import VOLUME_TECHNIQUES
+from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 DISAGREE_RGB = (255, 0, 255)
 

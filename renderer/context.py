@@ -44,7 +44,8 @@ def create_context(backend: str = "auto") -> moderngl.Context:
             return make()
         except Exception as exc:  # every backend fails in its own way; we report them all at once
             reasons.append(f"{make.__name__.strip('_')}: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}")
-    raise ContextError(f"no OpenGL {REQUIRED_VERSION // 100}.{REQUIRED_VERSION % 100 // 10} context ({'; '.join(reasons)}); {MISSING_PACKAGES_HINT}")
+    version = f"{REQUIRED_VERSION // 100}.{REQUIRED_VERSION % 100 // 10}"
+    raise ContextError(f"no OpenGL {version} context ({'; '.join(reasons)}); {MISSING_PACKAGES_HINT}")
 
 
 def shared_context() -> moderngl.Context:

@@ -6,8 +6,8 @@ import zipfile
 
 import numpy as np
 
-from renderer.files import write_atomically
-from renderer.shadow_renderer import Frame
+from visilab.renderer.files import write_atomically
+from visilab.renderer.shadow_renderer import Frame
 
 DUMP_FIELDS = ("color", "depth", "stencil", "shadow", "view", "proj", "light", "occluders", "technique", "caps")
 

@@ -8,7 +8,6 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 

@@ -11,7 +11,7 @@ import moderngl
 import numpy as np
 from OpenGL import GL
 
-from renderer.passes import Pass
+from visilab.renderer.passes import Pass
 
 _FUNCS = {"always": GL.GL_ALWAYS, "equal": GL.GL_EQUAL, "notequal": GL.GL_NOTEQUAL, "less": GL.GL_LESS,
           "lequal": GL.GL_LEQUAL, "greater": GL.GL_GREATER}

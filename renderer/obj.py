@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from renderer.mesh import Mesh
+from visilab.renderer.mesh import Mesh
 
 IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
            "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
@@ -24,7 +24,7 @@ SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made b
 
 def shipped_mesh_path(name: str):
     """Path of one of the lab's own meshes (for a GUI's mesh choice)."""
-    import assets
+    from visilab import assets
 
     if name not in SHIPPED_MESHES:
         raise ValueError(f"unknown shipped mesh {name!r}: use {', '.join(SHIPPED_MESHES)}")

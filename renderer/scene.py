@@ -9,9 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from renderer.connectivity import Connectivity, build_connectivity, close_two_sided
-from renderer.mesh import Mesh, box, torus, transformed
-from renderer.transforms import rotation, translation
+from visilab.renderer.connectivity import Connectivity, build_connectivity, close_two_sided
+from visilab.renderer.mesh import Mesh, box, torus, transformed
+from visilab.renderer.transforms import rotation, translation
 
 ROOM_LOWER = np.array([-9.0, 0.0, -9.0])
 ROOM_UPPER = np.array([9.0, 9.0, 9.0])
@@ -111,7 +111,7 @@ def normalised(mesh: Mesh, radius: float) -> Mesh:
 class Scene:
     """The demo's meshes, built once for a tessellation ``precision``.
 
-    With ``mesh`` (a :class:`Mesh`, e.g. from ``renderer.obj.load_obj``) four copies of
+    With ``mesh`` (a :class:`Mesh`, e.g. from ``visilab.renderer.obj.load_obj``) four copies of
     it replace the tori, each scaled to its torus' bounding sphere and moving as that
     torus does. An open mesh is made a closed two-sided shell for its shadows
     (``close_two_sided``) unless ``single_sided``, which keeps it as it is to show why

@@ -7,15 +7,15 @@ depth only (no colour attachment, an empty fragment stage), the cheapest thing a
 rasteriser can do, which matters on llvmpipe. The bias is a distance in metres
 along the face's axis; the lookup turns the biased distance into the face's window
 depth and lets the texture unit compare (and, for PCF, filter) it. The
-face geometry (matrices, tiles, the unfolded cross) is in ``renderer.cube_faces``.
+face geometry (matrices, tiles, the unfolded cross) is in ``visilab.renderer.cube_faces``.
 """
 from __future__ import annotations
 
 import moderngl
 import numpy as np
 
-import assets
-from renderer import cube_faces
+from visilab import assets
+from visilab.renderer import cube_faces
 
 
 class ShadowMap:

@@ -4,7 +4,7 @@ The volume frame is the thesis' one: an ambient pass that lays down depth, the
 shadow volumes counted into the stencil with colour and depth writes off, then the
 lit pass where the stencil is 0. The shadow-map frame draws the scene six times
 from the light into the map, then once from the eye, and writes the map's verdict
-into the stencil. Which passes run is decided by ``renderer.passes``; this module
+into the stencil. Which passes run is decided by ``visilab.renderer.passes``; this module
 only builds GPU buffers and executes the list.
 """
 from __future__ import annotations
@@ -15,15 +15,15 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-import assets
-from renderer import cube_faces, gl_stencil
-from renderer.camera import Camera
-from renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
-from renderer.mesh import uv_sphere
-from renderer.passes import Pass, frame_passes
-from renderer.scene import SceneState
-from renderer.shadow_map import ShadowMap
-from renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
+from visilab import assets
+from visilab.renderer import cube_faces, gl_stencil
+from visilab.renderer.camera import Camera
+from visilab.renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
+from visilab.renderer.mesh import uv_sphere
+from visilab.renderer.passes import Pass, frame_passes
+from visilab.renderer.scene import SceneState
+from visilab.renderer.shadow_map import ShadowMap
+from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
 
 OVERLAYS = ("silhouettes", "volumes", "stencil", "shadowmap")
 VOLUME_BUILDERS = ("cpu", "gpu")

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from renderer.connectivity import Connectivity, half_edges
+from visilab.renderer.connectivity import Connectivity, half_edges
 
 # The near cap lies on the lit surface itself; nudging the volume this far (metres)
 # away from the light puts it just behind that surface, so z-fail's depth test on it

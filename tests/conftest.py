@@ -10,7 +10,7 @@ SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
 @pytest.fixture(scope="session")
 def gl_context():
-    from renderer.context import shared_context
+    from visilab.renderer.context import shared_context
 
     return shared_context()
 

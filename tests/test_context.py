@@ -1,6 +1,6 @@
 import pytest
 
-from renderer import context
+from visilab.renderer import context
 
 
 def test_shared_context_is_one_opengl_33_context(gl_context):

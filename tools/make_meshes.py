@@ -8,8 +8,8 @@ open_box.obj: a box without its lid, open along four edges.
 """
 from pathlib import Path
 
-from renderer.mesh import house, open_box, torus_knot
-from renderer.obj import write_obj
+from visilab.renderer.mesh import house, open_box, torus_knot
+from visilab.renderer.obj import write_obj
 
 FOLDER = Path(__file__).resolve().parents[1] / "assets" / "meshes"
 

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import json
 
-from app.commands import arguments
-from app.commands.bench_localize import register_bench as register_localize_bench
+from visilab.app.commands import arguments
+from visilab.app.commands.bench_localize import register_bench as register_localize_bench
 
 
 def register(commands) -> None:
@@ -27,14 +27,14 @@ def register(commands) -> None:
 
 
 def write_json(path, results: dict) -> None:
-    from renderer.files import write_atomically
+    from visilab.renderer.files import write_atomically
 
     write_atomically(path, (json.dumps(results, indent=2) + "\n").encode())
 
 
 def run_render(args) -> int:
-    from renderer import bench
-    from renderer.context import shared_context
+    from visilab.renderer import bench
+    from visilab.renderer.context import shared_context
 
     results = bench.run(shared_context(), args.size, args.frames)
     print(bench.table(results))
@@ -54,13 +54,13 @@ def run_gui(args) -> int:
     import time
     from pathlib import Path
 
-    from app.headless import xvfb_display
+    from visilab.app.headless import xvfb_display
 
     display = contextlib.nullcontext(os.environ.get("DISPLAY")) if os.environ.get("DISPLAY") else xvfb_display()
     with display as name, tempfile.TemporaryDirectory() as folder:
         shot = Path(folder) / "gui.png"
         launched = time.time()
-        result = subprocess.run([sys.executable, "-m", "app.cli", "gui", "--size", f"{args.size[0]}x{args.size[1]}",
+        result = subprocess.run([sys.executable, "-m", "visilab", "gui", "--size", f"{args.size[0]}x{args.size[1]}",
                                  "--frames", str(args.frames), "--screenshot", str(shot), "--play",
                                  "--play-rate", "30"],  # a new query every frame (1/30 s): the heaviest case
                                 env=dict(os.environ, DISPLAY=name), capture_output=True, text=True)

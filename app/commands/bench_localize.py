@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from app.commands.arguments import positive_int, writable_file
+from visilab.app.commands.arguments import positive_int, writable_file
 
 DEFAULT_DATA = Path(__file__).resolve().parents[3] / "shared" / "data"
 
@@ -27,7 +27,7 @@ def register_bench(bench_subparsers) -> None:
 
 
 def run_bench_localize(args) -> int:
-    from localization.bench import run_bench
+    from visilab.localization.bench import run_bench
 
     run_bench(args.data, args.json, n_words=args.words, seeds=args.seeds, quick=args.quick)
     print(f"wrote {args.json}")

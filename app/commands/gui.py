@@ -1,7 +1,7 @@
 """``visilab gui``: the study app (``visilab`` with no arguments opens it too)."""
 from __future__ import annotations
 
-from app.commands import arguments
+from visilab.app.commands import arguments
 
 LABS = ("render", "localize")
 
@@ -30,7 +30,8 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from app.gui import GuiOptions, run as run_gui
+    from visilab.app.gui import GuiOptions
+    from visilab.app.gui import run as run_gui
 
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,

@@ -10,7 +10,7 @@ import os
 import sys
 import warnings
 
-from app.commands.arguments import finite_float, positive_int, seed, writable_file
+from visilab.app.commands.arguments import finite_float, positive_int, seed, writable_file
 
 DEFAULT_TOLERANCE = 0.4
 
@@ -159,7 +159,7 @@ def _report_skipped(command: str, skipped: list[str]) -> None:
 @contextlib.contextmanager
 def _quiet_bad_images():
     """Skipped images are listed once at the end, not as Python warnings on the way."""
-    from localization import BadImageWarning
+    from visilab.localization import BadImageWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BadImageWarning)
@@ -168,8 +168,8 @@ def _quiet_bad_images():
 
 def _default_study(no_progress: bool):
     """The built-in library and both default models, built once into the cache."""
-    from app.commands.progress import staged_progress
-    from localization.study import ensure_default_study
+    from visilab.app.commands.progress import staged_progress
+    from visilab.localization.study import ensure_default_study
 
     with staged_progress() as progress:
         return ensure_default_study(None if no_progress else progress)
@@ -183,7 +183,7 @@ def localizer_options(args) -> dict:
 
 
 def run_train(args) -> int:
-    from localization import FabMapLocalizer, load_traversal, save_model
+    from visilab.localization import FabMapLocalizer, load_traversal, save_model
 
     if args.map_dir is None:
         if args.out:
@@ -213,7 +213,7 @@ def run_train(args) -> int:
 
 
 def _localize(args):
-    from localization import load_model, load_traversal
+    from visilab.localization import load_model, load_traversal
 
     localizer = load_model(args.model)
     if args.path:
@@ -232,7 +232,7 @@ def _run_queries(args, localizer, queries):
 
 
 def run_localize(args) -> int:
-    from localization._atomic import write_text
+    from visilab.localization._atomic import write_text
 
     localizer, queries = _localize(args)
     _check_outputs({"--out": args.out}, args.model, queries)
@@ -257,7 +257,7 @@ def _tolerance_of(args) -> float:
 
 
 def _check_evaluate_outputs(args, queries=None) -> None:
-    from localization.figures import plot_format
+    from visilab.localization.figures import plot_format
 
     for path in (args.plot, args.match_plot):
         if path:
@@ -267,10 +267,10 @@ def _check_evaluate_outputs(args, queries=None) -> None:
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
-    from localization import match_panel, plot_matches, plot_pr
-    from localization._atomic import write_text
-    from localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
-    from localization.pipeline import METHOD_LABELS
+    from visilab.localization import match_panel, plot_matches, plot_pr
+    from visilab.localization._atomic import write_text
+    from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
+    from visilab.localization.pipeline import METHOD_LABELS
 
     _check_evaluate_outputs(args)
     tolerance = _tolerance_of(args)
@@ -294,11 +294,10 @@ def run_evaluate_default(args) -> int:
 
 
 def run_evaluate(args) -> int:
-    from localization import correctness, match_panel, plot_matches, plot_pr, summarize
-    from localization._atomic import write_text
-    from localization.evaluation import (DEFAULT_THRESHOLDS, format_metric, format_rows, format_table,
-                                         unknown_map_images)
-    from localization.pipeline import METHOD_LABELS
+    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, summarize
+    from visilab.localization._atomic import write_text
+    from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
+    from visilab.localization.pipeline import METHOD_LABELS
 
     if args.model is None:
         return run_evaluate_default(args)

@@ -1,6 +1,6 @@
 """A tqdm progress bar on stderr behind a ``progress(done, total)`` callback.
 
-The library code (``localization.synthetic``, and later model training) reports
+The library code (``visilab.localization.synthetic``, and later model training) reports
 progress through such callbacks and knows nothing of tqdm; commands wrap them::
 
     with progress_bar("rendering") as progress:

@@ -4,10 +4,10 @@ from __future__ import annotations
 import argparse
 import os
 
-from app.commands import arguments
-from renderer.passes import TECHNIQUES
-from renderer.camera import PRESETS
-from renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
+from visilab.app.commands import arguments
+from visilab.renderer.camera import PRESETS
+from visilab.renderer.passes import TECHNIQUES
+from visilab.renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
 
 
 def overlay_list(text: str) -> frozenset:
@@ -78,14 +78,14 @@ def register(commands) -> None:
 
 def scene_and_camera(args):
     """The scene state and camera the shared scene options describe."""
-    from renderer.camera import Camera, preset_camera
-    from renderer.scene import Scene
+    from visilab.renderer.camera import Camera, preset_camera
+    from visilab.renderer.scene import Scene
 
     if args.precision < 3:
         raise ValueError(f"--precision must be at least 3, got {args.precision}")
     mesh = None
     if args.mesh:
-        from renderer.obj import load_obj
+        from visilab.renderer.obj import load_obj
 
         mesh = load_obj(args.mesh)
     scene = Scene(args.precision, mesh=mesh, mesh_name=os.path.basename(args.mesh or ""), single_sided=args.single_sided)
@@ -97,11 +97,11 @@ def scene_and_camera(args):
 
 
 def run(args) -> int:
-    from renderer.annotate import compose
-    from renderer.context import shared_context
-    from renderer.dump import write_dump
-    from renderer.files import write_png
-    from renderer.shadow_renderer import ShadowRenderer
+    from visilab.renderer.annotate import compose
+    from visilab.renderer.context import shared_context
+    from visilab.renderer.dump import write_dump
+    from visilab.renderer.files import write_png
+    from visilab.renderer.shadow_renderer import ShadowRenderer
 
     if args.compare and args.dump:
         raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
@@ -109,7 +109,7 @@ def run(args) -> int:
     options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
     if args.compare:
-        from renderer.compare import compare, compose_comparison
+        from visilab.renderer.compare import compare, compose_comparison
 
         comparison = compare(renderer, state, camera, options)
         write_png(args.out, compose_comparison(comparison, args.overlay, info=args.info))

@@ -1,7 +1,7 @@
 """``visilab window``: the rendering lab alone, full frame rate, keyboard-driven."""
 from __future__ import annotations
 
-from app.commands import arguments
+from visilab.app.commands import arguments
 
 
 def register(commands) -> None:
@@ -16,8 +16,8 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from app.errors import CliError
-    from app.window import Window
+    from visilab.app.errors import CliError
+    from visilab.app.window import Window
 
     if args.screenshot and not args.frames:
         raise CliError("--screenshot needs --frames N")

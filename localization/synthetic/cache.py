@@ -19,8 +19,8 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 from .._atomic import write_text
 from .config import GENERATOR_VERSION, SynthConfig

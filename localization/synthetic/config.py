@@ -52,7 +52,7 @@ class QueryParams:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "QueryParams":
+    def from_dict(cls, data: dict) -> QueryParams:
         return cls(**_known(cls, data))
 
 
@@ -92,7 +92,7 @@ class SynthConfig:
         }
 
     @classmethod
-    def from_dict(cls, data: dict) -> "SynthConfig":
+    def from_dict(cls, data: dict) -> SynthConfig:
         data = _known(cls, data)
         return cls(
             seed=int(data.get("seed", 0)),

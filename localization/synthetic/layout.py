@@ -71,7 +71,7 @@ class LibraryParams:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "LibraryParams":
+    def from_dict(cls, data: dict) -> LibraryParams:
         return cls(**_known(cls, data))
 
 

@@ -63,7 +63,7 @@ class Lighting:
         return d
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Lighting":
+    def from_dict(cls, data: dict) -> Lighting:
         return cls(**_known(cls, data))
 
 

@@ -128,7 +128,7 @@ def library_mesh(layout: Layout, layers: dict[str, int]) -> Mesh:
     m.panel((W, D / 2, H / 2), (-1, 0), D, H, uv=(0, 0, D, 1), **wall)  # east wall
 
     # Shelf rows: wooden carcass (top and ends), the bays' books on the aisle faces.
-    for r, row in enumerate(layout.shelves):
+    for row in layout.shelves:
         # The long faces are the bays below (or stand against a side wall).
         m.box((row.x0, row.y0, 0.0), (row.x1, row.y1, p.shelf_height), WOOD_ALBEDO, skip=("-x", "+x"))
     for bay in layout.bays:

@@ -11,8 +11,8 @@ import math
 import moderngl
 import numpy as np
 
-from assets import read_text
-from renderer.context import shared_context
+from visilab.assets import read_text
+from visilab.renderer.context import shared_context
 
 from .scene import Scene
 
@@ -55,7 +55,7 @@ class LibraryRenderer:
     scene : Scene
     size : (width, height)
     ctx : moderngl.Context, optional
-        Defaults to :func:`renderer.context.shared_context`.
+        Defaults to :func:`visilab.renderer.context.shared_context`.
     """
 
     def __init__(self, scene: Scene, size: tuple[int, int], ctx: moderngl.Context | None = None):

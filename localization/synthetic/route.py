@@ -31,7 +31,7 @@ class CameraParams:
         return asdict(self)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "CameraParams":
+    def from_dict(cls, data: dict) -> CameraParams:
         return cls(**_known(cls, data))
 
 

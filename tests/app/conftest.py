@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from app.headless import xvfb_display
+from visilab.app.headless import xvfb_display
 
 
 @pytest.fixture(scope="session")
@@ -19,6 +19,6 @@ def run_visilab(display):
     """Run ``visilab ARGS`` as a user would, on the test display."""
     def run(*args, timeout=180):
         env = dict(os.environ, DISPLAY=display)
-        return subprocess.run([sys.executable, "-m", "app.cli", *args], capture_output=True, text=True,
+        return subprocess.run([sys.executable, "-m", "visilab", *args], capture_output=True, text=True,
                               env=env, timeout=timeout)
     return run

@@ -3,9 +3,9 @@ import json
 
 import numpy as np
 
-from app.render_lab import RenderLab
-from renderer.camera import Camera
-from renderer.files import read_png
+from visilab.app.render_lab import RenderLab
+from visilab.renderer.camera import Camera
+from visilab.renderer.files import read_png
 
 
 def offscreen_twin(state: dict, ctx) -> np.ndarray:
@@ -46,7 +46,7 @@ def test_gui_without_a_display_is_one_clear_line(tmp_path):
     import sys
 
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    result = subprocess.run([sys.executable, "-m", "app.cli", "gui", "--screenshot", str(tmp_path / "x.png")],
+    result = subprocess.run([sys.executable, "-m", "visilab", "gui", "--screenshot", str(tmp_path / "x.png")],
                             capture_output=True, text=True, env=env, timeout=60)
     assert result.returncode == 2
     assert result.stderr.strip() == "visilab gui: error: no display: run on a desktop, or headless under Xvfb (xvfb-run -a visilab ...)"

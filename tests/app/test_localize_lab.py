@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from app.localize_lab import LocalizeLab
-from localization.synthetic import SynthConfig, write_dataset
+from visilab.app.localize_lab import LocalizeLab
+from visilab.localization.synthetic import SynthConfig, write_dataset
 
 
 @pytest.fixture(scope="module")

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from app.render_lab import RenderLab, pass_row
-from app.window import KEYS, handle_key, hud_lines
-from renderer.camera import preset_camera
-from renderer.passes import TECHNIQUES, frame_passes
+from visilab.app.render_lab import RenderLab, pass_row
+from visilab.app.window import KEYS, handle_key, hud_lines
+from visilab.renderer.camera import preset_camera
+from visilab.renderer.passes import TECHNIQUES, frame_passes
 
 
 def test_time_advances_unless_paused_and_step_always_moves():

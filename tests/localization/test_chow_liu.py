@@ -6,7 +6,7 @@ import itertools
 import numpy as np
 import pytest
 
-from localization import ChowLiuTree, learn_chow_liu, mutual_information
+from visilab.localization import ChowLiuTree, learn_chow_liu, mutual_information
 
 
 def random_tree(k: int, rng: np.random.Generator) -> ChowLiuTree:

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from localization import load_traversal
-from localization.dataset import natural_key
+from visilab.localization import load_traversal
+from visilab.localization.dataset import natural_key
 
 
 def touch_images(folder, names):
@@ -86,7 +86,7 @@ def test_folder_errors(tmp_path):
 
 
 def test_a_dataset_folder_refuses_matches_naming_an_image_not_in_its_map(tmp_path):
-    from localization.study import dataset_traversals
+    from visilab.localization.study import dataset_traversals
 
     touch_images(tmp_path / "map", ["1.png", "2.png"])
     touch_images(tmp_path / "query", ["q1.png", "q2.png"])

@@ -4,12 +4,12 @@ import inspect
 
 import pytest
 
-from app.cli import main
-from localization import FabMapLocalizer
-from localization import pipeline as pipeline_module
-from localization import study as study_module
-from localization.synthetic import SynthConfig
-from localization.synthetic import cache as cache_module
+from visilab.app.cli import main
+from visilab.localization import FabMapLocalizer
+from visilab.localization import pipeline as pipeline_module
+from visilab.localization import study as study_module
+from visilab.localization.synthetic import SynthConfig
+from visilab.localization.synthetic import cache as cache_module
 
 TINY = SynthConfig(seed=5, frames=30, size=(160, 120))
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from localization import auto_threshold, consecutive_distances, select_distinct
+from visilab.localization import auto_threshold, consecutive_distances, select_distinct
 
 # 1-D "descriptors" (exact binary fractions): a robot that stands still (0, 0.125, 0.125),
 # moves (3), creeps (3.5, 4, 4.5, 5: each step 0.5), jumps (10) and stands still (10.0625).

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from localization import pr_table, summarize
-from localization.dataset import Traversal
-from localization.evaluation import correctness, format_rows, unknown_map_images
-from localization.pipeline import Localization
+from visilab.localization import pr_table, summarize
+from visilab.localization.dataset import Traversal
+from visilab.localization.evaluation import correctness, format_rows, unknown_map_images
+from visilab.localization.pipeline import Localization
 
 PROB = np.array([0.95, 0.85, 0.6, 0.45, 0.3, 0.05])
 CORRECT = np.array([True, False, True, True, False, True])

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from localization import ChowLiuTree, DetectorModel, FabMap, learn_chow_liu
+from visilab.localization import ChowLiuTree, DetectorModel, FabMap, learn_chow_liu
 
 
 def tiny_tree(rng, k=4):

@@ -3,10 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from localization import FeatureExtractor, available_features
-
 from helpers import scene
+
+from visilab.localization import FeatureExtractor, available_features
 
 
 def grey(seed):

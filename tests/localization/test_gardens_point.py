@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import pytest
 
-from localization import FabMapLocalizer, extract_frames
-from localization.bench import _gardens_point_folders
-from localization.evaluation import correctness
+from visilab.localization import FabMapLocalizer, extract_frames
+from visilab.localization.bench import _gardens_point_folders
+from visilab.localization.evaluation import correctness
 
 
 @pytest.fixture(scope="module")

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from localization import gabor_bank, gist_descriptor, gist_descriptors
-from localization import gist as gist_module
+from visilab.localization import gabor_bank, gist_descriptor, gist_descriptors
+from visilab.localization import gist as gist_module
 
 
 def grating(direction: str, cycles_per_pixel: float, quadrant: tuple[int, int] | None = None, size: int = 256):
@@ -105,10 +105,10 @@ def test_filter_peaks_where_documented():
     f = np.fft.fftfreq(n)
     for s in range(4):
         for j in range(8):
-            k, l = np.unravel_index(np.argmax(bank[s * 8 + j]), (n, n))
-            radius = math.hypot(f[k], f[l])
+            k, m = np.unravel_index(np.argmax(bank[s * 8 + j]), (n, n))
+            radius = math.hypot(f[k], f[m])
             assert radius == pytest.approx(0.3 / 1.85**s, abs=1.5 / n)
-            angle = math.atan2(f[k], f[l])
+            angle = math.atan2(f[k], f[m])
             assert math.cos(angle - (-j * math.pi / 8)) > 0.98
 
 

@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from app.cli import main
+from visilab.app.cli import main
 
 
 def test_quick_bench_writes_every_section(tmp_path, capsys):
@@ -28,7 +28,7 @@ def test_gardens_point_accuracy_pools_the_seeds(tmp_path):
     import numpy as np
     from helpers import scene
 
-    from localization.bench import bench_gardens_point
+    from visilab.localization.bench import bench_gardens_point
 
     for side in ("day_left", "day_right"):
         (tmp_path / side).mkdir()

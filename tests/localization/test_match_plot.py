@@ -5,9 +5,9 @@ from pathlib import Path
 
 import numpy as np
 
-from localization.dataset import Traversal
-from localization.match_plot import match_figure, match_panel
-from localization.pipeline import Localization
+from visilab.localization.dataset import Traversal
+from visilab.localization.match_plot import match_figure, match_panel
+from visilab.localization.pipeline import Localization
 
 
 class _Model:

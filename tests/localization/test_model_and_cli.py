@@ -6,11 +6,10 @@ import json
 
 import numpy as np
 import pytest
-
-from app.cli import main
-from localization import FabMapLocalizer, available_features, load_model, load_traversal, save_model
-
 from helpers import write_traversal
+
+from visilab.app.cli import main
+from visilab.localization import FabMapLocalizer, available_features, load_model, load_traversal, save_model
 
 MAP_SEEDS = list(range(8))
 
@@ -220,8 +219,8 @@ def test_bad_image_is_named_or_skipped_with_skip_bad(model, folders, tmp_path, c
 def test_train_options_default_to_the_library_defaults():
     import inspect
 
-    from app.cli import build_parser
-    from app.commands.localization import localizer_options
+    from visilab.app.cli import build_parser
+    from visilab.app.commands.localization import localizer_options
 
     cli = localizer_options(build_parser().parse_args(["train", "MAP", "--out", "m.npz"]))
     library = {name: p.default for name, p in inspect.signature(FabMapLocalizer).parameters.items()}
@@ -229,8 +228,8 @@ def test_train_options_default_to_the_library_defaults():
 
 
 def test_without_words_a_small_map_gets_one_word_per_five_descriptors(folders, tmp_path, capsys):
-    from localization import extract_frames
-    from localization.pipeline import DEFAULT_WORDS, auto_words
+    from visilab.localization import extract_frames
+    from visilab.localization.pipeline import DEFAULT_WORDS, auto_words
 
     assert auto_words(10**6) == DEFAULT_WORDS and auto_words(1000) == 200 and auto_words(3) == 2
     map_dir, _ = folders

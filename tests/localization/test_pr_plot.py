@@ -8,8 +8,8 @@ import pytest
 from matplotlib.cbook import STEP_LOOKUP_MAP
 from matplotlib.text import Text
 
-from localization import plot_pr, summarize
-from localization.pr_plot import pr_figure
+from visilab.localization import plot_pr, summarize
+from visilab.localization.pr_plot import pr_figure
 
 
 def _bunched(seed: int):

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from app.cli import main
+from visilab.app.cli import main
 
 
 @pytest.fixture
@@ -46,7 +46,7 @@ def test_localises_far_better_than_chance(rtabmap, tmp_path, method, capsys):
     places = {row.split(":")[0] for r in rows for row in r["top5"].split(";")} | {r["best_image"] for r in rows}
     n_places = 40 if method == "fabmap" else None
     # Chance: a uniformly random place among the map's places is correct this often.
-    from localization import load_model
+    from visilab.localization import load_model
 
     names = set(load_model(model).place_names_)
     if n_places:

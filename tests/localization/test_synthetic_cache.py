@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from localization.synthetic import SynthConfig, cache, read_poses
+from visilab.localization.synthetic import SynthConfig, cache, read_poses
 
 
 @pytest.fixture(autouse=True)

@@ -1,7 +1,7 @@
 """``visilab dataset synth`` on the command line."""
 import pytest
 
-from app.cli import main
+from visilab.app.cli import main
 
 
 def run(capsys, *argv):
@@ -53,7 +53,7 @@ def test_out_is_required(capsys):
 
 
 def test_default_renders_the_built_in_dataset_once_and_prints_its_folder(tmp_path, capsys, monkeypatch, ctx):
-    from localization.synthetic import SynthConfig, cache
+    from visilab.localization.synthetic import SynthConfig, cache
 
     monkeypatch.setenv(cache.CACHE_ENV, str(tmp_path / "cache"))
     monkeypatch.setattr(cache, "DEFAULT_CONFIG", SynthConfig(frames=2, size=(32, 24)))

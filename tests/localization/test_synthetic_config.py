@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from localization.synthetic import SynthConfig, with_overrides
+from visilab.localization.synthetic import SynthConfig, with_overrides
 
 
 def test_config_round_trips_through_json():

@@ -6,7 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
-from localization.synthetic import (
+from visilab.localization.synthetic import (
     GENERATOR_VERSION,
     SynthConfig,
     build_scene,
@@ -16,7 +16,7 @@ from localization.synthetic import (
     render_poses,
     write_dataset,
 )
-from localization.synthetic.render import LibraryRenderer
+from visilab.localization.synthetic.render import LibraryRenderer
 
 TINY = SynthConfig(seed=3, frames=6, size=(80, 60))
 

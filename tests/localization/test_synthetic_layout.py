@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
-from localization.synthetic.layout import FIXED_PROPS, MOVABLE_MARKS, move_props
-from localization.synthetic.route import CameraParams, sample_route, traversal_poses
+from visilab.localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
+from visilab.localization.synthetic.layout import FIXED_PROPS, MOVABLE_MARKS, move_props
+from visilab.localization.synthetic.route import CameraParams, sample_route, traversal_poses
 
 
 def layout_for(seed=0, **params):

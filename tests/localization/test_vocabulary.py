@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from localization import Vocabulary, learn_vocabulary, presence_matrix
+from visilab.localization import Vocabulary, learn_vocabulary, presence_matrix
 
 
 def test_quantize_is_the_nearest_centre():

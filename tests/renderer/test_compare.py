@@ -1,12 +1,12 @@
 """Shadow volumes beside the shadow map, with their disagreement marked."""
 import numpy as np
 
-from app.cli import main
-from renderer.camera import preset_camera
-from renderer.compare import DISAGREE_RGB, compare, compose_comparison
-from renderer.files import read_png
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.app.cli import main
+from visilab.renderer.camera import preset_camera
+from visilab.renderer.compare import DISAGREE_RGB, compare, compose_comparison
+from visilab.renderer.files import read_png
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 
 def test_compare_marks_exactly_where_the_masks_differ(gl_context):

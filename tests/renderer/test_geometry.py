@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from renderer.connectivity import build_connectivity, build_connectivity_pairwise
-from renderer.mesh import box, torus, welded_triangles
-from renderer.shadow_volume import build_shadow_volume, face_planes, facing_light
+from visilab.renderer.connectivity import build_connectivity, build_connectivity_pairwise
+from visilab.renderer.mesh import box, torus, welded_triangles
+from visilab.renderer.shadow_volume import build_shadow_volume, face_planes, facing_light
 
 LIGHTS = [np.array([3.0, 0.5, 0.2]), np.array([0.1, 4.0, -0.3]), np.array([-2.0, -1.0, 2.5])]
 

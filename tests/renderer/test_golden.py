@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from renderer.annotate import compose
-from renderer.camera import preset_camera
-from renderer.files import read_png, write_png
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.annotate import compose
+from visilab.renderer.camera import preset_camera
+from visilab.renderer.files import read_png, write_png
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 MAX_MEAN_DIFFERENCE = 1.0  # grey levels, over all pixels and channels

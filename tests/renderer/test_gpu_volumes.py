@@ -2,12 +2,12 @@
 import numpy as np
 import pytest
 
-from renderer.camera import Camera, preset_camera
-from renderer.connectivity import build_connectivity
-from renderer.mesh import box, torus, welded_triangles
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
-from renderer.shadow_volume import adjacency_indices
+from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.connectivity import build_connectivity
+from visilab.renderer.mesh import box, torus, welded_triangles
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_volume import adjacency_indices
 
 SIZE = (160, 120)
 LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))

@@ -2,15 +2,15 @@
 import numpy as np
 import pytest
 
-import assets
-from app.cli import main
-from renderer.camera import Camera, preset_camera
-from renderer.connectivity import build_connectivity, close_two_sided, half_edges
-from renderer.mesh import open_box
-from renderer.obj import load_obj, parse_obj, write_obj
-from renderer.raycast import boundary_mask, shadowed, unproject
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab import assets
+from visilab.app.cli import main
+from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.connectivity import build_connectivity, close_two_sided, half_edges
+from visilab.renderer.mesh import open_box
+from visilab.renderer.obj import load_obj, parse_obj, write_obj
+from visilab.renderer.raycast import boundary_mask, shadowed, unproject
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 MESHES = {name: assets.path(f"meshes/{name}.obj") for name in ("house", "knot", "open_box")}
 LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
@@ -172,7 +172,7 @@ def test_auto_counts_a_two_sided_shell_with_zfail_where_zpass_would_miscount(ren
 
 
 def test_mesh_health_is_in_the_info_text(renderer):
-    from renderer.annotate import info_lines
+    from visilab.renderer.annotate import info_lines
 
     for name, expected in (("house", "0 open edges, 0 non-manifold edges (closed)"),
                            ("open_box", "4 open edges, 0 non-manifold edges (made two-sided for its shadows)")):
@@ -197,6 +197,6 @@ def test_render_with_a_mesh_writes_a_dump_of_its_triangles(tmp_path, gl_context)
     dump = tmp_path / "f.npz"
     assert main(["render", "--mesh", str(MESHES["house"]), "--size", "64x48", "--out", str(tmp_path / "f.png"),
                  "--dump", str(dump)]) == 0
-    from renderer.dump import load_dump
+    from visilab.renderer.dump import load_dump
 
     assert load_dump(dump)["occluders"].shape == (4 * 16, 3, 3)

@@ -1,7 +1,7 @@
 """The frame's passes as data: the stencil recipe of each technique, without GL."""
 import pytest
 
-from renderer.passes import StencilOps, frame_passes
+from visilab.renderer.passes import StencilOps, frame_passes
 
 
 def by_name(passes):

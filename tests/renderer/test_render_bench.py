@@ -1,6 +1,6 @@
 """The benchmark's report has what the README and later checks read from it."""
-from renderer import bench
-from renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
+from visilab.renderer import bench
+from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
 
 
 def test_frame_times_cover_every_technique(gl_context):

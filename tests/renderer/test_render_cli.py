@@ -5,9 +5,9 @@ import sys
 import numpy as np
 import pytest
 
-from app.cli import main
-from renderer.dump import load_dump
-from renderer.files import read_png
+from visilab.app.cli import main
+from visilab.renderer.dump import load_dump
+from visilab.renderer.files import read_png
 
 
 def test_render_writes_the_png_and_a_dump_with_the_promised_fields(tmp_path, gl_context):
@@ -88,7 +88,7 @@ def exit_status(argv) -> int:
 
 
 def test_unwritable_output_is_refused_before_rendering(tmp_path):
-    result = subprocess.run([sys.executable, "-m", "app.cli", "render", "--out", str(tmp_path / "missing" / "f.png")],
+    result = subprocess.run([sys.executable, "-m", "visilab", "render", "--out", str(tmp_path / "missing" / "f.png")],
                             capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stderr.strip() == f"visilab render: error: argument --out: cannot write {tmp_path / 'missing' / 'f.png'}: " \

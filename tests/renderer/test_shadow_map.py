@@ -3,17 +3,16 @@ rays cast to the light on the CPU, and the classic failures made visible."""
 import numpy as np
 import pytest
 
-import assets
-from app.cli import main
-from renderer import cube_faces
-from renderer.camera import Camera, preset_camera
-from renderer.dump import load_dump
-from renderer.passes import frame_passes
-from renderer.raycast import boundary_mask, shadowed, unproject
-from renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
-from renderer import shadow_renderer
-from renderer.obj import load_obj
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer, map_front_faces_only
+from visilab import assets
+from visilab.app.cli import main
+from visilab.renderer import cube_faces, shadow_renderer
+from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.dump import load_dump
+from visilab.renderer.obj import load_obj
+from visilab.renderer.passes import frame_passes
+from visilab.renderer.raycast import boundary_mask, shadowed, unproject
+from visilab.renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer, map_front_faces_only
 
 SIZE = (160, 120)
 PRECISION = 16

@@ -2,12 +2,12 @@
 import numpy as np
 import pytest
 
-from app.cli import main
-from renderer.camera import Camera, preset_camera
-from renderer.dump import load_dump
-from renderer.raycast import boundary_mask, shadowed, unproject
-from renderer.scene import Scene
-from renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.app.cli import main
+from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.dump import load_dump
+from visilab.renderer.raycast import boundary_mask, shadowed, unproject
+from visilab.renderer.scene import Scene
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 
 SIZE = (160, 120)
 PRECISION = 16

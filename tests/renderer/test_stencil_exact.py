@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-import assets
-from renderer import gl_stencil
-from renderer.passes import Pass, volume_pass
+from visilab import assets
+from visilab.renderer import gl_stencil
+from visilab.renderer.passes import Pass, volume_pass
 
 SIZE = 8
 SCENE_PASS = Pass("depth", "scene", "lay down depth", color_write=False, cull="none")

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from renderer.transforms import look_at, perspective, rotation, translation
+from visilab.renderer.transforms import look_at, perspective, rotation, translation
 
 
 def test_look_at_puts_the_target_straight_ahead():

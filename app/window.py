@@ -13,18 +13,18 @@ import moderngl
 import numpy as np
 
 from visilab import assets
+from visilab.app.capture import Recorder, picture_path, write_image
 from visilab.app.errors import CliError
 from visilab.app.render_lab import RenderLab
 from visilab.renderer.annotate import compose, draw_info, line_height
 from visilab.renderer.context import create_context, set_shared_context
-from visilab.renderer.files import write_png
 from visilab.renderer.gl_stencil import read_screen
 from visilab.renderer.passes import TECHNIQUES
 
 KEYS = (
     ("T", "technique"), ("C", "caps"), ("S", "silhouettes"), ("V", "volumes"), ("H", "stencil heat map"),
     ("Space", "pause"), ("N", "step"), ("Up/Down", "light"), ("1/2", "overview / eye inside"),
-    ("+/-", "precision"), ("drag/wheel", "orbit/zoom"), ("Esc", "quit"),
+    ("+/-", "precision"), ("P", "save picture"), ("R", "record / stop"), ("drag/wheel", "orbit/zoom"), ("Esc", "quit"),
 )
 
 
@@ -97,11 +97,29 @@ class Window:
         corners = self.ctx.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], np.float32))
         self._quad = self.ctx.vertex_array(self._overlay, [(corners, "2f", "in_corner")])
         self._textures: dict[str, moderngl.Texture] = {}
+        self.recorder = Recorder()
+        self.message = ""  # the last save, shown in the key band
+        self._save_next = False
 
     def _on_key(self, window, key, scancode, action, mods) -> None:
         name = _key_name(key)
-        if action in (glfw.PRESS, glfw.REPEAT) and name:
+        if action in (glfw.PRESS, glfw.REPEAT) and name == "p":
+            self._save_next = True  # the next frame is read back and saved
+        elif action == glfw.PRESS and name == "r":
+            self._toggle_record()
+        elif action in (glfw.PRESS, glfw.REPEAT) and name:
             self.running = handle_key(self.lab, name) and self.running
+
+    def _toggle_record(self) -> None:
+        if not self.recorder.recording:
+            self.recorder.start()
+            self.message = "recording... (R to stop)"
+            return
+        try:
+            path = self.recorder.stop(picture_path("render", ".gif"))
+            self.message = f"saved {path}"
+        except (OSError, ValueError) as exc:
+            self.message = f"not saved: {exc}"
 
     def _poll_drag(self) -> None:
         x, y = glfw.get_cursor_pos(self.handle)
@@ -134,15 +152,26 @@ class Window:
         self.lab.advance(dt)
         width, height = self.lab.size
         screen = self.ctx.screen
-        if "stencil" in self.lab.overlays:  # the heat map is drawn from the stencil, read back
-            image = compose(self.lab.render_frame(self.ctx, read="all"), self.lab.overlays, info=False)
+        # The heat map is drawn from the stencil, read back; a picture to save or record is read back too.
+        if "stencil" in self.lab.overlays or self.recorder.recording or self._save_next:
+            read = "all" if "stencil" in self.lab.overlays else "color"
+            image = compose(self.lab.render_frame(self.ctx, read=read), self.lab.overlays, info=False)
+            self.recorder.add(image, dt)
+            if self._save_next:
+                self._save_next = False
+                path = picture_path("render", ".png")
+                try:
+                    write_image(path, image)
+                    self.message = f"saved {path}"
+                except OSError as exc:
+                    self.message = f"not saved: {exc}"
             screen.use()
             self._draw_image("frame", np.dstack([image, np.full((height, width), 255, np.uint8)]), (0, 0, width, height))
         else:
             self.lab.render_frame(self.ctx, read="none")
             self.lab.show_on(screen)
             screen.use()
-        lines = hud_lines(self.lab, fps)
+        lines = hud_lines(self.lab, fps) + ([self.message] if self.message else [])
         scale = max(0.4, height / 1100)  # readable from the back of a classroom
         band = line_height(scale) * len(lines) + 14
         hud = draw_info(np.zeros((band, width, 3), np.uint8), lines, scale)
@@ -158,7 +187,7 @@ class Window:
             last = now
             self.frame(dt, fps)
             if screenshot and count + 1 >= frames:
-                write_png(screenshot, np.flipud(read_screen(self.lab.size)))
+                write_image(screenshot, np.flipud(read_screen(self.lab.size)))
             glfw.swap_buffers(self.handle)
             glfw.poll_events()
             count += 1

@@ -77,6 +77,9 @@ class StencilFramebuffer:
         """Copy the colour to ``screen`` (same size) on the GPU. ModernGL's copy_framebuffer
         also copies depth, which fails between different depth formats."""
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._glo)
+        # ModernGL's depth read leaves this framebuffer's read buffer at GL_NONE, and a blit
+        # from GL_NONE copies nothing: the window then showed its last frame for ever.
+        GL.glReadBuffer(GL.GL_COLOR_ATTACHMENT0)
         GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, screen.glo)
         width, height = self.size
         GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)

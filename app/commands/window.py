@@ -10,8 +10,9 @@ def register(commands) -> None:
                                              "keyboard (keys on screen).")
     parser.add_argument("--size", type=arguments.size, default=(1280, 720), metavar="WxH")
     parser.add_argument("--frames", type=arguments.positive_int, help="close after this many frames")
-    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",
-                        help="save the last frame (with --frames; animation steps 1/30 s a frame)")
+    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="FILE",
+                        help="save the last frame as PNG or JPEG, by the extension (with --frames; animation steps "
+                             "1/30 s a frame)")
     parser.set_defaults(run=run)
 
 
@@ -21,6 +22,8 @@ def run(args) -> int:
 
     if args.screenshot and not args.frames:
         raise CliError("--screenshot needs --frames N")
+    if args.screenshot and not args.screenshot.lower().endswith((".png", ".jpg", ".jpeg")):
+        raise CliError(f"{args.screenshot}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)")
     window = Window(args.size)
     try:
         window.run(frames=args.frames, screenshot=args.screenshot, step=1 / 30 if args.screenshot else None)

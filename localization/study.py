@@ -8,10 +8,11 @@ build is never loaded (see ``visilab.localization.synthetic.cache``).
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import zipfile
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -24,12 +25,15 @@ from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
 
+# (map frames, query frames) as read and described: kept in memory so a retrain skips the images
+FrameSets = tuple[Frames, Frames]
+
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
 STUDY_VERSION = 2
 DEFAULT_STUDY = "default-study"
 DEFAULT_TRAINING = {"n_words": None, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"
-CHUNK = 24  # images per progress step
+CHUNK = 24  # images (or queries) per progress step
 
 
 @dataclass
@@ -59,6 +63,7 @@ class Study:
     queries: Traversal
     map_gist: np.ndarray  # (M, 512), every map frame, for the distinct-frame curve
     methods: dict  # method -> MethodResults
+    frames: FrameSets | None = field(default=None, repr=False)  # None when loaded from disk
 
     def localizations(self, method: str) -> list[Localization]:
         results = self.methods[method]
@@ -89,25 +94,42 @@ def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
     return map_traversal, queries
 
 
-def build_study(folder, progress: Progress | None = None, training: dict = DEFAULT_TRAINING) -> Study:
-    """Train both methods on ``folder/map`` and localise every frame of ``folder/query``.
+def build_study(folder, progress: Progress | None = None, training: dict = DEFAULT_TRAINING,
+                methods=METHODS, previous: Study | None = None) -> Study:
+    """Train ``methods`` on ``folder/map`` and localise every frame of ``folder/query``.
 
-    The images are read and described once; both methods share the descriptors.
+    The images are read and described once; the methods share the descriptors. With
+    ``previous`` (a study of the same folder), its frames are reused when it has them
+    and the methods not in ``methods`` are kept as they were: a new theta_GIST retrains
+    FAB-MAP* alone.
     """
     progress = progress or (lambda stage, done, total: None)
     map_traversal, queries = dataset_traversals(folder)
-    localizers = {method: FabMapLocalizer(method=method, **training) for method in METHODS}
-    extractor = localizers["fabmap-star"].extractor
-    map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
-    query_frames = _extract(queries.paths, extractor, False, "query features", progress)
-    methods = {}
-    for step, (method, localizer) in enumerate(localizers.items()):
-        progress(f"training {method}", step, len(localizers))
+    localizers = {method: FabMapLocalizer(method=method, **training) for method in methods}
+    if previous is not None and previous.frames is not None:
+        map_frames, query_frames = previous.frames
+    else:
+        extractor = next(iter(localizers.values())).extractor
+        map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
+        query_frames = _extract(queries.paths, extractor, False, "query features", progress)
+    results = dict(previous.methods) if previous is not None else {}
+    for method, localizer in localizers.items():
+        label = pipeline.METHOD_LABELS[method]
+        progress(f"training {label}: vocabulary, Chow-Liu tree, places", 0, 1)
         localizer.fit(map_traversal, frames=map_frames)
-        results, _ = localizer.localize_batch([], frames=query_frames)
-        methods[method] = MethodResults(localizer, np.array([r.posterior for r in results], np.float64))
+        posteriors = []
+        for start in range(0, len(query_frames.names), CHUNK):
+            progress(f"{label}: localising the queries", start, len(query_frames.names))
+            answers, _ = localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))
+            posteriors.extend(r.posterior for r in answers)
+        results[method] = MethodResults(localizer, np.array(posteriors, np.float64))
     progress("done", 1, 1)
-    return Study(map_traversal, queries, map_frames.gist, methods)
+    return Study(map_traversal, queries, map_frames.gist, {m: results[m] for m in METHODS}, (map_frames, query_frames))
+
+
+def _frames_slice(frames: Frames, start: int, stop: int) -> Frames:
+    return Frames(names=frames.names[start:stop], descriptors=frames.descriptors[start:stop],
+                  gist=None if frames.gist is None else frames.gist[start:stop], skipped=[])
 
 
 def save_study(study: Study, folder) -> None:
@@ -163,6 +185,38 @@ def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]
     folder = ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress), into),
                            default_study_key())
     return load_study(folder, dataset), folder
+
+
+def folder_study_key(folder, training: dict = DEFAULT_TRAINING) -> dict:
+    """What a dataset folder's cached study depends on: every file's bytes under map/ and query/,
+    and every parameter of both models."""
+    digest = hashlib.blake2b(digest_size=16)
+    folder = Path(folder)
+    for part in ("map", "query"):
+        for path in sorted(p for p in (folder / part).rglob("*") if p.is_file()):
+            digest.update(str(path.relative_to(folder)).encode() + b"\0")
+            with open(path, "rb") as handle:
+                for block in iter(lambda: handle.read(1 << 20), b""):
+                    digest.update(block)
+    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "content": digest.hexdigest(),
+            "training": {m: FabMapLocalizer(method=m, **training).params() for m in METHODS},
+            "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD]}
+
+
+def ensure_folder_study(folder, progress: Progress | None = None) -> Study:
+    """A dataset folder's study, trained once and cached by the folder's content; later calls load it."""
+    progress = progress or (lambda stage, done, total: None)
+    dataset_traversals(folder)  # a bad folder is its own error, before any hashing
+    progress("checking the folder against the cache", 0, 1)
+    key = folder_study_key(folder)
+    built = {}
+
+    def build(into):
+        built["study"] = build_study(folder, progress)
+        save_study(built["study"], into)
+
+    entry = ensure_cached(f"study-{key['content']}", build, key)
+    return built.get("study") or load_study(entry, folder)
 
 
 def _extract(paths, extractor, with_gist: bool, stage: str, progress: Progress) -> Frames:

@@ -3,26 +3,37 @@
 ModernGL attaches to the context Dear PyGui made current (the one shared context of
 the process); the labs render into their own framebuffers and hand finished frames
 to Dear PyGui as textures, then leave the GL state as they found it.
+
+Every widget callback and every panel's frame runs guarded (``app/widgets.py``): an
+error is shown in the window's error line, naming the control, and the app goes on.
 """
 from __future__ import annotations
 
 import json
 import os
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
+from visilab.app.describe import describe_window
 from visilab.app.errors import CliError
 from visilab.app.localize_lab import LocalizeLab
 from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
-from visilab.app.render_panel import CONTROLS_WIDTH, TOOLTIP_DELAY, RenderPanel
+from visilab.app.render_panel import RenderPanel
+from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded
 from visilab.renderer.context import create_context, set_shared_context
 from visilab.renderer.files import write_atomically
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
+SCREENSHOT_SUFFIXES = (".png", ".jpg", ".jpeg")
+ERROR_COLOUR = (255, 90, 90)
+PANEL_GAP = 12
+DESCRIBE_AFTER_FRAMES = 3  # items have their places once a frame or two laid them out
+WAITING_FRAME_S = 0.05  # while the localisation lab trains: no frames flat out
 
 
 @dataclass
@@ -30,141 +41,227 @@ class GuiOptions:
     labs: tuple[str, ...] = ("render", "localize")
     size: tuple[int, int] = (1280, 800)
     screenshot: str | None = None
-    frames: int = 30
+    frames: int | None = None  # with a screenshot: frames before it (default 30); alone: frames, then exit
     font_scale: float = 1.0
     data: str | None = None  # the localisation lab's dataset folder; None: the built-in library
     play: bool = False  # start stepping through the query run
     play_rate: float | None = None  # queries a second while playing; None: the lab's default
     localize_tab: str = "step"  # the localisation panel's tab shown first: step or evaluation
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
+    describe: str | None = None  # a JSON file kept up to date with every widget's place on screen
+    technique: str = "zfail"  # the rendering lab's first technique
+    overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
 
 
-def lab_image_size(window_size: tuple[int, int], labs: int) -> tuple[int, int]:
-    """The rendering lab's picture: as large as its panel allows, 4:3."""
-    panel_width = window_size[0] // labs
-    width = max(160, panel_width - CONTROLS_WIDTH - 40)
-    height = max(120, min(int(width * 3 / 4), window_size[1] - 330))
-    return (height * 4 // 3) // 4 * 4, height // 4 * 4
+def check_display() -> Callable[[], None]:
+    """One clear line when no window can be opened (Dear PyGui would abort on a GLFW assertion).
+
+    Returns the function that closes the test connection: call it once the app's window is
+    open, since an X server with no client left resets, and a window opened meanwhile fails.
+    """
+    if os.name != "posix":
+        return lambda: None
+    display = os.environ.get("DISPLAY")
+    if not display and not os.environ.get("WAYLAND_DISPLAY"):
+        raise CliError("no display: run on a desktop, or headless under Xvfb (xvfb-run -a visilab ...)")
+    import glfw  # the same library Dear PyGui opens its window with
+
+    glfw.ERROR_REPORTING = "ignore"  # the one line below says it
+    if not glfw.init():
+        raise CliError(f"cannot open the display {display or os.environ.get('WAYLAND_DISPLAY')}: is the X server "
+                       "running? (headless: xvfb-run -a visilab ...)")
+    return glfw.terminate
 
 
 def run(options: GuiOptions) -> int:
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") and os.name == "posix":
-        raise CliError("no display: run on a desktop, or headless under Xvfb (xvfb-run -a visilab ...)")
     started = time.perf_counter()
+    if options.screenshot and Path(options.screenshot).suffix.lower() not in SCREENSHOT_SUFFIXES:
+        raise CliError(f"{options.screenshot}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)")
+    close_check = check_display()
     if options.screenshot:
         TOOLTIP_DELAY["seconds"] = 1e9
+    ERRORS.clear()
     dpg.create_context()
     try:
-        return _run(options, started)
+        try:
+            app = StudyApp(options, started)
+        finally:
+            close_check()
+        try:
+            app.run()
+        finally:
+            app.close()
     finally:
         dpg.destroy_context()
-
-
-def _run(options: GuiOptions, started: float) -> int:
-    width, height = options.size
-    # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
-    dpg.create_viewport(title="visilab", width=width, height=height, vsync=options.screenshot is None)
-    dpg.setup_dearpygui()
-    dpg.show_viewport()
-    dpg.render_dearpygui_frame()  # the viewport's GL context exists from here on
-    ctx = create_context("attach")
-    set_shared_context(ctx)
-    dpg.set_global_font_scale(options.font_scale)
-
-    registry = dpg.add_texture_registry()
-    panels = {}
-    with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True):
-        with dpg.group(horizontal=True) as row:
-            if "render" in options.labs:
-                with dpg.child_window(width=width // len(options.labs) - 12, border=False) as render_area:
-                    dpg.add_text("Rendering lab: stencil shadow volumes")
-                lab = RenderLab(size=lab_image_size(options.size, len(options.labs)))
-                panels["render"] = RenderPanel(lab, render_area, registry)
-            if "localize" in options.labs:
-                panel_width = width // len(options.labs) - 12
-                with dpg.child_window(width=panel_width, border=False) as localize_area:
-                    dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
-                localize_lab = LocalizeLab()
-                localize_lab.playing = options.play
-                if options.play_rate is not None:
-                    localize_lab.play_rate = options.play_rate
-                panels["localize"] = LocalizePanel(localize_lab, localize_area, registry, panel_width)
-                panels["localize"].show_tab(options.localize_tab)
-                localize_lab.load(options.data)
-    dpg.set_primary_window("main", True)
-
-    render_panel, localize_panel = panels.get("render"), panels.get("localize")
-    step = SCREENSHOT_STEP if options.screenshot else None
-    clock = {"last": time.perf_counter()}
-
-    def tick() -> None:
-        """One frame of the whole window."""
-        now = time.perf_counter()
-        seconds, clock["last"] = step or (now - clock["last"]), now
-        if render_panel:
-            render_panel.update(ctx, seconds)
-        if localize_panel:
-            localize_panel.update(seconds)
-        ctx.screen.use()
-        dpg.render_dearpygui_frame()
-        if "first_frame_s" not in clock:
-            clock["first_frame_s"], clock["first_frame_at"] = time.perf_counter() - started, time.time()
-
-    def on_resize() -> None:
-        size = dpg.get_viewport_client_width(), dpg.get_viewport_client_height()
-        for child in dpg.get_item_children(row, slot=1):
-            dpg.configure_item(child, width=size[0] // len(options.labs) - 12)
-        if render_panel:
-            render_panel.resize(lab_image_size(size, len(options.labs)))
-
-    pending = []
-    dpg.set_viewport_resize_callback(lambda: pending.append(True))
-    fps_started, counted = None, 0
-    while dpg.is_dearpygui_running():
-        if pending:  # resize between frames, not inside Dear PyGui's callback
-            pending.clear()
-            on_resize()
-        if localize_panel:  # GL work of the localisation lab, with the window kept alive
-            localize_panel.lab.run_main_thread_work(tick)
-        tick()
-        # A screenshot waits for the localisation lab's data (or its error), then counts frames.
-        settled = not (localize_panel and localize_panel.lab.busy) or time.perf_counter() - started > options.wait_s
-        if settled and not counted:
-            fps_started = time.perf_counter()  # the frame rate of the settled window, not of the wait
-        counted += settled
-        if options.screenshot and counted >= options.frames:
-            break
-    fps = counted / (time.perf_counter() - fps_started) if counted else 0.0
-    if options.screenshot:
-        # first_frame_at is wall-clock time, for a launcher timing the whole start-up
-        _write_screenshot(options.screenshot, panels, clock["first_frame_s"], clock["first_frame_at"], fps)
-    if render_panel:
-        render_panel.lab.release()
     return 0
 
 
-def _write_screenshot(path: str, panels: dict, first_frame_s: float, first_frame_at: float, fps: float) -> None:
-    """Save what the window shows, and beside it a JSON of what was on screen where."""
-    # A texture set in one frame reaches the screen in the next, and the capture reads
-    # the frame drawn before it: draw twice so the capture holds the last frame set.
-    dpg.render_dearpygui_frame()
-    dpg.render_dearpygui_frame()
-    dpg.output_frame_buffer(file=str(path))
-    for _ in range(10):
+class StudyApp:
+    """The window: both labs' panels and the error line, one frame at a time.
+
+    Built by the constructor (Dear PyGui's context must exist); :meth:`frame` draws
+    one frame; :meth:`run` is the main loop of ``visilab gui``.
+    """
+
+    def __init__(self, options: GuiOptions, started: float | None = None):
+        self.options = options
+        self.started = time.perf_counter() if started is None else started
+        width, height = options.size
+        # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
+        dpg.create_viewport(title="visilab", width=width, height=height, vsync=options.screenshot is None)
+        dpg.setup_dearpygui()
+        dpg.show_viewport()
+        dpg.render_dearpygui_frame()  # the viewport's GL context exists from here on
+        self.ctx = create_context("attach")
+        set_shared_context(self.ctx)
+        dpg.set_global_font_scale(options.font_scale)
+        self.step = SCREENSHOT_STEP if options.screenshot else None
+        self.first_frame_s = self.first_frame_at = None
+        self._last = time.perf_counter()
+        self._resize_pending = False
+        self._layout_key = None
+        self.frames_drawn = 0
+        self._build()
+
+    def _panel_size(self, size) -> tuple[int, int]:
+        labs = len(self.options.labs)
+        banner = int(34 * self.options.font_scale)
+        return size[0] // labs - PANEL_GAP - 8, size[1] - banner - 24
+
+    def _build(self) -> None:
+        options = self.options
+        registry = dpg.add_texture_registry()
+        panel = self._panel_size(options.size)
+        self.render_panel = self.localize_panel = None
+        with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
+            with dpg.group(horizontal=True) as self.banner:
+                self.error_text = dpg.add_text("", color=ERROR_COLOUR)
+                self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
+                                                                                      lambda _: ERRORS.clear()))
+            with dpg.group(horizontal=True) as self.row:
+                self.areas = {}
+                if "render" in options.labs:
+                    with dpg.child_window(width=panel[0], height=panel[1], border=False, no_scrollbar=True) as area:
+                        dpg.add_text("Rendering lab: stencil shadow volumes")
+                    self.areas["render"] = area
+                    lab = RenderLab(technique=options.technique, overlays=set(options.overlays))
+                    self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale)
+                if "localize" in options.labs:
+                    with dpg.child_window(width=panel[0], height=panel[1], border=False) as area:
+                        dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
+                    self.areas["localize"] = area
+                    lab = LocalizeLab()
+                    lab.playing = options.play
+                    if options.play_rate is not None:
+                        lab.play_rate = options.play_rate
+                    self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale)
+                    self.localize_panel.show_tab(options.localize_tab)
+                    lab.load(options.data)
+        dpg.set_primary_window("main", True)
+        dpg.set_viewport_resize_callback(on("window resize", lambda _: setattr(self, "_resize_pending", True)))
+
+    # -- one frame -------------------------------------------------------------------------
+    def frame(self) -> None:
+        """Advance the labs, show them, draw the window; nothing a panel raises ends the app."""
+        if self._resize_pending:  # resize between frames, not inside Dear PyGui's callback
+            self._resize_pending = False
+            run_guarded("window resize", self._on_resize)
+        if self.localize_panel:  # GL work of the localisation lab, with the window kept alive
+            run_guarded("localisation lab", self.localize_panel.lab.run_main_thread_work, self._draw)
+        self._draw()
+
+    def _draw(self) -> None:
+        now = time.perf_counter()
+        seconds, self._last = self.step or (now - self._last), now
+        if self.render_panel:
+            run_guarded("rendering lab", self.render_panel.update, self.ctx, seconds)
+        if self.localize_panel:
+            run_guarded("localisation lab", self.localize_panel.update, seconds)
+        self._show_error()
+        self.ctx.screen.use()
         dpg.render_dearpygui_frame()
-        if Path(path).exists() and Path(path).stat().st_size > 0:
-            break
-    state = {"first_frame_s": first_frame_s, "first_frame_at": first_frame_at, "fps": fps, "labs": {}}
-    if "localize" in panels:
-        lab = panels["localize"].lab
-        state["labs"]["localize"] = {"ready": lab.ready, "error": lab.error, "method": lab.method,
-                                     "query": lab.index, "theta_fabmap": lab.theta_fabmap}
-    if "render" in panels:
-        lab = panels["render"].lab
-        camera = lab.camera()
-        state["labs"]["render"] = {
-            "rect": panels["render"].image_rect(), "time": lab.time, "technique": lab.technique, "caps": lab.caps,
-            "overlays": sorted(lab.overlays), "precision": lab.precision, "light": lab.light.tolist(),
-            "eye": list(camera.eye), "target": list(camera.target),
-        }
-    write_atomically(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
+        if self.first_frame_s is None:
+            self.first_frame_s, self.first_frame_at = time.perf_counter() - self.started, time.time()
+        self.frames_drawn += 1
+        if self.options.describe and self.frames_drawn >= DESCRIBE_AFTER_FRAMES:
+            self._write_description()
+
+    def _show_error(self) -> None:
+        error = ERRORS.latest()
+        dpg.set_value(self.error_text, f"error in {error.control}: {error.message}" if error else "")
+        dpg.configure_item(self.dismiss, show=error is not None)
+
+    def _on_resize(self) -> None:
+        size = dpg.get_viewport_client_width(), dpg.get_viewport_client_height()
+        panel = self._panel_size(size)
+        for area in self.areas.values():
+            dpg.configure_item(area, width=panel[0], height=panel[1])
+        if self.render_panel:
+            self.render_panel.resize((panel[0], panel[1] - 24))
+        if self.localize_panel:
+            self.localize_panel.resize((panel[0], panel[1] - 24))
+
+    def _write_description(self) -> None:
+        """Keep ``--describe FILE`` up to date: rewritten whenever what is where changes."""
+        description = describe_window(self)
+        key = json.dumps(description, sort_keys=True)
+        if key != self._layout_key:
+            self._layout_key = key
+            write_atomically(Path(self.options.describe), json.dumps(description, indent=2).encode())
+
+    # -- the main loop -------------------------------------------------------------------
+    def settled(self) -> bool:
+        """Nothing left to wait for: the localisation lab's data is in (or failed), or the wait ran out."""
+        busy = self.localize_panel is not None and self.localize_panel.lab.busy
+        return not busy or time.perf_counter() - self.started > self.options.wait_s
+
+    def run(self) -> None:
+        options = self.options
+        frames = options.frames if options.frames is not None else (30 if options.screenshot else None)
+        fps_started, counted = None, 0
+        while dpg.is_dearpygui_running():
+            self.frame()
+            # A screenshot waits for the localisation lab's data (or its error), then counts frames.
+            busy = self.localize_panel is not None and self.localize_panel.lab.busy
+            settled = self.settled() if options.screenshot else True
+            if busy:
+                time.sleep(WAITING_FRAME_S)  # leave a core to the training (a screenshot waits for it)
+            if settled and not counted:
+                fps_started = time.perf_counter()  # the frame rate of the settled window, not of the wait
+            counted += settled
+            if frames is not None and counted >= frames:
+                break
+        self.fps = counted / (time.perf_counter() - fps_started) if counted else 0.0
+        if options.screenshot:
+            self.save_screenshot(options.screenshot)
+
+    def save_screenshot(self, path: str) -> None:
+        """Save what the window shows, and beside it a JSON of what was on screen where."""
+        from visilab.app.capture import capture_window
+
+        capture_window(path)
+        # first_frame_at is wall-clock time, for a launcher timing the whole start-up
+        state = {"first_frame_s": self.first_frame_s, "first_frame_at": self.first_frame_at, "fps": self.fps,
+                 "labs": self.state(), "error": None if ERRORS.latest() is None else ERRORS.latest().message}
+        write_atomically(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
+
+    def state(self, moving: bool = True) -> dict:
+        """What each lab shows now (``moving=False``: without what changes every frame)."""
+        state = {}
+        if self.localize_panel:
+            lab, panel = self.localize_panel.lab, self.localize_panel
+            state["localize"] = {"ready": lab.ready, "busy": lab.busy, "error": lab.error, "method": lab.method,
+                                 "query": lab.index, "theta_fabmap": lab.theta_fabmap, "tab": panel.current_tab()}
+        if self.render_panel:
+            lab = self.render_panel.lab
+            camera = lab.camera()
+            state["render"] = {"rect": self.render_panel.image_rect(), "technique": lab.technique, "caps": lab.caps,
+                               "overlays": sorted(lab.overlays), "precision": lab.precision, "mesh": lab.mesh,
+                               "paused": lab.paused, "light": lab.light.tolist(), "preset": lab.preset}
+            if moving:
+                state["render"] |= {"time": lab.time, "eye": list(camera.eye), "target": list(camera.target)}
+        return state
+
+    def close(self) -> None:
+        if self.render_panel:
+            self.render_panel.lab.release()

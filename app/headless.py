@@ -16,7 +16,9 @@ def xvfb_display(screen: str = "1600x1000x24"):
     if xvfb is None:
         raise CliError("Xvfb is not installed (Debian: apt-get install xvfb), and there is no display")
     read_end, write_end = os.pipe()
-    server = subprocess.Popen([xvfb, "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
+    # -noreset: an X server resets when its last client leaves, and a window opened during
+    # the reset fails ("Failed to open display"): one GUI run after another hit it.
+    server = subprocess.Popen([xvfb, "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp", "-noreset"],
                               pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_end)
     with os.fdopen(read_end) as pipe:

@@ -39,8 +39,14 @@ RENDER_HELP = {
     "inside": "The eye inside the green torus' shadow volume: compare z-pass (wrong everywhere) with z-fail.",
     "image": "Drag to orbit the camera, use the wheel to zoom.",
     "passes": "The passes of this frame, in order: what each draws, which buffers it writes, the depth and stencil tests.",
+    "save_picture": "Save the picture alone (no controls) as a PNG in the folder visilab was started from.",
+    "record": "Record the picture as it changes (at most 10 s, 15 frames a second), then stop: an animated GIF\n"
+              "for a slide, in the folder visilab was started from.",
     "frame_time": "Milliseconds for the whole frame, the volumes built on the CPU and the GPU work finished.",
 }
+
+PRECISION_RECALL = ("precision = TP / (TP + FP): of the answers accepted, the share that is right.\n"
+                    "recall = TP / (queries whose place is in the map): of what could be found, the share found.")
 
 LOCALIZE_HELP = {
     "source": "Where the map and query traversals come from: the built-in synthetic library (exact ground truth),\n"
@@ -56,13 +62,24 @@ LOCALIZE_HELP = {
     "step": "Step through the query run, one frame at a time, or play it.",
     "play_rate": "Queries a second while playing: slow to read each answer, fast to watch the whole run.",
     "images": "Left: the query frame. Right: the map frame of the place the method chose.",
-    "bars": "p(L_i | Z): the five most probable places and the new place (not in the map). They sum to at most 1.",
-    "route": "The route from above: map frames (grey), the query's true position (blue), the chosen place\n"
-             "(green when within the tolerance, red when not).",
-    "gist": "GIST distance between consecutive map frames, the threshold, and the frames FAB-MAP* keeps.",
-    "pr": "Precision against recall as theta_FABMAP sweeps from 1 down to 0; the dots are the current theta.",
-    "table": "Recall / precision at the paper's thresholds (its Table 2), for both methods on this data.",
+    "bars": "p(L_i | Z): the five most probable places, named by their map frame, green when that place is right\n"
+            "and red when not, and the new place (grey: not in the map). They sum to at most 1.",
+    "route": "The route from above: the map traversal (grey line), the query's true position (blue diamond), the chosen\n"
+             "place (green circle when within the tolerance, red cross when not).",
+    "gist": "GIST distance between consecutive map frames (grey), theta_GIST (red line), the frames FAB-MAP* keeps\n"
+            "(green dots) and those it drops as repeats of the frame before (red crosses).",
+    "pr": "Precision against recall as theta_FABMAP sweeps from 1 down to 0, one colour a method; the dot on each\n"
+          "curve is its current theta_FABMAP.\n" + PRECISION_RECALL,
+    "table": "Recall / precision at the paper's thresholds (its Table 2), for both methods on this data.\n" + PRECISION_RECALL,
     "matches": "Every answer of the method: across, the query frame; up, the map frame of the place it chose.\n"
-               "Grey: the correct places. Filled: accepted at theta_FABMAP; hollow or faint: rejected.\n"
-               "Green: right, red: wrong. The vertical line is the query being stepped through.",
+               "Blue squares: the correct places. Green dots: accepted and right. Red crosses: accepted and wrong.\n"
+               "Orange rings: rejected though right (missed). Faint red crosses: rejected and wrong.\n"
+               "The vertical line is the query being stepped through.",
+    "save_picture": "Save the query and the chosen place side by side as a PNG in the folder visilab was started from.",
+    "record": "Record each query shown (play or step through the run), then stop: an animated GIF for a slide,\n"
+              "in the folder visilab was started from.",
+    "verdicts": "TP (true positive): accepted (p >= theta_FABMAP) and right. FP (false positive): accepted but wrong.\n"
+                "FN (false negative): rejected though the query's place is in the map. TN (true negative): rejected, and\n"
+                "the place is not in the map. Right means within the tolerance of the query's true position (poses.csv)\n"
+                "or listed for it in matches.csv.",
 }

@@ -10,16 +10,15 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, replace
-from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
 from visilab.localization.distinct import consecutive_distances, select_distinct
-from visilab.localization.evaluation import DEFAULT_THRESHOLDS, pr_table, summarize
+from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
 from visilab.localization.match_plot import MatchPanel, match_panel
 from visilab.localization.pipeline import METHOD_LABELS, METHODS
-from visilab.localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study
+from visilab.localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study, ensure_folder_study
 from visilab.localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
 
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
@@ -30,6 +29,52 @@ MAX_PLAY_RATE = 30.0
 class Progress:
     stage: str = ""
     fraction: float = 0.0
+
+
+VERDICTS = {
+    "TP": "true positive: accepted, and the chosen place is right",
+    "FP": "false positive: accepted, but the chosen place is wrong",
+    "FN": "false negative: rejected (below theta_FABMAP), though the query's place is in the map",
+    "TN": "true negative: rejected, and the query's place is not in the map",
+}
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One of the most probable places of a query."""
+
+    name: str  # the map image of the place
+    probability: float
+    correct: bool  # within the tolerance of the query's true position (or listed in matches.csv)
+
+
+@dataclass(frozen=True)
+class QueryAnswer:
+    """The query being studied, the method's answer for it, and what makes it right or wrong."""
+
+    index: int
+    query_image: Path
+    place_image: Path
+    best_name: str
+    probability: float
+    new_place_probability: float
+    top: tuple[Candidate, ...]  # best first
+    accepted: bool  # probability >= theta_FABMAP
+    correct: bool
+    verdict: str  # TP, FP, FN or TN (VERDICTS)
+    distance: float | None  # metres from the chosen place to the query's true position (poses only)
+    tolerance: float | None  # metres (poses only)
+    correct_names: tuple[str, ...]  # the map images that would have been right
+
+    def context(self) -> str:
+        """Why the verdict: the distance against the tolerance, or the frames that were right."""
+        if self.distance is not None:
+            relation = "within" if self.correct else "outside"
+            return f"{self.distance:.2f} m from the truth, {relation} the {self.tolerance:g} m tolerance"
+        if not self.correct_names:
+            return "no map frame is listed for this query: it is not in the map"
+        shown = ", ".join(self.correct_names[:4]) + (" ..." if len(self.correct_names) > 4 else "")
+        return ("listed in matches.csv" if self.correct else "matches.csv lists") + f" {shown}"
 
 
 class MethodView:
@@ -43,6 +88,7 @@ class MethodView:
         self.matches = match_panel(METHOD_LABELS[method], self.results.localizer, study.queries,
                                    self.localizations, tolerance)
         self.correct, self.in_map = self.matches.correct, self.matches.in_map
+        self.correct_places = correct_places(self.results.localizer, study.queries, self.localizations, tolerance)
         self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
 
     def operating_point(self, theta: float) -> dict:
@@ -51,6 +97,14 @@ class MethodView:
 
 
 class LocalizeLab:
+    """The localisation lab's state: which study is loaded (or loading), the method and thresholds
+    chosen, the query being studied, and what the panel draws of them.
+
+    Loading and retraining run in a worker thread (``busy``, ``progress``); a failure is
+    kept in ``error`` and the study shown stays as it was. Everything else is plain and
+    synchronous, so tests drive it without a window.
+    """
+
     def __init__(self, tolerance: float = 0.4):
         self.tolerance = tolerance
         self.method = "fabmap-star"
@@ -67,6 +121,7 @@ class LocalizeLab:
         self._worker: threading.Thread | None = None
         self._main_thread_work = None
         self._views: dict[str, MethodView] = {}
+        self.gist_distances: np.ndarray | None = None
 
     # -- loading -------------------------------------------------------------------------
     @property
@@ -77,22 +132,23 @@ class LocalizeLab:
         """Start loading the built-in study (``folder=None``) or training on a dataset folder."""
         if self.busy:
             return
-        self.source, self.error = (Path(folder) if folder else None), None
+        source, self.error = (Path(folder) if folder else None), None
         if folder is None and not is_complete(default_dataset_path(), default_dataset_key()):
             self._main_thread_work = self._render_default_library  # GL: the GUI's thread
             self.progress = Progress("rendering the built-in library", 0.0)
             return
         self._start_worker(lambda: ensure_default_study(self._report)[0] if folder is None
-                           else build_study(folder, self._report))
+                           else ensure_folder_study(folder, self._report), source)
 
     def retrain(self) -> None:
-        """Train again with the slider's theta_GIST (FAB-MAP* is the method it changes)."""
+        """Train FAB-MAP* again with the slider's theta_GIST (FAB-MAP does not use it: it is kept)."""
         if self.busy or not self.ready:
             return
         folder = self.source or default_dataset_path()
         training = dict(DEFAULT_TRAINING, gist_threshold=float(self.theta_gist))
-        self.error = None
-        self._start_worker(lambda: build_study(folder, self._report, training))
+        self.error, previous = None, self.study
+        self._start_worker(lambda: build_study(folder, self._report, training, methods=("fabmap-star",), previous=previous),
+                           self.source)
 
     def run_main_thread_work(self, pump) -> None:
         """Do pending GL work on this (the GUI's) thread, calling ``pump()`` now and then."""
@@ -110,15 +166,17 @@ class LocalizeLab:
         except Exception as exc:  # shown in the window; the app goes on
             self.error = f"could not render the built-in library: {exc}"
             return
-        self._start_worker(lambda: ensure_default_study(self._report)[0])
+        self._start_worker(lambda: ensure_default_study(self._report)[0], None)
 
-    def _start_worker(self, job) -> None:
+    def _start_worker(self, job, source: Path | None) -> None:
+        """Run ``job`` (a study of ``source``) in the background; the study shown changes only if it succeeds."""
         def run():
             try:
                 study = job()
             except Exception as exc:  # a folder without images, a failed training: shown, never a crash
                 self.error = str(exc)
             else:
+                self.source = source
                 self._set_study(study)
             finally:
                 self._worker = None
@@ -133,7 +191,7 @@ class LocalizeLab:
         self._views, self.study = views, study
         self.theta_gist = float(study.methods["fabmap-star"].localizer.gist_threshold_)
         self.index = min(self.index, len(study.queries) - 1)
-        self.__dict__.pop("gist_distances", None)
+        self.gist_distances = consecutive_distances(study.map_gist)  # (M - 1,): between consecutive map frames
 
     def wait(self, timeout: float | None = None) -> None:
         """Block until background work ends (tests and screenshot runs)."""
@@ -168,24 +226,28 @@ class LocalizeLab:
     def view(self) -> MethodView:
         return self._views[self.method]
 
-    def current(self) -> dict:
+    def current(self) -> QueryAnswer:
         """The query being studied and the method's answer for it."""
-        view, study = self.view, self.study
-        answer = view.localizations[self.index]
+        view, study, i = self.view, self.study, self.index
+        answer = view.localizations[i]
+        localizer = view.results.localizer
         accepted = answer.probability >= self.theta_fabmap
-        place_frame = int(view.results.localizer.place_frames_[answer.best_place])
-        return {
-            "query_image": study.queries.paths[self.index],
-            "place_image": study.map.paths[place_frame],
-            "best_name": answer.best_name,
-            "probability": answer.probability,
-            "new_place_probability": answer.new_place_probability,
-            "top": answer.top(5),
-            "accepted": accepted,
-            "correct": bool(view.correct[self.index]),
-            "verdict": ("TP" if view.correct[self.index] else "FP") if accepted
-            else ("FN" if view.in_map[self.index] else "TN"),
-        }
+        correct = bool(view.correct[i])
+        right = set(view.correct_places[i].tolist())
+        place_frame = int(localizer.place_frames_[answer.best_place])
+        distance = None
+        if study.queries.positions is not None and localizer.place_positions_ is not None:
+            distance = float(np.linalg.norm(localizer.place_positions_[answer.best_place] - study.queries.positions[i]))
+        return QueryAnswer(
+            index=i, query_image=study.queries.paths[i], place_image=study.map.paths[place_frame],
+            best_name=answer.best_name, probability=answer.probability,
+            new_place_probability=answer.new_place_probability,
+            top=tuple(Candidate(localizer.place_names_[p], prob, p in right) for p, prob in answer.top(5)),
+            accepted=accepted, correct=correct,
+            verdict=("TP" if correct else "FP") if accepted else ("FN" if view.in_map[i] else "TN"),
+            distance=distance, tolerance=self.tolerance if distance is not None else None,
+            correct_names=tuple(localizer.place_names_[p] for p in sorted(right)),
+        )
 
     def route(self) -> dict:
         """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""
@@ -196,11 +258,6 @@ class LocalizeLab:
         places = self.view.results.localizer.place_positions_
         return {"route": study.map.positions[:, :2], "places": places[:, :2],
                 "query": study.queries.positions[self.index, :2], "chosen": places[answer.best_place, :2]}
-
-    @cached_property
-    def gist_distances(self) -> np.ndarray:
-        """GIST distance between consecutive map frames, shape (M - 1,)."""
-        return consecutive_distances(self.study.map_gist)
 
     def kept_frames(self) -> np.ndarray:
         """Map frames FAB-MAP* keeps at the current theta_GIST."""

@@ -8,146 +8,188 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
+from visilab import colours
+from visilab.app.capture import Recorder, picture_path, write_image
 from visilab.app.help_text import LOCALIZE_HELP
-from visilab.app.localize_lab import MAX_PLAY_RATE, LocalizeLab
-from visilab.app.render_panel import rgba_float, with_help
+from visilab.app.localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
+from visilab.app.widgets import on, rgba_float, with_help
+from visilab.colours import rgba
 from visilab.localization.dataset import read_image
 from visilab.localization.pipeline import METHOD_LABELS, METHODS
 
-THUMB = (240, 180)
-# The match plot's series: (marker, size, fill, outline), as the CLI's match plot draws them.
-RIGHT, WRONG, GREY, NONE = (26, 150, 65, 255), (215, 25, 28, 255), (150, 150, 150, 160), (0, 0, 0, 0)
+TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
+# The match plot's series: (marker, size, fill, outline)
 MATCH_STYLES = {
-    "correct places": (dpg.mvPlotMarker_Square, 2, GREY, GREY),
-    "accepted, right": (dpg.mvPlotMarker_Circle, 3, RIGHT, RIGHT),
-    "accepted, wrong": (dpg.mvPlotMarker_Cross, 4, WRONG, WRONG),
-    "rejected, was right": (dpg.mvPlotMarker_Circle, 3, NONE, RIGHT),
-    "rejected, was wrong": (dpg.mvPlotMarker_Cross, 2.5, WRONG, (215, 25, 28, 130)),
+    "correct places": (dpg.mvPlotMarker_Square, 2, rgba(colours.TRUTH, 120), rgba(colours.TRUTH, 120)),
+    "accepted, right": (dpg.mvPlotMarker_Circle, 3, rgba(colours.RIGHT), rgba(colours.RIGHT)),
+    "accepted, wrong": (dpg.mvPlotMarker_Cross, 4, rgba(colours.WRONG), rgba(colours.WRONG)),
+    "rejected, was right": (dpg.mvPlotMarker_Circle, 3, (0, 0, 0, 0), rgba(colours.MISSED)),
+    "rejected, was wrong": (dpg.mvPlotMarker_Cross, 2.5, rgba(colours.WRONG, 110), rgba(colours.WRONG, 110)),
+}
+ROUTE_STYLES = {  # series label -> (marker or None for a line, size, colour)
+    "map route": (None, 2, colours.ROUTE),
+    "truth": (dpg.mvPlotMarker_Diamond, 6, colours.TRUTH),
+    "chosen, right": (dpg.mvPlotMarker_Circle, 6, colours.RIGHT),
+    "chosen, wrong": (dpg.mvPlotMarker_Cross, 7, colours.WRONG),
 }
 
 
-def thumbnail(path: Path) -> np.ndarray:
-    """An image as (H, W, 3) RGB uint8 of size THUMB."""
-    return cv2.resize(read_image(path)[:, :, ::-1], THUMB, interpolation=cv2.INTER_AREA)
+def load_picture(path: Path, width: int = TEXTURE_WIDTH) -> np.ndarray:
+    """An image as (H, W, 3) RGB uint8, ``width`` wide, keeping its aspect."""
+    image = read_image(path)[:, :, ::-1]
+    height = max(1, round(image.shape[0] * width / image.shape[1]))
+    return cv2.resize(image, (width, height), interpolation=cv2.INTER_AREA)
 
 
 class LocalizePanel:
-    def __init__(self, lab: LocalizeLab, parent, texture_registry, width: int):
+    """The localisation lab in the study app: the step-through tab and the evaluation tab.
+
+    It owns no state of the lab; its controls call :class:`LocalizeLab` through
+    :func:`visilab.app.widgets.on` and :meth:`update` redraws what changed.
+    """
+
+    def __init__(self, lab: LocalizeLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0):
         self.lab = lab
+        self._registry = texture_registry
+        self._scale = font_scale
         self._shown = None  # (study id, method, index, theta) last drawn
-        blank = np.zeros(THUMB[0] * THUMB[1] * 4, np.float32)
-        self.query_texture = dpg.add_raw_texture(*THUMB, blank, format=dpg.mvFormat_Float_rgba, parent=texture_registry)
-        self.place_texture = dpg.add_raw_texture(*THUMB, blank, format=dpg.mvFormat_Float_rgba, parent=texture_registry)
+        self._texture_size = (TEXTURE_WIDTH, 240)
+        self.size = size
+        self.picture: np.ndarray | None = None  # query | chosen place, what "save picture" writes
+        self.recorder = Recorder(fps=4.0, max_seconds=30.0, max_width=2 * TEXTURE_WIDTH)
+        blank = np.zeros(TEXTURE_WIDTH * 240 * 4, np.float32)
+        self.query_texture = dpg.add_raw_texture(TEXTURE_WIDTH, 240, blank, format=dpg.mvFormat_Float_rgba,
+                                                 parent=texture_registry)
+        self.place_texture = dpg.add_raw_texture(TEXTURE_WIDTH, 240, blank, format=dpg.mvFormat_Float_rgba,
+                                                 parent=texture_registry)
+        width = size[0]
         with dpg.group(parent=parent):
             self._source_row()
-            self.status = dpg.add_text("")
+            self.status = dpg.add_text("", wrap=width - 10)
             self.bar = dpg.add_progress_bar(default_value=0.0, width=width - 20)
             with dpg.group(horizontal=True):
-                with_help(dpg.add_radio_button([METHOD_LABELS[m] for m in METHODS], horizontal=True,
-                                               default_value=METHOD_LABELS[lab.method], callback=self._on_method),
-                          "method", LOCALIZE_HELP)
-                with_help(dpg.add_slider_float(label="theta_FABMAP", width=150, default_value=lab.theta_fabmap,
-                                               min_value=0.0, max_value=1.0, callback=self._on_theta),
-                          "theta_fabmap", LOCALIZE_HELP)
+                self.method_radio = with_help(dpg.add_radio_button(
+                    [METHOD_LABELS[m] for m in METHODS], horizontal=True, default_value=METHOD_LABELS[lab.method],
+                    callback=on("method", self._on_method)), "method", LOCALIZE_HELP)
+                with_help(dpg.add_slider_float(label="theta_FABMAP", width=int(150 * font_scale),
+                                               default_value=lab.theta_fabmap, min_value=0.0, max_value=1.0,
+                                               callback=on("theta_FABMAP", self._on_theta)), "theta_fabmap", LOCALIZE_HELP)
             with dpg.tab_bar() as self.tab_bar:
                 with dpg.tab(label="step through") as step_tab:
                     self._step_tab(width)
                 with dpg.tab(label="evaluation") as evaluation_tab:
                     self._evaluation_tab(width)
         self.tabs = {"step": step_tab, "evaluation": evaluation_tab}
+        self.resize(size, force=True)
 
     def show_tab(self, name: str) -> None:
         dpg.set_value(self.tab_bar, self.tabs[name])
 
+    def current_tab(self) -> str:
+        shown = dpg.get_value(self.tab_bar)
+        return next((name for name, tab in self.tabs.items() if tab == shown), "step")
+
     # -- layout ----------------------------------------------------------------------
     def _source_row(self) -> None:
         with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="built-in library", callback=lambda: self.lab.load(None)), "source", LOCALIZE_HELP)
-            self.folder = dpg.add_input_text(hint="or a dataset folder (map/ and query/)", width=260,
-                                             on_enter=True, callback=lambda s, v: self.lab.load(v))
-            with_help(dpg.add_button(label="load folder", callback=lambda: self.lab.load(dpg.get_value(self.folder))),
+            with_help(dpg.add_button(label="built-in library", callback=on("built-in library", lambda _: self.lab.load(None))),
+                      "source", LOCALIZE_HELP)
+            self.folder = dpg.add_input_text(hint="or a dataset folder (map/ and query/)", width=int(260 * self._scale),
+                                             on_enter=True, callback=on("dataset folder", lambda v: self.lab.load(v)))
+            with_help(dpg.add_button(label="load folder", callback=on("load folder", lambda _: self._load_typed_folder())),
                       "source", LOCALIZE_HELP)
 
     def _step_tab(self, width: int) -> None:
         with dpg.group(horizontal=True):
             for label, delta in (("<", -1), (">", 1)):
-                with_help(dpg.add_button(label=label, width=30, callback=lambda s, a, u: self.lab.step(u), user_data=delta),
+                with_help(dpg.add_button(label=label, callback=on(f"step {label}", lambda _, d=delta: self.lab.step(d))),
                           "step", LOCALIZE_HELP)
-            self.play = with_help(dpg.add_button(label="play", width=50, callback=self._toggle_play), "step", LOCALIZE_HELP)
-            with_help(dpg.add_slider_float(label="/s", width=70, min_value=1.0, max_value=MAX_PLAY_RATE,
+            self.play = with_help(dpg.add_button(label="play", callback=on("play", lambda _: self._toggle_play())),
+                                  "step", LOCALIZE_HELP)
+            with_help(dpg.add_slider_float(label="/s", width=int(70 * self._scale), min_value=1.0, max_value=MAX_PLAY_RATE,
                                            default_value=self.lab.play_rate, format="%.0f",
-                                           callback=lambda s, v: setattr(self.lab, "play_rate", float(v))),
+                                           callback=on("queries a second", lambda v: setattr(self.lab, "play_rate", float(v)))),
                       "play_rate", LOCALIZE_HELP)
-            self.slider = with_help(dpg.add_slider_int(label="query", width=width - 290, min_value=0, max_value=1,
-                                                       callback=lambda s, v: setattr(self.lab, "index", v)),
+            with_help(dpg.add_button(label="save picture", callback=on("save query picture", lambda _: self.save_picture())),
+                      "save_picture", LOCALIZE_HELP)
+            self.record_button = with_help(dpg.add_button(label="record", callback=on("record queries",
+                                                                                       lambda _: self.toggle_record())),
+                                           "record", LOCALIZE_HELP)
+        with dpg.group(horizontal=True):
+            self.slider = with_help(dpg.add_slider_int(label="query", width=width - int(290 * self._scale), min_value=0,
+                                                       max_value=1, callback=on("query", lambda v: setattr(self.lab, "index", int(v)))),
                                     "step", LOCALIZE_HELP)
         with dpg.group(horizontal=True) as images:
-            dpg.add_image(self.query_texture)
-            dpg.add_image(self.place_texture)
+            self.query_image = dpg.add_image(self.query_texture)
+            self.place_image = dpg.add_image(self.place_texture)
         with_help(images, "images", LOCALIZE_HELP)
-        self.answer = dpg.add_text("")
+        with dpg.group() as answer_group:
+            self.saved_text = dpg.add_text("")
+            self.answer = dpg.add_text("", wrap=width - 10)
+            self.context = dpg.add_text("", wrap=width - 10)
+        self.answer_help = dpg.add_tooltip(answer_group)
+        self.answer_help_text = dpg.add_text("", parent=self.answer_help, wrap=520)
         with dpg.group(horizontal=True):
             with dpg.group() as bars:
-                with dpg.plot(height=200, width=width // 2 - 16, no_menus=True, no_mouse_pos=True):
+                with dpg.plot(no_menus=True, no_mouse_pos=True) as self.bars_plot:
+                    dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast)
                     self.bars_x = dpg.add_plot_axis(dpg.mvXAxis)
-                    dpg.set_axis_ticks(self.bars_x, (("1st", 0), ("2nd", 1), ("3rd", 2), ("4th", 3), ("5th", 4), ("new", 5)))
                     dpg.set_axis_limits(self.bars_x, -0.6, 5.6)
                     with dpg.plot_axis(dpg.mvYAxis, label="p") as self.bars_y:
-                        self.bars = dpg.add_bar_series([], [], weight=0.7)
-                        self.new_bar = dpg.add_bar_series([], [], weight=0.7, label="new place")
-                    dpg.set_axis_limits(self.bars_y, 0, 1)
+                        self.right_bars = _styled_bars("right place", colours.RIGHT)
+                        self.wrong_bars = _styled_bars("wrong place", colours.WRONG)
+                        self.new_bar = _styled_bars("new place", colours.NEW_PLACE)
+                    dpg.set_axis_limits(self.bars_y, 0, 1.05)
             with_help(bars, "bars", LOCALIZE_HELP)
             with dpg.group() as route:
-                with dpg.plot(height=200, width=width // 2 - 16, no_menus=True, equal_aspects=True, no_mouse_pos=True):
-                    dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast)
+                with dpg.plot(no_menus=True, equal_aspects=True, no_mouse_pos=True) as self.route_plot:
+                    dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast, outside=True)
                     self.route_x = dpg.add_plot_axis(dpg.mvXAxis, label="x (m)")
                     with dpg.plot_axis(dpg.mvYAxis, label="y (m)") as self.route_y:
-                        self.route_line = dpg.add_line_series([], [], label="map route")
-                        self.truth_point = dpg.add_scatter_series([], [], label="truth")
-                        self.right_point = dpg.add_scatter_series([], [], label="chosen, right")
-                        self.wrong_point = dpg.add_scatter_series([], [], label="chosen, wrong")
+                        self.route_series = {label: _styled_series(label, *style) for label, style in ROUTE_STYLES.items()}
+                self.no_route = dpg.add_text("This dataset has no poses.csv: no route to draw "
+                                             "(correctness comes from matches.csv).", show=False, wrap=300)
             with_help(route, "route", LOCALIZE_HELP)
 
     def _evaluation_tab(self, width: int) -> None:
         with dpg.group(horizontal=True):
-            self.gist_slider = with_help(dpg.add_slider_float(label="theta_GIST", width=170, min_value=0.0, max_value=1.0,
-                                                              callback=self._on_theta_gist), "theta_gist", LOCALIZE_HELP)
-            with_help(dpg.add_button(label="retrain", callback=lambda: self.lab.retrain()), "retrain", LOCALIZE_HELP)
+            self.gist_slider = with_help(dpg.add_slider_float(label="theta_GIST", width=int(170 * self._scale), min_value=0.0,
+                                                              max_value=1.0, callback=on("theta_GIST", self._on_theta_gist)),
+                                         "theta_gist", LOCALIZE_HELP)
+            with_help(dpg.add_button(label="retrain FAB-MAP*", callback=on("retrain", lambda _: self.lab.retrain())),
+                      "retrain", LOCALIZE_HELP)
             self.kept = dpg.add_text("")
         with dpg.group() as gist:
-            with dpg.plot(height=150, width=width - 20, no_menus=True, no_mouse_pos=True):
-                dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast)
+            with dpg.plot(no_menus=True, no_mouse_pos=True) as self.gist_plot:
+                dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)
                 self.gist_x = dpg.add_plot_axis(dpg.mvXAxis, label="map frame")
                 with dpg.plot_axis(dpg.mvYAxis, label="GIST distance") as self.gist_y:
-                    self.gist_line = dpg.add_line_series([], [], label="to previous frame")
-                    self.gist_kept = dpg.add_scatter_series([], [], label="kept")
-                    with dpg.theme() as small_markers, dpg.theme_component(dpg.mvScatterSeries):
-                        dpg.add_theme_style(dpg.mvPlotStyleVar_MarkerSize, 2, category=dpg.mvThemeCat_Plots)
-                    dpg.bind_item_theme(self.gist_kept, small_markers)
-                self.gist_threshold = dpg.add_drag_line(vertical=False, default_value=0.0, color=(255, 80, 80, 255),
-                                                        no_inputs=True)
+                    self.gist_line = _styled_series("to previous frame", None, 1, colours.ROUTE)
+                    self.gist_dropped = _styled_series("dropped (a repeat)", dpg.mvPlotMarker_Cross, 3, colours.DROPPED)
+                    self.gist_kept = _styled_series("kept", dpg.mvPlotMarker_Circle, 2, colours.KEPT)
+                    self.gist_threshold = _styled_series("theta_GIST", None, 2, colours.THRESHOLD)
         with_help(gist, "gist", LOCALIZE_HELP)
         with dpg.group(horizontal=True):
             with dpg.group() as pr:
-                with dpg.plot(height=230, width=width // 2 - 16, no_menus=True, no_mouse_pos=True):
-                    dpg.add_plot_legend(location=dpg.mvPlot_Location_SouthWest)
+                with dpg.plot(no_menus=True, no_mouse_pos=True) as self.pr_plot:
+                    dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
                     pr_x = dpg.add_plot_axis(dpg.mvXAxis, label="recall")
                     dpg.set_axis_limits(pr_x, 0, 1.02)
                     with dpg.plot_axis(dpg.mvYAxis, label="precision") as self.pr_y:
-                        self.pr_lines = {m: dpg.add_line_series([], [], label=METHOD_LABELS[m]) for m in METHODS}
-                        self.pr_points = {m: dpg.add_scatter_series([], [], label=f"{METHOD_LABELS[m]} at theta_FABMAP")
-                                          for m in METHODS}
+                        self.pr_lines = {m: _styled_series(METHOD_LABELS[m], None, 2, colours.METHODS[m]) for m in METHODS}
+                        self.pr_points = {m: _styled_series(f"{METHOD_LABELS[m]} at theta_FABMAP", dpg.mvPlotMarker_Circle, 6,
+                                                            colours.METHODS[m]) for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.group() as table_group:
-                with dpg.table(header_row=True, borders_innerH=True, width=width // 2 - 16) as self.table:
-                    dpg.add_table_column(label="theta")
+                with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
+                    dpg.add_table_column(label="theta", init_width_or_weight=0.6)
                     for method in METHODS:
-                        dpg.add_table_column(label=f"{METHOD_LABELS[method]} R / P")
+                        dpg.add_table_column(label=f"{METHOD_LABELS[method]}\nrecall / precision")
             with_help(table_group, "table", LOCALIZE_HELP)
         with dpg.group() as matches:
-            self.match_summary = dpg.add_text("")
-            with dpg.plot(height=220, width=width - 20, no_menus=True, no_mouse_pos=True):
+            self.match_summary = dpg.add_text("", wrap=width - 10)
+            with dpg.plot(no_menus=True, no_mouse_pos=True) as self.match_plot:
                 dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)  # off the bands
                 self.match_x = dpg.add_plot_axis(dpg.mvXAxis, label="query frame")
                 with dpg.plot_axis(dpg.mvYAxis, label="map frame chosen") as self.match_y:
@@ -156,16 +198,52 @@ class LocalizePanel:
                                                       no_inputs=True)
         with_help(matches, "matches", LOCALIZE_HELP)
 
-    # -- callbacks ---------------------------------------------------------------------
-    def _on_method(self, sender, label) -> None:
-        self.lab.method = {v: k for k, v in METHOD_LABELS.items()}[label]
+    def resize(self, size: tuple[int, int], force: bool = False) -> None:
+        """Images and plots grow with the panel (``size`` in pixels)."""
+        if tuple(size) == tuple(self.size) and not force:
+            return
+        self.size = width, height = size
+        header = int(130 * self._scale)  # source row, status, bar, method, tabs
+        half = width // 2 - 12
+        # Step tab: the two images side by side at the texture's aspect, then the answer, then the plots.
+        aspect = self._texture_size[1] / self._texture_size[0]
+        image_w = max(120, min(half, int((height - header - int(60 * self._scale)) * 0.55 / aspect)))
+        image_h = int(image_w * aspect)
+        for image in (self.query_image, self.place_image):
+            dpg.configure_item(image, width=image_w, height=image_h)
+        plots = max(120, height - header - image_h - int(70 * self._scale))
+        dpg.configure_item(self.bars_plot, width=half, height=plots)
+        dpg.configure_item(self.route_plot, width=half, height=plots)
+        for text in (self.answer, self.context, self.status, self.match_summary):
+            dpg.configure_item(text, wrap=width - 10)
+        dpg.configure_item(self.bar, width=width - 20)
+        dpg.configure_item(self.slider, width=max(80, width - int(290 * self._scale)))
+        # Evaluation tab: the GIST curve, PR curve beside the table, the match view.
+        rest = height - header - int(60 * self._scale)
+        dpg.configure_item(self.gist_plot, width=width - 20, height=int(rest * 0.25))
+        dpg.configure_item(self.pr_plot, width=half, height=int(rest * 0.38))
+        dpg.configure_item(self.table, width=half)
+        dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.37) - int(20 * self._scale))
 
-    def _on_theta(self, sender, value) -> None:
+    # -- callbacks ---------------------------------------------------------------------
+    def _on_method(self, label) -> None:
+        methods = {v: k for k, v in METHOD_LABELS.items()}
+        if label not in methods:
+            raise ValueError(f"unknown method {label!r}")
+        self.lab.method = methods[label]
+
+    def _on_theta(self, value) -> None:
         self.lab.theta_fabmap = float(value)
 
-    def _on_theta_gist(self, sender, value) -> None:
+    def _on_theta_gist(self, value) -> None:
         if self.lab.ready:
             self.lab.theta_gist = float(value)
+
+    def _load_typed_folder(self) -> None:
+        folder = dpg.get_value(self.folder).strip()
+        if not folder:
+            raise ValueError("type a dataset folder (with map/ and query/) into the field first")
+        self.lab.load(folder)
 
     def _toggle_play(self) -> None:
         self.lab.playing = not self.lab.playing
@@ -179,7 +257,7 @@ class LocalizePanel:
             dpg.set_value(self.status, f"error: {lab.error}")
             dpg.configure_item(self.status, color=(255, 90, 90))
         elif lab.busy:
-            dpg.set_value(self.status, f"{lab.progress.stage}...")
+            dpg.set_value(self.status, f"{lab.progress.stage}... {100 * lab.progress.fraction:.0f}%")
             dpg.configure_item(self.status, color=(220, 220, 220))
         elif lab.ready:
             source = "built-in library" if lab.source is None else str(lab.source)
@@ -197,45 +275,117 @@ class LocalizePanel:
     def _show(self, new_study: bool) -> None:
         lab = self.lab
         if new_study:
-            dpg.configure_item(self.slider, max_value=len(lab.study.queries) - 1)
-            distances = lab.gist_distances
-            dpg.configure_item(self.gist_slider, max_value=float(distances.max()))
-            dpg.set_value(self.gist_slider, lab.theta_gist)
-            dpg.set_value(self.gist_line, [list(range(1, len(distances) + 1)), distances.tolist()])
-            route = lab.route()
-            if route:
-                dpg.set_value(self.route_line, [route["route"][:, 0].tolist(), route["route"][:, 1].tolist()])
-                dpg.fit_axis_data(self.route_x)
-                dpg.fit_axis_data(self.route_y)
-            dpg.fit_axis_data(self.gist_x)
-            dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
-            self._fill_table()
+            self._new_study()
         dpg.set_value(self.slider, lab.index)
         answer = lab.current()
-        dpg.set_value(self.query_texture, rgba_float(thumbnail(answer["query_image"])))
-        dpg.set_value(self.place_texture, rgba_float(thumbnail(answer["place_image"])))
-        dpg.set_value(self.answer, f"query {lab.index}: {answer['query_image'].name} -> place {answer['best_name']}  "
-                                   f"p = {answer['probability']:.3f}  new place {answer['new_place_probability']:.3f}  "
-                                   f"{answer['verdict']}")
-        top = answer["top"]
-        dpg.set_value(self.bars, [list(range(len(top))), [p for _, p in top]])
-        dpg.set_value(self.new_bar, [[len(top)], [answer["new_place_probability"]]])
+        query, place = self._set_picture(self.query_texture, answer.query_image), self._set_picture(self.place_texture,
+                                                                                                     answer.place_image)
+        self.picture = np.hstack([query, place])
+        self.recorder.add(self.picture, 1 / self.recorder.fps)  # one clip frame a query shown
+        method = METHOD_LABELS[lab.method]
+        dpg.set_value(self.answer, f"query {answer.query_image.name} -> {method} chooses map frame {answer.best_name}   "
+                                   f"p = {answer.probability:.3f}   new place {answer.new_place_probability:.3f}")
+        dpg.set_value(self.context, f"{answer.verdict} at theta_FABMAP {lab.theta_fabmap:.2f}: {answer.context()}")
+        dpg.configure_item(self.context, color=rgba(colours.RIGHT if answer.correct else colours.WRONG))
+        dpg.set_value(self.answer_help_text, f"{answer.verdict}: {VERDICTS[answer.verdict]}.\n\n{LOCALIZE_HELP['verdicts']}")
+        self._show_bars(answer)
         route = lab.route()
         if route:
-            dpg.set_value(self.truth_point, [[route["query"][0]], [route["query"][1]]])
-            right = answer["correct"]
+            dpg.set_value(self.route_series["truth"], [[route["query"][0]], [route["query"][1]]])
             chosen = [[route["chosen"][0]], [route["chosen"][1]]]
-            dpg.set_value(self.right_point, chosen if right else [[], []])
-            dpg.set_value(self.wrong_point, [[], []] if right else chosen)
-        kept = lab.kept_frames()
-        dpg.set_value(self.gist_kept, [kept[1:].tolist(), lab.gist_distances[kept[1:] - 1].tolist()])
-        dpg.set_value(self.gist_threshold, lab.theta_gist)
-        dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
+            dpg.set_value(self.route_series["chosen, right"], chosen if answer.correct else [[], []])
+            dpg.set_value(self.route_series["chosen, wrong"], [[], []] if answer.correct else chosen)
+        self._show_gist()
         self._show_matches(new_study)
         for method, (recall, precision, point) in lab.curves().items():
             dpg.set_value(self.pr_lines[method], [recall.tolist(), precision.tolist()])
             if point["recall"] is not None and point["precision"] is not None:
                 dpg.set_value(self.pr_points[method], [[point["recall"]], [point["precision"]]])
+
+    def _new_study(self) -> None:
+        lab = self.lab
+        dpg.configure_item(self.slider, max_value=len(lab.study.queries) - 1)
+        distances = lab.gist_distances
+        dpg.configure_item(self.gist_slider, max_value=float(distances.max()))
+        dpg.set_value(self.gist_slider, lab.theta_gist)
+        dpg.set_value(self.gist_line, [list(range(1, len(distances) + 1)), distances.tolist()])
+        route = lab.route()
+        dpg.configure_item(self.route_plot, show=bool(route))
+        dpg.configure_item(self.no_route, show=not route)
+        if route:
+            xy = route["route"]
+            dpg.set_value(self.route_series["map route"], [xy[:, 0].tolist(), xy[:, 1].tolist()])
+            margin = 0.05 * float(np.ptp(xy, axis=0).max()) + 0.3  # the whole route, with room at every edge
+            dpg.set_axis_limits(self.route_x, float(xy[:, 0].min()) - margin, float(xy[:, 0].max()) + margin)
+            dpg.set_axis_limits(self.route_y, float(xy[:, 1].min()) - margin, float(xy[:, 1].max()) + margin)
+        dpg.set_axis_limits(self.gist_x, 0, len(distances) + 1)
+        dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
+        first = load_picture(lab.study.queries.paths[0])
+        self._texture_size = (first.shape[1], first.shape[0])
+        self.resize(self.size, force=True)
+        self._fill_table()
+
+    def save_picture(self, path=None) -> Path:
+        """The query and the chosen place side by side, as PNG (in the working folder unless ``path`` says)."""
+        if self.picture is None:
+            raise ValueError("no query shown yet")
+        path = Path(path) if path else picture_path("query", ".png")
+        write_image(path, self.picture)
+        dpg.set_value(self.saved_text, f"saved {path}")
+        return path
+
+    def toggle_record(self, path=None) -> Path | None:
+        """Start recording the queries shown (play the run), or stop and write them as a GIF."""
+        if not self.recorder.recording:
+            self.recorder.start()
+            if self.picture is not None:
+                self.recorder.add(self.picture, 1 / self.recorder.fps)  # the query shown now is the first frame
+            dpg.configure_item(self.record_button, label="stop recording")
+            dpg.set_value(self.saved_text, "recording: play or step through the queries, then stop")
+            return None
+        dpg.configure_item(self.record_button, label="record")
+        path = self.recorder.stop(Path(path) if path else picture_path("queries", ".gif"))
+        dpg.set_value(self.saved_text, f"saved {path} ({len(self.recorder.frames)} queries)")
+        return path
+
+    def _set_picture(self, texture, path: Path) -> np.ndarray:
+        picture = load_picture(path)
+        if (picture.shape[1], picture.shape[0]) != self._texture_size:  # a frame of another size: fit it
+            picture = cv2.resize(picture, self._texture_size, interpolation=cv2.INTER_AREA)
+        width, height = self._texture_size
+        if dpg.get_item_configuration(texture).get("width") != width or dpg.get_item_configuration(texture).get("height") != height:
+            replacement = dpg.add_raw_texture(width, height, rgba_float(picture), format=dpg.mvFormat_Float_rgba,
+                                              parent=self._registry)
+            image = self.query_image if texture == self.query_texture else self.place_image
+            dpg.configure_item(image, texture_tag=replacement)
+            dpg.delete_item(texture)
+            if texture == self.query_texture:
+                self.query_texture = replacement
+            else:
+                self.place_texture = replacement
+            return picture
+        dpg.set_value(texture, rgba_float(picture))
+        return picture
+
+    def _show_bars(self, answer) -> None:
+        top = answer.top
+        right = [(i, c.probability) for i, c in enumerate(top) if c.correct]
+        wrong = [(i, c.probability) for i, c in enumerate(top) if not c.correct]
+        dpg.set_value(self.right_bars, [[i for i, _ in right], [p for _, p in right]])
+        dpg.set_value(self.wrong_bars, [[i for i, _ in wrong], [p for _, p in wrong]])
+        dpg.set_value(self.new_bar, [[len(top)], [answer.new_place_probability]])
+        ticks = tuple((Path(c.name).stem, i) for i, c in enumerate(top)) + (("new", len(top)),)
+        dpg.set_axis_ticks(self.bars_x, ticks)
+
+    def _show_gist(self) -> None:
+        lab = self.lab
+        kept = lab.kept_frames()
+        frames = np.arange(1, len(lab.gist_distances) + 1)
+        is_kept = np.isin(frames, kept)
+        dpg.set_value(self.gist_kept, [frames[is_kept].tolist(), lab.gist_distances[is_kept].tolist()])
+        dpg.set_value(self.gist_dropped, [frames[~is_kept].tolist(), lab.gist_distances[~is_kept].tolist()])
+        dpg.set_value(self.gist_threshold, [[0, len(frames) + 1], [lab.theta_gist, lab.theta_gist]])
+        dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
 
     def _show_matches(self, new_study: bool) -> None:
         panel = self.lab.matches()
@@ -256,6 +406,36 @@ class LocalizePanel:
                 dpg.add_text(f"{theta:.1f}")
                 for recall, precision in cells:
                     dpg.add_text("-" if recall is None or precision is None else f"{100 * recall:.1f}% / {100 * precision:.1f}%")
+
+
+def _styled_series(label: str, marker: int | None, size: float, colour) -> int:
+    """A line (``marker`` None) or scatter series in one colour of the colour table."""
+    if marker is None:
+        series = dpg.add_line_series([], [], label=label)
+        component = dpg.mvLineSeries
+    else:
+        series = dpg.add_scatter_series([], [], label=label)
+        component = dpg.mvScatterSeries
+    with dpg.theme() as theme, dpg.theme_component(component):
+        dpg.add_theme_color(dpg.mvPlotCol_Line, rgba(colour), category=dpg.mvThemeCat_Plots)
+        if marker is not None:
+            dpg.add_theme_style(dpg.mvPlotStyleVar_Marker, marker, category=dpg.mvThemeCat_Plots)
+            dpg.add_theme_style(dpg.mvPlotStyleVar_MarkerSize, size, category=dpg.mvThemeCat_Plots)
+            dpg.add_theme_color(dpg.mvPlotCol_MarkerFill, rgba(colour), category=dpg.mvThemeCat_Plots)
+            dpg.add_theme_color(dpg.mvPlotCol_MarkerOutline, rgba(colour), category=dpg.mvThemeCat_Plots)
+        else:
+            dpg.add_theme_style(dpg.mvPlotStyleVar_LineWeight, size, category=dpg.mvThemeCat_Plots)
+    dpg.bind_item_theme(series, theme)
+    return series
+
+
+def _styled_bars(label: str, colour) -> int:
+    series = dpg.add_bar_series([], [], weight=0.7, label=label)
+    with dpg.theme() as theme, dpg.theme_component(dpg.mvBarSeries):
+        dpg.add_theme_color(dpg.mvPlotCol_Fill, rgba(colour), category=dpg.mvThemeCat_Plots)
+        dpg.add_theme_color(dpg.mvPlotCol_Line, rgba(colour), category=dpg.mvThemeCat_Plots)
+    dpg.bind_item_theme(series, theme)
+    return series
 
 
 def _styled_scatter(label: str, marker: int, size: float, fill, outline) -> int:

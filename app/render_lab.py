@@ -17,7 +17,7 @@ from visilab.renderer.compare import compare, compose_comparison
 from visilab.renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
 from visilab.renderer.passes import TECHNIQUES, Pass
 from visilab.renderer.scene import DEFAULT_LIGHT, Scene
-from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import OVERLAYS, Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
 
@@ -94,6 +94,8 @@ class RenderLab:
         self.technique = technique
 
     def toggle_overlay(self, name: str, on: bool) -> None:
+        if name not in OVERLAYS:
+            raise ValueError(f"unknown overlay {name!r}: use {', '.join(OVERLAYS)}")
         (self.overlays.add if on else self.overlays.discard)(name)
 
     def set_precision(self, precision: int) -> None:
@@ -175,6 +177,26 @@ class RenderLab:
     def show_on(self, screen) -> None:
         """Copy the last frame to ``screen`` on the GPU."""
         self._renderer.target.blit_color(screen)
+
+    def notes(self) -> list[str]:
+        """What the current settings mean on screen: controls that do nothing here, and what breaks."""
+        notes = []
+        if self.technique == "zpass":
+            notes.append("z-pass counts from the eye: it never needs caps.")
+            if self.preset == "inside":
+                notes.append("The eye is inside a shadow volume: z-pass starts counting at 0, not 1, so lit and "
+                             "shadowed swap inside it (z-fail counts from infinity and is right).")
+        elif self.technique == "zfail" and not self.caps:
+            notes.append("z-fail without caps: the volumes are open at the caster and at infinity, so a pixel behind a "
+                         "volume misses the faces that would close the count: shadow goes missing or appears where "
+                         "there is none" + (" (the stencil counts show the miscount)." if "stencil" in self.overlays
+                                            else ". Show the stencil counts to see the miscount."))
+        elif self.technique == "none":
+            notes.append("none: no shadows, the reference for speed; caps, volumes and stencil counts do not apply.")
+        elif self.technique == "shadowmap" and not self.compare:
+            notes.append("shadow map: no volumes, so caps and stencil counts do not apply; its settings are under "
+                         "'shadow map'.")
+        return notes
 
     def passes_table(self) -> list[tuple[str, str, str, str, str]]:
         """(pass, draws, writes, depth test, stencil) rows for the last frame."""

@@ -1,128 +1,235 @@
 """The rendering lab's Dear PyGui panel: the live frame and the controls around it."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from pathlib import Path
+
 import dearpygui.dearpygui as dpg
 import numpy as np
 
+from visilab.app.capture import Recorder, picture_path, write_image
 from visilab.app.help_text import RENDER_HELP
 from visilab.app.render_lab import RenderLab
+from visilab.app.widgets import TOOLTIP_DELAY, on, rgba_float, with_help
 from visilab.renderer.obj import SHIPPED_MESHES
-from visilab.renderer.passes import TECHNIQUES
+from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
-CONTROLS_WIDTH = 230
+OVERLAY_LABELS = {"silhouettes": "silhouettes", "volumes": "volumes", "stencil": "stencil counts",
+                  "shadowmap": "the shadow map"}
+CONTROLS_WIDTH = 250  # at font scale 1; the column scrolls instead of widening
 SLIDER_WIDTH = 120
+BELOW_PICTURE = 300  # room under the picture, side by side: counts, controls, passes (px at font scale 1)
+MAX_ASPECT = 2.0  # wider pictures leave the room's walls as thin strips
+PASS_COLUMNS = ("pass", "draws", "writes", "depth test", "stencil")
 
 
-TOOLTIP_DELAY = {"seconds": 0.3}  # screenshot runs set it out of reach: no help popping up in pictures
+@dataclass(frozen=True)
+class RenderLayout:
+    """Where the panel's parts go in a panel of ``size`` pixels (see :func:`render_layout`)."""
+
+    picture: tuple[int, int]
+    controls_beside: bool  # True: controls in a column left of the picture; False: under it
+    controls_height: int  # the scrolling controls column's height
+    table_height: int
 
 
-def with_help(item, key: str, texts: dict = RENDER_HELP):
-    with dpg.tooltip(item, delay=TOOLTIP_DELAY["seconds"]):
-        dpg.add_text(texts[key])
-    return item
+def render_layout(size: tuple[int, int], font_scale: float = 1.0) -> RenderLayout:
+    """The picture takes the room that is left: a wide panel puts the controls beside it, a narrow one under it."""
+    width, height = size
+    controls = int(CONTROLS_WIDTH * font_scale)
+    if width - controls >= 1.15 * height:  # a projector's single lab: controls at the left, picture beside
+        table = int(110 + 80 * font_scale)  # the passes table scrolls past its first rows
+        picture_height = height - table - int(75 * font_scale)
+        picture = (min(width - controls - 24, int(MAX_ASPECT * picture_height)), picture_height)
+        return RenderLayout(_even(picture), True, height - 16, table)
+    picture = _even((width - 16, min((width - 16) * 3 // 4, height - int(BELOW_PICTURE * font_scale))))
+    under = height - picture[1] - int(75 * font_scale)  # below the picture and its two lines of numbers
+    return RenderLayout(picture, False, under, under - int(30 * font_scale))
 
 
-def rgba_float(image: np.ndarray) -> np.ndarray:
-    """(H, W, 3) uint8 to the flat float RGBA Dear PyGui's raw textures take."""
-    rgba = np.empty(image.shape[:2] + (4,), np.float32)
-    rgba[..., :3] = image
-    rgba[..., :3] *= 1 / 255
-    rgba[..., 3] = 1.0
-    return rgba.reshape(-1)
+def _even(size) -> tuple[int, int]:
+    return max(160, int(size[0]) // 4 * 4), max(120, int(size[1]) // 4 * 4)
 
 
 class RenderPanel:
-    def __init__(self, lab: RenderLab, parent, texture_registry):
+    """The rendering lab in the study app: the picture, its numbers, the controls and the passes table.
+
+    It owns no state of the lab: every control calls a :class:`RenderLab` method
+    through :func:`visilab.app.widgets.on`, and :meth:`update` shows the lab each frame.
+    """
+
+    def __init__(self, lab: RenderLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0):
         self.lab = lab
         self._registry = texture_registry
+        self._font_scale = font_scale
         self._passes_shown = None
         self._last_mouse = None
+        self.picture: np.ndarray | None = None
+        self.recorder = Recorder()
+        self.saved: str = ""  # what the last save wrote, shown under the buttons
+        self.layout = render_layout(size, font_scale)
+        lab.size = self.layout.picture
         width, height = lab.size
         self.texture = dpg.add_raw_texture(width, height, np.zeros(width * height * 4, np.float32),
                                            format=dpg.mvFormat_Float_rgba, parent=texture_registry)
-        with dpg.group(horizontal=True, parent=parent):
-            with dpg.group():
-                self.image = with_help(dpg.add_image(self.texture), "image")
-                self.counts = dpg.add_text("")
-                with dpg.group() as plot_group:  # plots take no tooltips; their group does
-                    with dpg.plot(height=110, width=width, no_menus=True, no_box_select=True) as self.plot:
-                        self.x_axis = dpg.add_plot_axis(dpg.mvXAxis, no_tick_labels=True)
-                        with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
-                            self.series = dpg.add_line_series([], [])
-                with_help(plot_group, "frame_time")
-            with dpg.group():
-                self._controls()
+        self.controls: dict[str, int] = {}  # name -> item, for enabling what applies
+        controls_width = int(CONTROLS_WIDTH * font_scale)
+        with dpg.group(parent=parent) as self.root:
+            if self.layout.controls_beside:
+                with dpg.group(horizontal=True):
+                    self.controls_window = dpg.add_child_window(width=controls_width, height=self.layout.controls_height)
+                    with dpg.group() as right:
+                        self._picture(right)
+                        self._passes_table(right)
+            else:
+                self._picture(self.root)
+                with dpg.group(horizontal=True):
+                    self.controls_window = dpg.add_child_window(width=controls_width, height=self.layout.controls_height)
+                    with dpg.group() as right:
+                        self._passes_table(right)
+        self._controls(self.controls_window)
+        with dpg.handler_registry():
+            dpg.add_mouse_wheel_handler(callback=on("zoom (mouse wheel)", self._on_wheel))
+
+    # -- layout ----------------------------------------------------------------------
+    def _picture(self, parent) -> None:
+        self.image = with_help(dpg.add_image(self.texture, parent=parent), "image", RENDER_HELP)
+        self.counts = dpg.add_text("", parent=parent, wrap=self.lab.size[0])
+        self.notes = dpg.add_text("", parent=parent, wrap=self.lab.size[0], color=(255, 200, 90))
+
+    def _passes_table(self, parent) -> None:
         with dpg.group(parent=parent) as table_group:
             dpg.add_text("Passes of this frame")
-            with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True, resizable=True) as self.table:
-                for column in ("pass", "draws", "writes", "depth test", "stencil"):
-                    dpg.add_table_column(label=column)
-        with_help(table_group, "passes")
-        with dpg.handler_registry():
-            dpg.add_mouse_wheel_handler(callback=self._on_wheel)
+            with dpg.child_window(height=self.layout.table_height, width=-1, border=False,
+                                  horizontal_scrollbar=False) as self.table_window:
+                with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True, resizable=True,
+                               policy=dpg.mvTable_SizingStretchProp) as self.table:
+                    for column, weight in zip(PASS_COLUMNS, (1.3, 1.1, 0.9, 1.1, 2.6)):
+                        dpg.add_table_column(label=column, init_width_or_weight=weight)
+        with_help(table_group, "passes", RENDER_HELP)
 
-    def _controls(self) -> None:
+    def _controls(self, parent) -> None:
         lab = self.lab
+        slider = int(SLIDER_WIDTH * self._font_scale)
+        dpg.push_container_stack(parent)
         dpg.add_text("Technique")
-        with_help(dpg.add_radio_button([TECHNIQUE_LABELS[t] for t in TECHNIQUES], default_value=TECHNIQUE_LABELS[lab.technique],
-                                       callback=lambda s, v: lab.set_technique(_technique_from_label(v))), "technique")
-        with_help(dpg.add_checkbox(label="caps", default_value=lab.caps, callback=lambda s, v: setattr(lab, "caps", v)), "caps")
-        with_help(dpg.add_checkbox(label="volumes on the GPU", default_value=lab.volumes == "gpu",
-                                   callback=lambda s, v: setattr(lab, "volumes", "gpu" if v else "cpu")), "gpu_volumes")
-        with_help(dpg.add_checkbox(label="compare with shadow map", default_value=lab.compare,
-                                   callback=lambda s, v: setattr(lab, "compare", v)), "compare")
-        with dpg.tree_node(label="shadow map", default_open=False):
-            with_help(dpg.add_combo(["256", "512", "1024", "2048"], label="texels", width=SLIDER_WIDTH,
-                                    default_value=str(lab.shadowmap_size),
-                                    callback=lambda s, v: setattr(lab, "shadowmap_size", int(v))), "map_size")
-            with_help(dpg.add_slider_float(label="bias", width=SLIDER_WIDTH, default_value=lab.bias, min_value=0.0,
-                                           max_value=0.2, callback=lambda s, v: setattr(lab, "bias", v)), "bias")
-            with_help(dpg.add_slider_float(label="slope", width=SLIDER_WIDTH, default_value=lab.slope_bias, min_value=0.0,
-                                           max_value=4.0, callback=lambda s, v: setattr(lab, "slope_bias", v)), "slope_bias")
-            with_help(dpg.add_combo(["1", "3", "5", "7"], label="PCF", width=SLIDER_WIDTH, default_value=str(lab.pcf),
-                                    callback=lambda s, v: setattr(lab, "pcf", int(v))), "pcf")
+        self.controls["technique"] = with_help(dpg.add_radio_button(
+            [TECHNIQUE_LABELS[t] for t in TECHNIQUES], default_value=TECHNIQUE_LABELS[lab.technique],
+            callback=on("technique", lambda label: lab.set_technique(_technique_from_label(label)))), "technique", RENDER_HELP)
+        self.controls["caps"] = with_help(dpg.add_checkbox(label="caps", default_value=lab.caps,
+                                                           callback=on("caps", lambda v: setattr(lab, "caps", bool(v)))),
+                                          "caps", RENDER_HELP)
+        self.controls["volumes"] = with_help(dpg.add_checkbox(
+            label="volumes on the GPU", default_value=lab.volumes == "gpu",
+            callback=on("volumes on the GPU", lambda v: setattr(lab, "volumes", "gpu" if v else "cpu"))), "gpu_volumes", RENDER_HELP)
+        self.controls["compare"] = with_help(dpg.add_checkbox(
+            label="compare with shadow map", default_value=lab.compare,
+            callback=on("compare with shadow map", lambda v: setattr(lab, "compare", bool(v)))), "compare", RENDER_HELP)
+        with dpg.tree_node(label="shadow map", default_open=False) as self.controls["shadow map"]:
+            self.controls["texels"] = with_help(dpg.add_combo(
+                ["256", "512", "1024", "2048"], label="texels", width=slider, default_value=str(lab.shadowmap_size),
+                callback=on("shadow map texels", lambda v: setattr(lab, "shadowmap_size", int(v)))), "map_size", RENDER_HELP)
+            self.controls["bias"] = with_help(dpg.add_slider_float(
+                label="bias", width=slider, default_value=lab.bias, min_value=0.0, max_value=0.2,
+                callback=on("shadow map bias", lambda v: setattr(lab, "bias", float(v)))), "bias", RENDER_HELP)
+            self.controls["slope"] = with_help(dpg.add_slider_float(
+                label="slope", width=slider, default_value=lab.slope_bias, min_value=0.0, max_value=4.0,
+                callback=on("shadow map slope bias", lambda v: setattr(lab, "slope_bias", float(v)))), "slope_bias", RENDER_HELP)
+            self.controls["pcf"] = with_help(dpg.add_combo(
+                ["1", "3", "5", "7"], label="PCF", width=slider, default_value=str(lab.pcf),
+                callback=on("shadow map PCF", lambda v: setattr(lab, "pcf", int(v)))), "pcf", RENDER_HELP)
         dpg.add_separator()
         dpg.add_text("Show")
-        for name in ("silhouettes", "volumes", "stencil", "shadowmap"):
-            label = {"stencil": "stencil counts", "shadowmap": "the shadow map"}.get(name, name)
-            with_help(dpg.add_checkbox(label=label, default_value=name in lab.overlays,
-                                       callback=lambda s, v, n=name: lab.toggle_overlay(n, v)), name)
+        for name, label in OVERLAY_LABELS.items():
+            # The overlay's name is bound now, as a default of the action (which takes only the value).
+            self.controls[f"show {name}"] = with_help(dpg.add_checkbox(
+                label=label, default_value=name in lab.overlays,
+                callback=on(f"show {label}", lambda v, name=name: lab.toggle_overlay(name, bool(v)))), name, RENDER_HELP)
         dpg.add_separator()
         with dpg.group(horizontal=True):
-            self.pause_button = with_help(dpg.add_button(label="pause", width=60, callback=self._toggle_pause), "pause")
-            with_help(dpg.add_button(label="step", width=60, callback=lambda: lab.step()), "step")
-        with_help(dpg.add_slider_float(label="speed", width=SLIDER_WIDTH, default_value=lab.speed, min_value=0.0, max_value=3.0,
-                                       callback=lambda s, v: setattr(lab, "speed", v)), "speed")
-        with_help(dpg.add_slider_float(label="light y", width=SLIDER_WIDTH, default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
-                                       callback=lambda s, v: lab.move_light(position=[lab.light[0], v, lab.light[2]])), "light")
-        with_help(dpg.add_slider_int(label="precision", width=SLIDER_WIDTH, default_value=lab.precision, min_value=3, max_value=96,
-                                     callback=lambda s, v: lab.set_precision(v)), "precision")
-        with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=SLIDER_WIDTH, default_value=lab.mesh,
-                                callback=lambda s, v: lab.set_mesh(v)), "mesh")
+            self.pause_button = with_help(dpg.add_button(label="pause", callback=on("pause", lambda _: self._toggle_pause())),
+                                          "pause", RENDER_HELP)
+            with_help(dpg.add_button(label="step", callback=on("step", lambda _: lab.step())), "step", RENDER_HELP)
+        with_help(dpg.add_slider_float(label="speed", width=slider, default_value=lab.speed, min_value=0.0, max_value=3.0,
+                                       callback=on("speed", lambda v: setattr(lab, "speed", float(v)))), "speed", RENDER_HELP)
+        with_help(dpg.add_slider_float(label="light y", width=slider, default_value=float(lab.light[1]), min_value=0.5,
+                                       max_value=8.5, callback=on("light y", lambda v: lab.move_light(
+                                           position=[lab.light[0], float(v), lab.light[2]]))), "light", RENDER_HELP)
+        with_help(dpg.add_slider_int(label="precision", width=slider, default_value=lab.precision, min_value=3, max_value=96,
+                                     callback=on("precision", lambda v: lab.set_precision(int(v)))), "precision", RENDER_HELP)
+        with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=slider, default_value=lab.mesh,
+                                callback=on("mesh", lambda v: lab.set_mesh(v))), "mesh", RENDER_HELP)
         dpg.add_separator()
         dpg.add_text("Camera")
         with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="overview", width=80, callback=lambda: lab.set_preset("overview")), "overview")
-            with_help(dpg.add_button(label="eye inside", width=90, callback=lambda: lab.set_preset("inside")), "inside")
+            with_help(dpg.add_button(label="overview", callback=on("camera overview", lambda _: lab.set_preset("overview"))),
+                      "overview", RENDER_HELP)
+            with_help(dpg.add_button(label="eye inside", callback=on("camera eye inside", lambda _: lab.set_preset("inside"))),
+                      "inside", RENDER_HELP)
+        dpg.add_separator()
+        dpg.add_text("Pictures for slides")
+        with dpg.group(horizontal=True):
+            with_help(dpg.add_button(label="save picture", callback=on("save picture", lambda _: self.save_picture())),
+                      "save_picture", RENDER_HELP)
+            self.record_button = with_help(dpg.add_button(label="record", callback=on("record", lambda _: self.toggle_record())),
+                                           "record", RENDER_HELP)
+        self.saved_text = dpg.add_text("", wrap=int(CONTROLS_WIDTH * self._font_scale) - 16)
+        dpg.add_separator()
+        with dpg.group() as plot_group:  # plots take no tooltips; their group does
+            with dpg.plot(height=int(100 * self._font_scale), width=-1, no_menus=True, no_box_select=True) as self.plot:
+                self.x_axis = dpg.add_plot_axis(dpg.mvXAxis, no_tick_labels=True)
+                with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
+                    self.series = dpg.add_line_series([], [])
+        with_help(plot_group, "frame_time", RENDER_HELP)
+        dpg.pop_container_stack()
 
     def resize(self, size: tuple[int, int]) -> None:
-        """Give the picture a new size (the window was resized)."""
-        if tuple(size) == tuple(self.lab.size):
+        """Lay the panel out for a panel of ``size`` (the window was resized)."""
+        layout = render_layout(size, self._font_scale)
+        if layout == self.layout:
             return
-        self.lab.size = tuple(size)
+        self.layout = layout
+        dpg.configure_item(self.controls_window, height=layout.controls_height)
+        dpg.configure_item(self.table_window, height=layout.table_height)
+        width, height = layout.picture
+        self.lab.size = layout.picture
         old = self.texture
-        self.texture = dpg.add_raw_texture(size[0], size[1], np.zeros(size[0] * size[1] * 4, np.float32),
+        self.texture = dpg.add_raw_texture(width, height, np.zeros(width * height * 4, np.float32),
                                            format=dpg.mvFormat_Float_rgba, parent=self._registry)
-        dpg.configure_item(self.image, texture_tag=self.texture, width=size[0], height=size[1])
-        dpg.configure_item(self.plot, width=size[0])
+        dpg.configure_item(self.image, texture_tag=self.texture, width=width, height=height)
+        dpg.configure_item(self.counts, wrap=width)
+        dpg.configure_item(self.notes, wrap=width)
         dpg.delete_item(old)
+
+    def save_picture(self, path=None) -> Path:
+        """The lab's picture alone (no controls), as PNG; in the working folder unless ``path`` says."""
+        if self.picture is None:
+            raise ValueError("no picture yet")
+        path = Path(path) if path else picture_path("render", ".png")
+        write_image(path, self.picture)
+        self.saved = f"saved {path}"
+        dpg.set_value(self.saved_text, self.saved)
+        return path
+
+    def toggle_record(self, path=None) -> Path | None:
+        """Start recording the picture, or stop and write the clip (a GIF in the working folder)."""
+        if not self.recorder.recording:
+            self.recorder.start()
+            dpg.configure_item(self.record_button, label="stop recording")
+            dpg.set_value(self.saved_text, f"recording (at most {self.recorder.max_frames // self.recorder.fps:.0f} s)...")
+            return None
+        dpg.configure_item(self.record_button, label="record")
+        path = self.recorder.stop(Path(path) if path else picture_path("render", ".gif"))
+        self.saved = f"saved {path} ({len(self.recorder.frames)} frames)"
+        dpg.set_value(self.saved_text, self.saved)
+        return path
 
     def _toggle_pause(self) -> None:
         self.lab.paused = not self.lab.paused
         dpg.configure_item(self.pause_button, label="play" if self.lab.paused else "pause")
 
-    def _on_wheel(self, sender, delta) -> None:
+    def _on_wheel(self, delta) -> None:
         if dpg.is_item_hovered(self.image):
             self.lab.zoom(delta)
 
@@ -133,20 +240,25 @@ class RenderPanel:
             self.lab.drag(mouse[0] - self._last_mouse[0], mouse[1] - self._last_mouse[1])
         self._last_mouse = mouse if dragging and (self._last_mouse is not None or dpg.is_item_hovered(self.image)) else None
 
+    # -- every frame -------------------------------------------------------------------
     def update(self, ctx, dt: float) -> None:
         """Advance, render, and show the new frame and its numbers."""
         self._poll_drag()
         self.lab.advance(dt)
-        dpg.set_value(self.texture, rgba_float(self.lab.render(ctx)))
+        self.picture = self.lab.render(ctx)  # (H, W, 3) uint8: what "save picture" writes
+        dpg.set_value(self.texture, rgba_float(self.picture))
+        self.recorder.add(self.picture, dt)
         frame = self.lab.last_frame
         stats = frame.stats
-        lines = [f"t {self.lab.time:.2f} s  {stats.triangles} triangles",
-                 f"{stats.silhouette_edges} silhouette edges  frame {stats.frame_ms:.1f} ms"]
+        lines = [f"t {self.lab.time:.2f} s   {stats.triangles} triangles   {stats.silhouette_edges} silhouette edges   "
+                 f"frame {stats.frame_ms:.1f} ms"]
         if frame.mesh_health:
             lines.append(frame.mesh_health)
         if self.lab.disagreement is not None:
             lines.append(f"volumes and map disagree on {100 * self.lab.disagreement:.2f}% of pixels (magenta)")
         dpg.set_value(self.counts, "\n".join(lines))
+        dpg.set_value(self.notes, "\n".join(self.lab.notes()))
+        self._enable_what_applies()
         history = list(self.lab.frame_ms)
         dpg.set_value(self.series, [list(range(len(history))), history])
         dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)
@@ -156,11 +268,22 @@ class RenderPanel:
             dpg.delete_item(self.table, children_only=True, slot=1)
             for row, state in zip(rows, self.lab.last_frame.passes):
                 with dpg.table_row(parent=self.table):
-                    with dpg.tooltip(dpg.add_text(row[0]), delay=TOOLTIP_DELAY["seconds"]):  # the name explains the purpose
-                        dpg.add_text(state.purpose)
-                    for cell in row[1:]:
-                        dpg.add_text(cell)
+                    for column, cell in enumerate(row):
+                        text = dpg.add_text(cell, wrap=0)  # wraps at the column's edge: no cell is cut
+                        with dpg.tooltip(text, delay=TOOLTIP_DELAY["seconds"]):
+                            dpg.add_text(state.purpose if column == 0 else cell, wrap=480)
             self._passes_shown = rows
+
+    def _enable_what_applies(self) -> None:
+        """Grey out the controls the current technique ignores (their notes say why)."""
+        technique, volumes = self.lab.technique, self.lab.technique in VOLUME_TECHNIQUES
+        shadow_map = technique == "shadowmap" or self.lab.compare
+        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or self.lab.compare,
+                  "texels": shadow_map, "bias": shadow_map, "slope": shadow_map, "pcf": shadow_map,
+                  "show silhouettes": technique != "none", "show volumes": volumes or self.lab.compare,
+                  "show stencil": volumes or self.lab.compare, "show shadowmap": shadow_map}
+        for name, enabled in states.items():
+            dpg.configure_item(self.controls[name], enabled=enabled)
 
     def image_rect(self) -> list[int]:
         """Where the lab's picture is in the viewport: x, y, width, height."""
@@ -169,4 +292,7 @@ class RenderPanel:
 
 
 def _technique_from_label(label: str) -> str:
-    return {v: k for k, v in TECHNIQUE_LABELS.items()}[label]
+    techniques = {v: k for k, v in TECHNIQUE_LABELS.items()}
+    if label not in techniques:
+        raise ValueError(f"unknown technique {label!r}")
+    return techniques[label]

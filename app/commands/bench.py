@@ -43,10 +43,49 @@ def run_render(args) -> int:
     return 0
 
 
+# The study app's scenarios: (name, window size, arguments). Every overlay on and the query run
+# playing a new query every frame (1/30 s) are the heaviest case of each.
+GUI_SCENARIOS = (
+    ("both labs, every overlay", None, ("--overlay", "silhouettes,volumes,stencil", "--play", "--play-rate", "30")),
+    ("rendering lab alone", (1920, 1080), ("--lab", "render")),
+)
+GUI_TARGETS = {"fps": 20.0, "launch_to_first_frame_s": 2.0}
+
+
 def run_gui(args) -> int:
     """Run the real app as a user would (a fresh process; on a private Xvfb if there is no
-    display) and read back what it measured."""
+    display) in each scenario, and read back what it measured."""
     import contextlib
+    import os
+
+    from visilab.app.headless import xvfb_display
+
+    display = contextlib.nullcontext(os.environ.get("DISPLAY")) if os.environ.get("DISPLAY") else \
+        xvfb_display(screen="2000x1200x24")
+    results = {"frames": args.frames, "scenarios": [], "targets": {}}
+    with display as name:
+        for title, size, extra in GUI_SCENARIOS:
+            size = size or tuple(args.size)
+            measured = _time_gui(name, size, args.frames, extra)
+            results["scenarios"].append({"scenario": title, "size": list(size), **measured})
+            print(f"{title} at {size[0]}x{size[1]}: {measured['fps']:.1f} frames/s over {args.frames} frames "
+                  f"(target >= {GUI_TARGETS['fps']:g}), launch to first frame {measured['launch_to_first_frame_s']:.2f} s "
+                  f"(target <= {GUI_TARGETS['launch_to_first_frame_s']:g}; process start to the first frame drawn)")
+    for i, scenario in enumerate(results["scenarios"]):
+        results["targets"][f"fps {scenario['scenario']}"] = _target(scenario["fps"], GUI_TARGETS["fps"], at_least=True)
+        if i == 0:
+            results["targets"]["launch to first frame"] = _target(scenario["launch_to_first_frame_s"],
+                                                                  GUI_TARGETS["launch_to_first_frame_s"], at_least=False)
+    if args.json:
+        write_json(args.json, results)
+    return 0
+
+
+def _target(value: float, bound: float, at_least: bool) -> dict:
+    return {"value": round(value, 3), "bound": bound, "met": value >= bound if at_least else value <= bound}
+
+
+def _time_gui(display: str, size, frames: int, extra) -> dict:
     import os
     import subprocess
     import sys
@@ -54,24 +93,15 @@ def run_gui(args) -> int:
     import time
     from pathlib import Path
 
-    from visilab.app.headless import xvfb_display
-
-    display = contextlib.nullcontext(os.environ.get("DISPLAY")) if os.environ.get("DISPLAY") else xvfb_display()
-    with display as name, tempfile.TemporaryDirectory() as folder:
+    with tempfile.TemporaryDirectory() as folder:
         shot = Path(folder) / "gui.png"
         launched = time.time()
-        result = subprocess.run([sys.executable, "-m", "visilab", "gui", "--size", f"{args.size[0]}x{args.size[1]}",
-                                 "--frames", str(args.frames), "--screenshot", str(shot), "--play",
-                                 "--play-rate", "30"],  # a new query every frame (1/30 s): the heaviest case
-                                env=dict(os.environ, DISPLAY=name), capture_output=True, text=True)
+        result = subprocess.run([sys.executable, "-m", "visilab", "gui", "--size", f"{size[0]}x{size[1]}",
+                                 "--frames", str(frames), "--screenshot", str(shot), *extra],
+                                env=dict(os.environ, DISPLAY=display), capture_output=True, text=True)
         if result.returncode != 0:
-            raise OSError(f"the app failed: {result.stderr.strip().splitlines()[-1] if result.stderr.strip() else result.returncode}")
+            last = result.stderr.strip().splitlines()[-1] if result.stderr.strip() else result.returncode
+            raise OSError(f"the app failed: {last}")
         state = json.loads(shot.with_suffix(".json").read_text())
-    results = {"size": list(args.size), "frames": args.frames, "fps": state["fps"],
-               "launch_to_first_frame_s": state["first_frame_at"] - launched, "labs": sorted(state["labs"])}
-    print(f"study app at {args.size[0]}x{args.size[1]} with labs {', '.join(results['labs'])}: "
-          f"{results['fps']:.1f} frames/s over {args.frames} frames (target >= 20), "
-          f"launch to first frame {results['launch_to_first_frame_s']:.2f} s (target <= 3)")
-    if args.json:
-        write_json(args.json, results)
-    return 0
+    return {"fps": state["fps"], "launch_to_first_frame_s": state["first_frame_at"] - launched,
+            "labs": sorted(state["labs"])}

@@ -2,6 +2,9 @@
 from __future__ import annotations
 
 from visilab.app.commands import arguments
+from visilab.app.commands.render import overlay_list
+from visilab.renderer.passes import TECHNIQUES
+from visilab.renderer.shadow_renderer import OVERLAYS
 
 LABS = ("render", "localize")
 
@@ -10,14 +13,21 @@ def add_gui_arguments(parser) -> None:
     parser.add_argument("--lab", choices=LABS, help="open one lab full-window (for a projector)")
     parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
     parser.add_argument("--font-scale", type=arguments.positive_float, default=1.0, help="larger text for a projector")
-    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="PNG",
-                        help="run --frames frames, save what the window shows (and a .json of its state) and exit")
-    parser.add_argument("--frames", type=arguments.positive_int, default=30, help="frames before the screenshot")
+    parser.add_argument("--screenshot", type=arguments.writable_file, metavar="FILE",
+                        help="run --frames frames, save what the window shows as PNG or JPEG (by the extension), "
+                             "and a .json of its state beside it, and exit")
+    parser.add_argument("--frames", type=arguments.positive_int, default=None,
+                        help="frames to run, then exit (with --screenshot: frames before it, default 30)")
+    parser.add_argument("--describe", type=arguments.writable_file, metavar="FILE",
+                        help="keep FILE up to date with a JSON of every widget: label, kind, value, rect on screen")
     parser.add_argument("--play", action="store_true", help="start stepping through the query run")
     parser.add_argument("--play-rate", type=arguments.positive_float, default=None, metavar="Q",
                         help="queries a second while playing (default 4; screenshot runs count 1/30 s a frame)")
     parser.add_argument("--localize-tab", choices=("step", "evaluation"), default="step",
                         help="the localisation lab's tab shown first")
+    parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="the rendering lab's first technique")
+    parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
+                        help=f"overlays shown from the start, comma-separated: {', '.join(OVERLAYS)}")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
                                                       "default: the built-in synthetic library")
 
@@ -36,4 +46,5 @@ def run(args) -> int:
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
-                              localize_tab=args.localize_tab))
+                              localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
+                              overlays=tuple(sorted(args.overlay))))

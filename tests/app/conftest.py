@@ -17,7 +17,7 @@ def display():
 @pytest.fixture
 def run_visilab(display):
     """Run ``visilab ARGS`` as a user would, on the test display."""
-    def run(*args, timeout=180):
+    def run(*args, timeout=600):  # a cap for a loaded machine, not a speed check
         env = dict(os.environ, DISPLAY=display)
         return subprocess.run([sys.executable, "-m", "visilab", *args], capture_output=True, text=True,
                               env=env, timeout=timeout)

@@ -50,3 +50,33 @@ def test_gui_without_a_display_is_one_clear_line(tmp_path):
                             capture_output=True, text=True, env=env, timeout=60)
     assert result.returncode == 2
     assert result.stderr.strip() == "visilab gui: error: no display: run on a desktop, or headless under Xvfb (xvfb-run -a visilab ...)"
+
+
+def test_frames_without_a_screenshot_runs_that_many_frames_and_exits(run_visilab):
+    result = run_visilab("gui", "--lab", "render", "--size", "640x480", "--frames", "5", timeout=120)
+    assert result.returncode == 0, result.stderr
+
+
+def test_a_jpeg_screenshot_is_a_jpeg_and_another_format_is_one_clear_line(tmp_path, run_visilab):
+    shot = tmp_path / "gui.jpg"
+    result = run_visilab("gui", "--lab", "render", "--size", "640x480", "--frames", "3", "--screenshot", str(shot))
+    assert result.returncode == 0, result.stderr
+    assert shot.read_bytes()[:3] == b"\xff\xd8\xff"  # the JPEG signature
+    assert read_png(shot).shape == (480, 640, 3)
+    result = run_visilab("gui", "--lab", "render", "--frames", "3", "--screenshot", str(tmp_path / "gui.gif"))
+    assert result.returncode == 2
+    assert result.stderr.strip() == f"visilab gui: error: {tmp_path / 'gui.gif'}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)"
+    assert not (tmp_path / "gui.gif").exists()
+
+
+def test_a_display_that_cannot_be_opened_is_one_line_and_exit_2(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, DISPLAY=":97")
+    result = subprocess.run([sys.executable, "-m", "visilab", "gui", "--frames", "3"], capture_output=True, text=True,
+                            env=env, timeout=60)
+    assert result.returncode == 2
+    assert result.stderr.strip() == ("visilab gui: error: cannot open the display :97: is the X server running? "
+                                     "(headless: xvfb-run -a visilab ...)")

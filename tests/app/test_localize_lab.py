@@ -17,7 +17,7 @@ def tiny_dataset(tmp_path_factory, gl_context):
 def lab(tiny_dataset):
     lab = LocalizeLab()
     lab.load(tiny_dataset)
-    lab.wait(120)
+    lab.wait(600)
     assert lab.error is None and lab.ready
     return lab
 

@@ -1,0 +1,253 @@
+"""The study app driven end to end by real mouse events (xdotool on Xvfb), the way a
+teacher clicks it, reading what is where from ``visilab gui --describe``."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from PIL import ImageGrab
+
+from visilab.localization.synthetic import SynthConfig, write_dataset
+
+
+@pytest.fixture(autouse=True)
+def xdotool_installed():
+    assert shutil.which("xdotool"), "xdotool is not installed (bash .ci/setup installs it)"
+
+
+class App:
+    """A running ``visilab gui`` on the test display, its description, and a mouse."""
+
+    def __init__(self, display, tmp_path, *args):
+        self.display, self.describe = display, tmp_path / "describe.json"
+        env = dict(os.environ, DISPLAY=display, VISILAB_CACHE_DIR=str(tmp_path / "cache"))
+        self.process = subprocess.Popen([sys.executable, "-m", "visilab", "gui", "--describe", str(self.describe), *args],
+                                        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        self.wait_for(lambda d: True, what="the first description", timeout=120)
+
+    def read(self) -> dict | None:
+        try:
+            return json.loads(self.describe.read_text())
+        except (OSError, ValueError):
+            return None
+
+    def wait_for(self, condition, what: str, timeout: float = 20.0) -> dict:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            assert self.process.poll() is None, f"the app ended: {self.process.stderr.read()[-2000:]}"
+            description = self.read()
+            if description is not None and condition(description):
+                return description
+            time.sleep(0.1)
+        raise AssertionError(f"timed out waiting for {what}; last description: {self.read() and self.read()['labs']}")
+
+    def widget(self, label: str, kind: str) -> dict:
+        matches = [w for w in self.read()["widgets"] if w["label"] == label and w["kind"] == kind]
+        assert matches, f"no {kind} {label!r} on screen"
+        return matches[0]
+
+    def click(self, label: str, kind: str, at: float | None = None) -> None:
+        """Click a widget as a person would: its box, the centre of its rect, or ``at`` of a slider's length."""
+        widget = self.widget(label, kind)
+        assert widget["visible"] or kind == "combo item", f"{kind} {label!r} is not visible"
+        window = self.read()["window"]
+        x, y, w, h = widget.get("frame", widget["rect"])
+        if at is not None:
+            point = (x + at * w, y + h / 2)
+        else:
+            point = widget.get("click") or (x + w / 2, y + h / 2)
+        screen = (int(window["x"] + point[0]), int(window["y"] + point[1]))
+        # Hover first (a list item takes a click only once the pointer is over it for a frame), click,
+        # then move off to a corner so no hover help lies over the pictures compared.
+        corner = (window["x"] + window["width"] - 3, window["y"] + window["height"] - 3)
+        self.xdotool("mousemove", "--sync", *screen)
+        time.sleep(0.25)
+        self.xdotool("click", "1")
+        time.sleep(0.15)
+        self.xdotool("mousemove", *corner)
+        time.sleep(0.2)
+
+    def xdotool(self, *args) -> None:
+        subprocess.run(["xdotool", *map(str, args)], env=dict(os.environ, DISPLAY=self.display), check=True)
+
+    def grab(self, rect) -> np.ndarray:
+        window = self.read()["window"]
+        x, y, w, h = rect
+        left, top = window["x"] + x, window["y"] + y
+        return np.asarray(ImageGrab.grab(bbox=(left, top, left + w, top + h), xdisplay=self.display)).astype(int)
+
+    def picture(self, rect, timeout: float = 15.0) -> np.ndarray:
+        """What ``rect`` shows once it stops changing (the scene is paused; a loaded machine draws slowly)."""
+        last = self.grab(rect)
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            time.sleep(0.4)
+            now = self.grab(rect)
+            if np.array_equal(now, last):
+                return now
+            last = now
+        return last
+
+    def shows(self, rect, condition, timeout: float = 15.0) -> bool:
+        """Whether ``rect`` comes to satisfy ``condition(picture)`` within ``timeout`` (frames lag on a busy machine)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if condition(self.grab(rect)):
+                return True
+            time.sleep(0.3)
+        return False
+
+    def close(self) -> str:
+        alive = self.process.poll() is None
+        self.process.terminate()
+        _, stderr = self.process.communicate(timeout=30)
+        assert alive, stderr
+        return stderr
+
+
+def changed(before: np.ndarray, after: np.ndarray) -> bool:
+    return np.mean(np.abs(before - after).max(axis=2) > 30) > 0.001
+
+
+@pytest.fixture
+def render_app(display, tmp_path):
+    app = App(display, tmp_path, "--lab", "render", "--size", "1280x800")
+    yield app
+    app.close()
+
+
+def test_a_teacher_clicks_through_the_rendering_lab(render_app):
+    app = render_app
+    lab = lambda d: d["labs"]["render"]  # noqa: E731
+    picture_rect = app.widget("", "image")["rect"]
+
+    app.click("pause", "button")
+    app.wait_for(lambda d: lab(d)["paused"], "pause")
+    still = app.picture(picture_rect)
+    app.click("step", "button")
+    assert app.shows(picture_rect, lambda now: changed(still, now)), "step did not move the scene"
+
+    for technique, name in (("z-pass", "zpass"), ("none", "none"), ("shadow map", "shadowmap"), ("auto", "auto"),
+                            ("z-fail", "zfail")):
+        before = app.picture(picture_rect)
+        app.click(technique, "radio choice")
+        app.wait_for(lambda d, n=name: lab(d)["technique"] == n, f"technique {technique}")
+        if name == "none":  # the shadows go
+            assert app.shows(picture_rect, lambda now, before=before: changed(before, now)), technique
+
+    app.click("caps", "checkbox")
+    app.wait_for(lambda d: not lab(d)["caps"], "caps off")
+    app.click("caps", "checkbox")
+    app.wait_for(lambda d: lab(d)["caps"], "caps on")
+
+    for label, overlay in (("silhouettes", "silhouettes"), ("volumes", "volumes"), ("stencil counts", "stencil")):
+        before = app.picture(picture_rect)
+        app.click(label, "checkbox")
+        app.wait_for(lambda d, o=overlay: o in lab(d)["overlays"], f"{label} on")
+        assert app.shows(picture_rect, lambda now, before=before: changed(before, now)), f"{label} on did not show"
+        app.click(label, "checkbox")
+        app.wait_for(lambda d, o=overlay: o not in lab(d)["overlays"], f"{label} off")
+        assert app.shows(picture_rect, lambda now, before=before: not changed(before, now)), f"{label} off left something on the picture"
+
+    app.click("shadow map", "radio choice")
+    app.wait_for(lambda d: lab(d)["technique"] == "shadowmap", "shadow map")
+    before = app.picture(picture_rect)
+    app.click("the shadow map", "checkbox")
+    app.wait_for(lambda d: "shadowmap" in lab(d)["overlays"], "the shadow map on")
+    assert app.shows(picture_rect, lambda now: changed(before, now))
+    app.click("the shadow map", "checkbox")
+    app.wait_for(lambda d: "shadowmap" not in lab(d)["overlays"], "the shadow map off")
+    app.click("z-fail", "radio choice")
+
+    before = app.picture(picture_rect)
+    app.click("eye inside", "button")
+    app.wait_for(lambda d: lab(d)["preset"] == "inside", "eye inside")
+    assert app.shows(picture_rect, lambda now: changed(before, now))
+
+    before = app.picture(picture_rect)
+    app.click("mesh", "combo")
+    app.wait_for(lambda d: any(w["label"] == "mesh" and w.get("open") for w in d["widgets"]), "the mesh list open")
+    app.click("knot", "combo item")
+    app.wait_for(lambda d: lab(d)["mesh"] == "knot", "the knot mesh")
+    assert app.shows(picture_rect, lambda now: changed(before, now))
+    # The controls stay where they were: the mesh's line does not push them off the window.
+    assert app.widget("eye inside", "button")["visible"]
+
+
+@pytest.fixture(scope="module")
+def click_dataset(tmp_path_factory, gl_context):
+    folder = tmp_path_factory.mktemp("click-data") / "lib"
+    write_dataset(folder, SynthConfig(seed=6, frames=30, size=(160, 120)))
+    return folder
+
+
+def test_a_teacher_clicks_through_the_localisation_lab(display, tmp_path, click_dataset):
+    app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--data", str(click_dataset))
+    try:
+        lab = lambda d: d["labs"]["localize"]  # noqa: E731
+        app.wait_for(lambda d: lab(d)["ready"] and not lab(d)["busy"], "the data", timeout=600)
+        panel = (0, 0, 1280, 800)
+        before = app.picture(panel)
+        app.click(">", "button")
+        app.wait_for(lambda d: lab(d)["query"] == 1, "the next query")
+        assert app.shows(panel, lambda now: changed(before, now))
+        app.click("FAB-MAP", "radio choice")
+        app.wait_for(lambda d: lab(d)["method"] == "fabmap", "FAB-MAP")
+        app.click("theta_FABMAP", "slider", at=0.25)
+        app.wait_for(lambda d: abs(lab(d)["theta_fabmap"] - 0.25) < 0.05, "theta_FABMAP near 0.25")
+        before = app.picture(panel)
+        app.click("evaluation", "tab")
+        app.wait_for(lambda d: lab(d)["tab"] == "evaluation", "the evaluation tab")
+        assert app.shows(panel, lambda now: changed(before, now))
+        app.click("step through", "tab")
+        app.wait_for(lambda d: lab(d)["tab"] == "step", "the step-through tab")
+    finally:
+        app.close()
+
+
+def test_window_keys_turn_the_heat_map_on_and_off_again(display, tmp_path):
+    """H twice must give the scene back (the window once kept showing the last heat-map frame)."""
+    env = dict(os.environ, DISPLAY=display)
+    process = subprocess.Popen([sys.executable, "-m", "visilab", "window", "--size", "640x400"], env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        def key(name):
+            subprocess.run(["xdotool", "mousemove", "320", "240", "key", name], env=env, check=True)
+
+        def grab():
+            return np.asarray(ImageGrab.grab(bbox=(0, 100, 640, 400), xdisplay=display)).astype(int)
+
+        def heat_map_share(picture):  # the heat map's saturated blues and greens
+            saturation = picture.max(axis=2) - picture.min(axis=2)
+            return np.mean(saturation > 90)
+
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and grab().std() < 10:  # the first frames
+            time.sleep(0.5)
+        key("space")  # pause: a still scene
+        time.sleep(1.0)
+        plain = heat_map_share(grab())
+        key("h")
+        on = _eventually(lambda: heat_map_share(grab()) > plain + 0.05)
+        key("h")
+        off = _eventually(lambda: heat_map_share(grab()) < plain + 0.01)
+        assert on and off, (plain, heat_map_share(grab()))
+        assert process.poll() is None
+    finally:
+        process.terminate()
+        process.communicate(timeout=30)
+
+
+def _eventually(condition, timeout: float = 20.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(0.3)
+    return False

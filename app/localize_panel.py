@@ -142,7 +142,7 @@ class LocalizePanel:
                     dpg.set_axis_limits(self.bars_y, 0, 1.05)
             with_help(bars, "bars", LOCALIZE_HELP)
             with dpg.group() as route:
-                with dpg.plot(no_menus=True, equal_aspects=True, no_mouse_pos=True) as self.route_plot:
+                with dpg.plot(no_menus=True, no_mouse_pos=True) as self.route_plot:
                     dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast, outside=True)
                     self.route_x = dpg.add_plot_axis(dpg.mvXAxis, label="x (m)")
                     with dpg.plot_axis(dpg.mvYAxis, label="y (m)") as self.route_y:
@@ -205,13 +205,15 @@ class LocalizePanel:
         self.size = width, height = size
         header = int(130 * self._scale)  # source row, status, bar, method, tabs
         half = width // 2 - 12
-        # Step tab: the two images side by side at the texture's aspect, then the answer, then the plots.
+        # Step tab: the two images side by side at the texture's aspect, then the answer, then the plots;
+        # its own rows (step controls, query slider, three lines of answer) take about 130 px more.
+        room = height - header - int(140 * self._scale)
         aspect = self._texture_size[1] / self._texture_size[0]
-        image_w = max(120, min(half, int((height - header - int(60 * self._scale)) * 0.55 / aspect)))
+        image_w = max(120, min(half, int(room * 0.52 / aspect)))
         image_h = int(image_w * aspect)
         for image in (self.query_image, self.place_image):
             dpg.configure_item(image, width=image_w, height=image_h)
-        plots = max(120, height - header - image_h - int(70 * self._scale))
+        plots = max(120, room - image_h)
         dpg.configure_item(self.bars_plot, width=half, height=plots)
         dpg.configure_item(self.route_plot, width=half, height=plots)
         for text in (self.answer, self.context, self.status, self.match_summary):
@@ -224,6 +226,9 @@ class LocalizePanel:
         dpg.configure_item(self.pr_plot, width=half, height=int(rest * 0.38))
         dpg.configure_item(self.table, width=half)
         dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.37) - int(20 * self._scale))
+        route = self.lab.route() if self.lab.ready else {}
+        if route:
+            self._fit_route(route["route"])
 
     # -- callbacks ---------------------------------------------------------------------
     def _on_method(self, label) -> None:
@@ -315,9 +320,7 @@ class LocalizePanel:
         if route:
             xy = route["route"]
             dpg.set_value(self.route_series["map route"], [xy[:, 0].tolist(), xy[:, 1].tolist()])
-            margin = 0.05 * float(np.ptp(xy, axis=0).max()) + 0.3  # the whole route, with room at every edge
-            dpg.set_axis_limits(self.route_x, float(xy[:, 0].min()) - margin, float(xy[:, 0].max()) + margin)
-            dpg.set_axis_limits(self.route_y, float(xy[:, 1].min()) - margin, float(xy[:, 1].max()) + margin)
+            self._fit_route(xy)
         dpg.set_axis_limits(self.gist_x, 0, len(distances) + 1)
         dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
         first = load_picture(lab.study.queries.paths[0])
@@ -348,6 +351,19 @@ class LocalizePanel:
         dpg.set_value(self.saved_text, f"saved {path} ({len(self.recorder.frames)} queries)")
         return path
 
+    def _fit_route(self, xy: np.ndarray) -> None:
+        """The whole route with room at every edge, one metre as long across as up (the legend is outside)."""
+        low, high = xy.min(axis=0), xy.max(axis=0)
+        centre, half = (low + high) / 2, (high - low) / 2 + 0.05 * float(np.ptp(xy, axis=0).max()) + 0.3
+        config = dpg.get_item_configuration(self.route_plot)
+        width, height = max(1, config["width"] - 200), max(1, config["height"] - 60)  # the data area, roughly
+        if half[0] / width < half[1] / height:
+            half[0] = half[1] * width / height
+        else:
+            half[1] = half[0] * height / width
+        dpg.set_axis_limits(self.route_x, float(centre[0] - half[0]), float(centre[0] + half[0]))
+        dpg.set_axis_limits(self.route_y, float(centre[1] - half[1]), float(centre[1] + half[1]))
+
     def _set_picture(self, texture, path: Path) -> np.ndarray:
         picture = load_picture(path)
         if (picture.shape[1], picture.shape[0]) != self._texture_size:  # a frame of another size: fit it
@@ -374,7 +390,7 @@ class LocalizePanel:
         dpg.set_value(self.right_bars, [[i for i, _ in right], [p for _, p in right]])
         dpg.set_value(self.wrong_bars, [[i for i, _ in wrong], [p for _, p in wrong]])
         dpg.set_value(self.new_bar, [[len(top)], [answer.new_place_probability]])
-        ticks = tuple((Path(c.name).stem, i) for i, c in enumerate(top)) + (("new", len(top)),)
+        ticks = tuple((_short_name(c.name), i) for i, c in enumerate(top)) + (("new", len(top)),)
         dpg.set_axis_ticks(self.bars_x, ticks)
 
     def _show_gist(self) -> None:
@@ -406,6 +422,12 @@ class LocalizePanel:
                 dpg.add_text(f"{theta:.1f}")
                 for recall, precision in cells:
                     dpg.add_text("-" if recall is None or precision is None else f"{100 * recall:.1f}% / {100 * precision:.1f}%")
+
+
+def _short_name(name: str) -> str:
+    """A frame's file name short enough for a bar: ``000025.png`` -> ``25``, ``19.jpg`` -> ``19``."""
+    stem = Path(name).stem
+    return stem.lstrip("0") or "0" if stem.isdigit() else stem
 
 
 def _styled_series(label: str, marker: int | None, size: float, colour) -> int:

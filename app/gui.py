@@ -19,8 +19,8 @@ from visilab.app.localize_lab import LocalizeLab
 from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
 from visilab.app.render_panel import CONTROLS_WIDTH, TOOLTIP_DELAY, RenderPanel
+from visilab.files import write_bytes
 from visilab.renderer.context import create_context, set_shared_context
-from visilab.renderer.files import write_atomically
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 
@@ -167,4 +167,4 @@ def _write_screenshot(path: str, panels: dict, first_frame_s: float, first_frame
             "overlays": sorted(lab.overlays), "precision": lab.precision, "light": lab.light.tolist(),
             "eye": list(camera.eye), "target": list(camera.target),
         }
-    write_atomically(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
+    write_bytes(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ._atomic import write_text
+from visilab.files import write_text
+
 from .chow_liu import learn_chow_liu
 from .dataset import load_traversal, read_image
 from .evaluation import DEFAULT_THRESHOLDS, correctness, format_table, summarize

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from visilab.files import read_image  # one reader for every image, named in this module's API
+
 __all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES"]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
@@ -187,18 +189,3 @@ def _read_matches(path: Path, names: list[str]):
             "(give it a row with an empty map_image if its place is not in the map)"
         )
     return {q: frozenset(t) for q, t in result.items()}
-
-
-def read_image(path) -> np.ndarray:
-    """Read an image as uint8 BGR (H, W, 3), or raise ValueError naming the file."""
-    import cv2  # here, not at the top: the format and the evaluation need no OpenCV
-
-    path = os.fspath(path)
-    try:
-        data = np.fromfile(path, dtype=np.uint8)
-    except OSError as exc:
-        raise OSError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    image = cv2.imdecode(data, cv2.IMREAD_COLOR) if data.size else None
-    if image is None:
-        raise ValueError(f"{path}: not a readable image (corrupt or unsupported format)")
-    return image

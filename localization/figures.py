@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import os
 
-from ._atomic import atomic_path
+from visilab.files import atomic_path
 
 __all__ = ["PLOT_FORMATS", "plot_format", "new_figure", "save_figure"]
 

@@ -19,7 +19,8 @@ import zipfile
 
 import numpy as np
 
-from ._atomic import atomic_path
+from visilab.files import atomic_path
+
 from .chow_liu import ChowLiuTree
 from .fabmap import DetectorModel
 from .pipeline import FabMapLocalizer

@@ -16,8 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from visilab.files import atomic_path
+
 from . import pipeline
-from ._atomic import atomic_path
 from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model

@@ -6,7 +6,7 @@ import zipfile
 
 import numpy as np
 
-from visilab.renderer.files import write_atomically
+from visilab.files import write_bytes
 from visilab.renderer.shadow_renderer import Frame
 
 DUMP_FIELDS = ("color", "depth", "stencil", "shadow", "view", "proj", "light", "occluders", "technique", "caps")
@@ -28,7 +28,7 @@ def write_dump(path, frame: Frame, color: np.ndarray | None = None) -> None:
         technique=np.array(frame.technique),
         caps=np.array(bool(frame.caps)),
     )
-    write_atomically(path, buffer.getvalue())
+    write_bytes(path, buffer.getvalue())
 
 
 def load_dump(path) -> dict:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import os
 
 
 def size(text: str) -> tuple[int, int]:
@@ -67,12 +66,12 @@ def positive_float(text: str) -> float:
 
 
 def writable_file(text: str) -> str:
-    """A path whose folder exists and can be written to (checked before long work starts)."""
-    folder = os.path.dirname(os.path.abspath(text)) or "."
-    if os.path.isdir(text):
-        raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
-    if not os.path.isdir(folder):
-        raise argparse.ArgumentTypeError(f"cannot write {text}: folder {folder} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise argparse.ArgumentTypeError(f"cannot write {text}: folder {folder} is not writable")
+    """A path that can be written as a file (checked before long work starts; the rules are
+    ``visilab.files``': a read-only file is refused, a device or a link's target written through)."""
+    from visilab.files import check_writable
+
+    try:
+        check_writable(text)
+    except OSError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
     return text

@@ -27,9 +27,9 @@ def register(commands) -> None:
 
 
 def write_json(path, results: dict) -> None:
-    from visilab.renderer.files import write_atomically
+    from visilab.files import write_bytes
 
-    write_atomically(path, (json.dumps(results, indent=2) + "\n").encode())
+    write_bytes(path, (json.dumps(results, indent=2) + "\n").encode())
 
 
 def run_render(args) -> int:

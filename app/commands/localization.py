@@ -232,7 +232,7 @@ def _run_queries(args, localizer, queries):
 
 
 def run_localize(args) -> int:
-    from visilab.localization._atomic import write_text
+    from visilab.files import write_text
 
     localizer, queries = _localize(args)
     _check_outputs({"--out": args.out}, args.model, queries)
@@ -267,8 +267,8 @@ def _check_evaluate_outputs(args, queries=None) -> None:
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
+    from visilab.files import write_text
     from visilab.localization import match_panel, plot_matches, plot_pr
-    from visilab.localization._atomic import write_text
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from visilab.localization.pipeline import METHOD_LABELS
 
@@ -294,8 +294,8 @@ def run_evaluate_default(args) -> int:
 
 
 def run_evaluate(args) -> int:
+    from visilab.files import write_text
     from visilab.localization import correctness, match_panel, plot_matches, plot_pr, summarize
-    from visilab.localization._atomic import write_text
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
     from visilab.localization.pipeline import METHOD_LABELS
 

@@ -100,7 +100,7 @@ def run(args) -> int:
     from visilab.renderer.annotate import compose
     from visilab.renderer.context import shared_context
     from visilab.renderer.dump import write_dump
-    from visilab.renderer.files import write_png
+    from visilab.files import write_png
     from visilab.renderer.shadow_renderer import ShadowRenderer
 
     if args.compare and args.dump:

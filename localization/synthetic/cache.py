@@ -22,7 +22,8 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from .._atomic import write_text
+from visilab.files import write_text
+
 from .config import GENERATOR_VERSION, SynthConfig
 from .traversal import Progress, write_dataset_into
 

@@ -23,7 +23,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .._atomic import write_bytes, write_text
+from visilab.files import write_bytes, write_text
+
 from .config import GENERATOR_VERSION, TRAVERSALS, SynthConfig, _traversal
 from .render import LibraryRenderer
 from .route import POSE_DECIMALS, route_length

@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
+from visilab.files import read_png
 from visilab.localization.synthetic import SynthConfig, write_dataset
-from visilab.renderer.files import read_png
 
 
 @pytest.fixture(scope="module")

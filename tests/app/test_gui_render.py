@@ -4,8 +4,8 @@ import json
 import numpy as np
 
 from visilab.app.render_lab import RenderLab
+from visilab.files import read_png
 from visilab.renderer.camera import Camera
-from visilab.renderer.files import read_png
 
 
 def offscreen_twin(state: dict, ctx) -> np.ndarray:

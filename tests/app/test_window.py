@@ -1,6 +1,6 @@
 """``visilab window`` as a user runs it, on the test display."""
 
-from visilab.renderer.files import read_png
+from visilab.files import read_png
 
 
 def test_window_draws_the_lab_and_the_keys(tmp_path, run_visilab):

@@ -2,9 +2,9 @@
 import numpy as np
 
 from visilab.app.cli import main
+from visilab.files import read_png
 from visilab.renderer.camera import preset_camera
 from visilab.renderer.compare import DISAGREE_RGB, compare, compose_comparison
-from visilab.renderer.files import read_png
 from visilab.renderer.scene import Scene
 from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 

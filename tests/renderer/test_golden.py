@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from visilab.files import read_png, write_png
 from visilab.renderer.annotate import compose
 from visilab.renderer.camera import preset_camera
-from visilab.renderer.files import read_png, write_png
 from visilab.renderer.scene import Scene
 from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from visilab.app.cli import main
+from visilab.files import read_png
 from visilab.renderer.dump import load_dump
-from visilab.renderer.files import read_png
 
 
 def test_render_writes_the_png_and_a_dump_with_the_promised_fields(tmp_path, gl_context):

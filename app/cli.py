@@ -1,7 +1,7 @@
 """The ``visilab`` command: one sub-command per module in ``visilab.app.commands``.
 
 Every user mistake ends as one line on stderr and exit status 2; set
-``VISILAB_DEBUG=1`` to get the traceback instead.
+``VISILAB_DEBUG=1`` to get the traceback instead. A warning is one line too.
 """
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import argparse
 import os
 import re
 import sys
+import warnings
 
 from visilab.app.commands import COMMAND_MODULES
 from visilab.app.errors import CliError
@@ -65,7 +66,9 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:  # argparse would blame "visilab", not the sub-command they were given to
         parser.exit(USAGE_ERROR, f"visilab {args.command}: error: unrecognized arguments: {' '.join(unknown)}\n")
     try:
-        return args.run(args) or 0
+        with warnings.catch_warnings():
+            warnings.showwarning = lambda message, *_: print(f"visilab {args.command}: warning: {message}", file=sys.stderr)
+            return args.run(args) or 0
     except (CliError, ValueError, OSError, ContextError) as exc:
         if os.environ.get("VISILAB_DEBUG"):
             raise

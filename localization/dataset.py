@@ -18,6 +18,7 @@ import io
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -25,9 +26,13 @@ import numpy as np
 
 from visilab.files import read_image  # one reader for every image, named in this module's API
 
-__all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES"]
+__all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES", "BrokenLinkWarning"]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
+
+
+class BrokenLinkWarning(UserWarning):
+    """An image name in a traversal folder is a link to nothing, so it is left out."""
 
 
 def natural_key(name: str):
@@ -86,8 +91,12 @@ def load_traversal(folder) -> Traversal:
     folder = Path(folder)
     if not folder.is_dir():
         raise OSError(f"{folder}: not a folder")
-    names = sorted((e.name for e in os.scandir(folder)
-                    if e.is_file() and e.name.lower().endswith(IMAGE_SUFFIXES)), key=natural_key)
+    entries = [e for e in os.scandir(folder) if e.name.lower().endswith(IMAGE_SUFFIXES)]
+    names = sorted((e.name for e in entries if e.is_file()), key=natural_key)
+    for entry in entries:
+        if entry.is_symlink() and not os.path.exists(entry.path):  # a user would otherwise miss a frame unawares
+            warnings.warn(f"{entry.path}: a broken link, not read (it points to {os.readlink(entry.path)})",
+                          BrokenLinkWarning, stacklevel=2)
     if not names:
         raise ValueError(f"{folder}: no images (.png, .jpg, .jpeg, .bmp) in this folder")
     poses, matches = folder / "poses.csv", folder / "matches.csv"

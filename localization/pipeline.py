@@ -310,9 +310,10 @@ class FabMapLocalizer:
             theta = auto_threshold(frames.gist) if self.gist_threshold == "auto" else float(self.gist_threshold)
             kept = select_distinct(frames.gist, theta, self.gist_reference)
             if len(kept) < 2:
-                raise ValueError(
-                    f"theta_GIST = {theta:.4g} keeps only {len(kept)} frame(s); use a lower --gist-threshold"
-                )
+                # At theta 0 only frames with the same GIST are dropped: a lower threshold cannot help.
+                hint = ("the GIST of every map frame is the same (flat or identical images); use --method fabmap"
+                        if theta == 0 else "use a lower --gist-threshold")
+                raise ValueError(f"theta_GIST = {theta:.4g} keeps only {len(kept)} frame(s): {hint}")
             self.gist_threshold_ = theta
         else:
             kept = np.arange(len(frames.names))

@@ -9,6 +9,7 @@ build is never loaded (see ``visilab.localization.synthetic.cache``).
 from __future__ import annotations
 
 import json
+import warnings
 import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -23,7 +24,7 @@ from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
-from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
+from .synthetic.cache import CacheWarning, default_dataset_key, ensure_cached, ensure_default_dataset, invalidate
 
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
 STUDY_VERSION = 2
@@ -161,8 +162,17 @@ def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]
     (which holds ``fabmap.npz`` and ``fabmap-star.npz``)."""
     progress = progress or (lambda stage, done, total: None)
     dataset = ensure_default_dataset(lambda done, total: progress("rendering the built-in library", done, total))
-    folder = ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress), into),
-                           default_study_key())
+    def cached() -> Path:
+        return ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress), into),
+                             default_study_key())
+
+    folder = cached()
+    try:
+        return load_study(folder, dataset), folder
+    except ValueError as exc:  # a file corrupt inside, its size intact: built once more
+        warnings.warn(f"cache entry {folder}: {exc}; rebuilding the entry", CacheWarning, stacklevel=2)
+        invalidate(folder)
+    folder = cached()
     return load_study(folder, dataset), folder
 
 

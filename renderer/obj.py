@@ -5,8 +5,10 @@ split into fans; ``v``, ``v/vt``, ``v//vn`` and ``v/vt/vn`` forms; negative indi
 count back from the last vertex). Texture coordinates, normals, groups, materials
 and smoothing are accepted and ignored: normals are recomputed after welding.
 Vertices at the same position are welded into one, so a mesh exported with split
-corners still has its connectivity. Any other problem is a ``ValueError`` naming
-the file and the line.
+corners still has its connectivity. A UTF-8 byte order mark is skipped. Refused, as a
+``ValueError`` naming the file (and the line): any other statement or malformed line,
+more than :data:`MAX_TRIANGLES` triangles (counted before any array is made), and
+coordinates so large that centring and scaling them overflows.
 """
 from __future__ import annotations
 
@@ -19,6 +21,12 @@ from visilab.renderer.mesh import Mesh
 IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
            "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
 WELD_DECIMALS = 6
+# As many as the finest torus the command line allows (--precision 1024: 2 x 1024^2); four
+# copies of such a mesh are 8.4 million triangles, about 14 s and 3.5 GB a frame here.
+MAX_TRIANGLES = 2 * 1024**2
+# Far beyond any real model, and small enough that edge cross products (areas, normals)
+# and the scaling to fit stay finite in float64.
+MAX_EXTENT = 1e100
 SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made by tools/make_meshes.py
 
 
@@ -35,7 +43,7 @@ def load_obj(path) -> Mesh:
     """Read ``path`` as a triangle mesh with welded positions and area-weighted normals."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="strict")
+        text = path.read_text(encoding="utf-8-sig", errors="strict")
     except FileNotFoundError:
         raise ValueError(f"{path}: no such mesh file") from None
     except UnicodeDecodeError:
@@ -48,6 +56,7 @@ def load_obj(path) -> Mesh:
 def parse_obj(text: str, name: str = "<obj>") -> Mesh:
     positions: list[tuple[float, float, float]] = []
     faces: list[list[int]] = []
+    n_triangles = 0  # counted as read, so a huge file is refused before it fills memory
     for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
         if not line:
@@ -68,12 +77,21 @@ def parse_obj(text: str, name: str = "<obj>") -> Mesh:
             if len(fields) < 3:
                 raise ValueError(f"{where}: a face needs at least 3 vertices, got {len(fields)}")
             faces.append([_vertex_index(f, len(positions), where) for f in fields])
+            n_triangles += len(fields) - 2
+            if n_triangles > MAX_TRIANGLES:
+                raise ValueError(f"{where}: more than the limit of {MAX_TRIANGLES} triangles")
         elif keyword not in IGNORED:
             raise ValueError(f"{where}: unknown OBJ statement {keyword!r}")
     if not faces:
         raise ValueError(f"{name}: no faces (is it an OBJ mesh?)")
+    positions = np.array(positions, np.float64)
+    with np.errstate(over="ignore"):  # an overflow is inf, refused just below
+        extent = float((positions.max(axis=0) - positions.min(axis=0)).max())
+    if not extent <= MAX_EXTENT:
+        raise ValueError(f"{name}: coordinates too large to centre and scale (the mesh spans {extent:.3g}, "
+                         f"the limit is {MAX_EXTENT:g}); scale it down before exporting it")
     triangles = np.array([[face[0], face[i], face[i + 1]] for face in faces for i in range(1, len(face) - 1)], np.int64)
-    return mesh_from_triangles(np.array(positions, np.float64), triangles, name)
+    return mesh_from_triangles(positions, triangles, name)
 
 
 def _vertex_index(field: str, count: int, where: str) -> int:

@@ -65,6 +65,23 @@ def positive_float(text: str) -> float:
     return value
 
 
+def nonnegative_float(text: str) -> float:
+    value = finite_float(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value:g}")
+    return value
+
+
+def bounded_int(low: int, high: int):
+    """A whole number in ``low..high``; the message names the limits."""
+    def parse(text: str) -> int:
+        value = whole_number(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in {low}..{high}, got {value}")
+        return value
+    return parse
+
+
 def writable_file(text: str) -> str:
     """A path that can be written as a file (checked before long work starts; the rules are
     ``visilab.files``': a read-only file is refused, a device or a link's target written through)."""

@@ -16,7 +16,7 @@ def register_bench(bench_subparsers) -> None:
         description="Print and write (JSON) the localisation lab's speed and accuracy numbers.")
     parser.add_argument("--json", type=writable_file, default="bench_localize.json", metavar="FILE",
                         help="where to write the numbers (default bench_localize.json)")
-    parser.add_argument("--data", default=os.environ.get("VISILAB_DATA", str(DEFAULT_DATA)), metavar="DIR",
+    parser.add_argument("--data", metavar="DIR",
                         help=f"folder holding gardens_point/ (default $VISILAB_DATA, else {DEFAULT_DATA})")
     parser.add_argument("--words", type=positive_int, default=2600, metavar="K",
                         help="vocabulary size for Gardens Point (default 2600, like the openFABMAP peer)")
@@ -29,6 +29,9 @@ def register_bench(bench_subparsers) -> None:
 def run_bench_localize(args) -> int:
     from visilab.localization.bench import run_bench
 
-    run_bench(args.data, args.json, n_words=args.words, seeds=args.seeds, quick=args.quick)
+    if args.data is not None and not os.path.isdir(args.data):  # a typo must not pass as "no data here"
+        raise ValueError(f"--data {args.data}: no such folder")
+    data = args.data or os.environ.get("VISILAB_DATA", str(DEFAULT_DATA))
+    run_bench(data, args.json, n_words=args.words, seeds=args.seeds, quick=args.quick)
     print(f"wrote {args.json}")
     return 0

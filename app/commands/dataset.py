@@ -25,7 +25,8 @@ def register(subparsers) -> None:
     synth.add_argument("--set", dest="overrides", action="append", default=[], type=knob, metavar="KNOB=VALUE",
                        help="set a data knob, e.g. library.aisles=6, library.repetition=0.9, "
                             "query.lateral_offset=0.3, query_lighting.lights_off=0.5 (repeatable)")
-    synth.add_argument("--force", action="store_true", help="replace DIR if it exists")
+    synth.add_argument("--force", action="store_true", help="replace DIR if it exists: once the new dataset is complete, DIR and "
+                            "everything in it are deleted (refused for the working directory and the folders above it)")
     synth.set_defaults(run=run_synth)
     default = actions.add_parser(
         "default", help="make sure the built-in dataset is in the cache; print its folder",

@@ -5,9 +5,23 @@ import argparse
 import os
 
 from visilab.app.commands import arguments
+from visilab.renderer import cube_faces
 from visilab.renderer.camera import PRESETS
 from visilab.renderer.passes import TECHNIQUES
 from visilab.renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
+
+# 2 * 1024^2 triangles a torus, 8.4 million in the scene: 14 s and 3.5 GB for one frame on a
+# 2-core llvmpipe machine; 2048 would need about four times that.
+MAX_PRECISION = 1024
+
+
+def precision(text: str) -> int:
+    value = arguments.positive_int(text)
+    if value < 3:
+        raise argparse.ArgumentTypeError(f"precision must be at least 3, got {value}")
+    if value > MAX_PRECISION:
+        raise argparse.ArgumentTypeError(f"at most {MAX_PRECISION} (2 x {MAX_PRECISION}^2 triangles a torus), got {value}")
+    return value
 
 
 def overlay_list(text: str) -> frozenset:
@@ -28,7 +42,7 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--camera", type=arguments.vector3, metavar="X,Y,Z", help="eye position (overrides the preset)")
     parser.add_argument("--target", type=arguments.vector3, metavar="X,Y,Z", help="point looked at")
     parser.add_argument("--light", type=arguments.vector3, metavar="X,Y,Z", help="light position (default 0,3.2,0)")
-    parser.add_argument("--precision", type=arguments.positive_int, default=24, metavar="N",
+    parser.add_argument("--precision", type=precision, default=24, metavar="N",
                         help="torus tessellation: 2*N*N triangles a torus (default 24)")
     parser.add_argument("--mesh", metavar="PATH.obj",
                         help="four copies of this Wavefront OBJ mesh replace the tori (welded, scaled to fit)")
@@ -40,11 +54,12 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
     defaults = RenderOptions()
-    shadow_map.add_argument("--shadowmap-size", type=arguments.positive_int, default=defaults.shadowmap_size, metavar="N",
-                            help=f"texels a cube face (16..4096, default {defaults.shadowmap_size})")
-    shadow_map.add_argument("--bias", type=arguments.finite_float, default=defaults.bias, metavar="B",
+    shadow_map.add_argument("--shadowmap-size", type=arguments.bounded_int(cube_faces.MIN_SIZE, cube_faces.MAX_SIZE),
+                            default=defaults.shadowmap_size, metavar="N",
+                            help=f"texels a cube face ({cube_faces.MIN_SIZE}..{cube_faces.MAX_SIZE}, default {defaults.shadowmap_size})")
+    shadow_map.add_argument("--bias", type=arguments.nonnegative_float, default=defaults.bias, metavar="B",
                             help=f"constant depth bias in metres (default {defaults.bias:g}; 0 shows shadow acne)")
-    shadow_map.add_argument("--slope-bias", type=arguments.finite_float, default=defaults.slope_bias, metavar="S",
+    shadow_map.add_argument("--slope-bias", type=arguments.nonnegative_float, default=defaults.slope_bias, metavar="S",
                             help=f"slope-scaled bias in texels x tan(incidence) (default {defaults.slope_bias:g}; "
                                  "0 shows acne at grazing light)")
     shadow_map.add_argument("--map-room", action="store_true",
@@ -81,8 +96,6 @@ def scene_and_camera(args):
     from visilab.renderer.camera import Camera, preset_camera
     from visilab.renderer.scene import Scene
 
-    if args.precision < 3:
-        raise ValueError(f"--precision must be at least 3, got {args.precision}")
     mesh = None
     if args.mesh:
         from visilab.renderer.obj import load_obj
@@ -96,15 +109,27 @@ def scene_and_camera(args):
     return scene, state, camera
 
 
+def check_outputs(args) -> None:
+    """Refuse outputs that name one file, or the mesh read, before any work is done."""
+    out = os.path.realpath(args.out)
+    if args.dump and os.path.realpath(args.dump) == out:
+        raise ValueError(f"--out and --dump name the same file {args.out}; write them to two files")
+    mesh = args.mesh and os.path.realpath(args.mesh)
+    for option, path in (("--out", args.out), ("--dump", args.dump)):
+        if path and os.path.realpath(path) == mesh:
+            raise ValueError(f"{option} {path} would replace the mesh {args.mesh}; write it elsewhere")
+
+
 def run(args) -> int:
+    from visilab.files import write_png
     from visilab.renderer.annotate import compose
     from visilab.renderer.context import shared_context
     from visilab.renderer.dump import write_dump
-    from visilab.files import write_png
     from visilab.renderer.shadow_renderer import ShadowRenderer
 
     if args.compare and args.dump:
         raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
+    check_outputs(args)
     _, state, camera = scene_and_camera(args)
     options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)

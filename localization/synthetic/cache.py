@@ -2,9 +2,13 @@
 
 Each entry is a folder ``<cache>/<name>/`` built by a function into a hidden
 temporary sibling, given a completion marker ``.complete.json`` (written last,
-holding the entry's key), then renamed into place. An entry counts as present only
-when its marker exists and its key matches; a half-written entry (an interrupted
-run, a different generator version) is removed and rebuilt, never loaded.
+holding the entry's key and the size of every file in it), then renamed into place.
+An entry counts as present only when its marker exists, its key matches and every
+file it lists is there with its size; a half-written entry (an interrupted run, a
+different generator version) is removed and rebuilt, never loaded, and a damaged one
+(a file deleted or truncated) is named in a :class:`CacheWarning` and rebuilt. A
+loader that finds a file corrupt inside (same size) calls :func:`invalidate` and
+builds again.
 
 The cache lives in the user's cache folder (``platformdirs.user_cache_dir("visilab")``,
 XDG on Linux) unless ``VISILAB_CACHE_DIR`` names another. The same rule serves the
@@ -19,6 +23,7 @@ import json
 import os
 import shutil
 import tempfile
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
@@ -43,14 +48,44 @@ def cache_root() -> Path:
     return Path(user_cache_dir("visilab"))
 
 
+class CacheWarning(UserWarning):
+    """A cache entry was found damaged (a file missing or changed) and is rebuilt."""
+
+
 def is_complete(path, key: dict) -> bool:
-    """True when ``path`` holds a finished entry built with ``key``."""
-    marker = Path(path) / MARKER
+    """True when ``path`` holds a finished, undamaged entry built with ``key``."""
+    return _problem(Path(path), key) is None
+
+
+def _problem(path: Path, key: dict) -> tuple[str, bool] | None:
+    """Why ``path`` is not a usable entry, and whether that is damage (worth a warning)."""
     try:
-        with open(marker, encoding="utf-8") as f:
-            return json.load(f).get("key") == _jsonable(key)
-    except (OSError, ValueError, AttributeError):
-        return False
+        with open(path / MARKER, encoding="utf-8") as f:
+            marker = json.load(f)
+        if marker.get("key") != _jsonable(key):
+            return "built with another key", False
+        files = marker["files"]  # KeyError: a marker from before file lists, rebuilt once
+    except (OSError, ValueError, AttributeError, KeyError, TypeError):
+        return "not complete", False
+    for name, size in files.items():
+        try:
+            actual = (path / name).stat().st_size
+        except OSError:
+            return f"{name} is missing", True
+        if actual != size:
+            return f"{name} has {actual} bytes, not the {size} it was written with", True
+    return None
+
+
+def invalidate(path) -> None:
+    """Mark the entry at ``path`` as not complete (a loader found it corrupt): the next
+    :func:`ensure_cached` rebuilds it."""
+    with contextlib.suppress(FileNotFoundError):
+        (Path(path) / MARKER).unlink()
+
+
+def _file_sizes(folder: Path) -> dict:
+    return {p.relative_to(folder).as_posix(): p.stat().st_size for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
 def ensure_cached(name: str, build: Callable[[Path], None], key: dict) -> Path:
@@ -65,17 +100,21 @@ def ensure_cached(name: str, build: Callable[[Path], None], key: dict) -> Path:
     root = cache_root()
     root.mkdir(parents=True, exist_ok=True)
     path = root / name
-    if is_complete(path, key):
+    problem = _problem(path, key)
+    if problem is None:
         return path
     with _locked(root / f".{name}.lock"):
         if is_complete(path, key):  # another process finished it while we waited
             return path
+        if problem[1]:
+            warnings.warn(f"cache entry {path}: {problem[0]}; rebuilding the entry", CacheWarning, stacklevel=2)
         for stale in root.glob(f".{name}.partial-*"):
             shutil.rmtree(stale, ignore_errors=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{name}.partial-", dir=root))
         try:
             build(tmp)
-            write_text(tmp / MARKER, json.dumps({"name": name, "key": _jsonable(key)}, indent=2) + "\n")
+            marker = {"name": name, "key": _jsonable(key), "files": _file_sizes(tmp)}
+            write_text(tmp / MARKER, json.dumps(marker, indent=2) + "\n")
             if path.exists() or path.is_symlink():
                 _remove(path, root, name)
             os.replace(tmp, path)

@@ -70,6 +70,10 @@ def check_output(out, overwrite: bool = False, hint: str = "remove it, or overwr
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ValueError(f"{out} exists and is not a folder")
+    here = Path.cwd().resolve()
+    if out.exists() and (out.resolve() == here or out.resolve() in here.parents):
+        # It is replaced as a whole, and the folder we stand in cannot be: write beside it.
+        raise ValueError(f"{out} is or contains the working directory; write the dataset to another folder")
     if out.exists() and not overwrite and any(out.iterdir()):
         raise ValueError(f"{out} already exists and is not empty ({hint})")
     parent = out.absolute().parent

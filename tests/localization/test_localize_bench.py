@@ -10,7 +10,7 @@ from visilab.app.cli import main
 
 def test_quick_bench_writes_every_section(tmp_path, capsys):
     out = tmp_path / "bench.json"
-    assert main(["bench", "localize", "--quick", "--json", str(out), "--data", str(tmp_path / "no-data")]) == 0
+    assert main(["bench", "localize", "--quick", "--json", str(out), "--data", str(tmp_path)]) == 0
     data = json.loads(out.read_text())
     assert data["gist_random"]["ms_per_image"] > 0
     assert data["chow_liu"][0]["words"] == 500

@@ -248,6 +248,8 @@ ROWS = [
     Row("out-full-device", [*RENDER, "--out", "{full}"], 2, "cannot write {full}: No space left on device",
         setup=_full, check=_is_device("full")),
     Row("out-null-device", [*RENDER, "--out", "{null}"], 0, "", setup=_null, check=_is_device("null")),
+    Row("localize-out-null-device", ["localize", "{model}", "{map}", "--out", "{null}", "--no-progress"], 0, "",
+        setup=_null, check=_is_device("null")),
     Row("out-symlink", [*RENDER, "--out", "{tmp}/link.png"], 0, "", setup=_symlink, changes=("real.png",), check=_link_kept),
     Row("out-fifo", [*RENDER, "--out", "{tmp}/out.png"], 0, "", setup=_fifo, check=_fifo_got_png),
     # 2. sizes: refused before anything is allocated, naming the limit

@@ -30,7 +30,10 @@ def device(tmp: Path, name: str) -> str:
     if os.geteuid() != 0:
         return f"/dev/{name}"  # not ours to replace, and the old code could not (no write access to /dev)
     path = tmp / name
-    os.mknod(path, stat.S_IFCHR | 0o666, os.makedev(*DEVICES[name]))
+    try:
+        os.mknod(path, stat.S_IFCHR | 0o666, os.makedev(*DEVICES[name]))
+    except PermissionError:  # a container without CAP_MKNOD: the real one (the writer only writes into it)
+        return f"/dev/{name}"
     return str(path)
 
 
@@ -112,7 +115,7 @@ def _null(tmp, mp):
 
 def _is_device(name):
     def check(tmp):
-        path = tmp / name if os.geteuid() == 0 else Path(f"/dev/{name}")
+        path = tmp / name if (tmp / name).exists() else Path(f"/dev/{name}")
         assert stat.S_ISCHR(os.lstat(path).st_mode), f"{path} is no longer a device"
     return check
 

@@ -10,7 +10,7 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from visilab.renderer.files import write_atomically
+from visilab.files import write_bytes
 
 CLIP_SUFFIXES = (".gif", ".mp4")
 
@@ -48,7 +48,7 @@ def write_image(path, rgb: np.ndarray) -> None:
     ok, encoded = cv2.imencode(suffix, np.ascontiguousarray(rgb[:, :, ::-1]))
     if not ok:
         raise OSError(f"{path}: could not encode the picture")
-    write_atomically(path, encoded.tobytes())
+    write_bytes(path, encoded.tobytes())
 
 
 def write_clip(path, frames: list[np.ndarray], fps: float) -> None:

@@ -26,7 +26,7 @@ from visilab.app.render_lab import RenderLab
 from visilab.app.render_panel import RenderPanel
 from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded
 from visilab.renderer.context import create_context, set_shared_context
-from visilab.renderer.files import write_atomically
+from visilab.files import write_bytes
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 SCREENSHOT_SUFFIXES = (".png", ".jpg", ".jpeg")
@@ -207,7 +207,7 @@ class StudyApp:
         key = json.dumps(description, sort_keys=True)
         if key != self._layout_key:
             self._layout_key = key
-            write_atomically(Path(self.options.describe), json.dumps(description, indent=2).encode())
+            write_bytes(Path(self.options.describe), json.dumps(description, indent=2).encode())
 
     # -- the main loop -------------------------------------------------------------------
     def settled(self) -> bool:
@@ -243,7 +243,7 @@ class StudyApp:
         # first_frame_at is wall-clock time, for a launcher timing the whole start-up
         state = {"first_frame_s": self.first_frame_s, "first_frame_at": self.first_frame_at, "fps": self.fps,
                  "labs": self.state(), "error": None if ERRORS.latest() is None else ERRORS.latest().message}
-        write_atomically(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
+        write_bytes(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
 
     def state(self, moving: bool = True) -> dict:
         """What each lab shows now (``moving=False``: without what changes every frame)."""

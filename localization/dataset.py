@@ -18,14 +18,21 @@ import io
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES"]
+from visilab.files import read_image  # one reader for every image, named in this module's API
+
+__all__ = ["Traversal", "load_traversal", "read_image", "natural_key", "IMAGE_SUFFIXES", "BrokenLinkWarning"]
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp")
+
+
+class BrokenLinkWarning(UserWarning):
+    """An image name in a traversal folder is a link to nothing, so it is left out."""
 
 
 def natural_key(name: str):
@@ -84,8 +91,12 @@ def load_traversal(folder) -> Traversal:
     folder = Path(folder)
     if not folder.is_dir():
         raise OSError(f"{folder}: not a folder")
-    names = sorted((e.name for e in os.scandir(folder)
-                    if e.is_file() and e.name.lower().endswith(IMAGE_SUFFIXES)), key=natural_key)
+    entries = [e for e in os.scandir(folder) if e.name.lower().endswith(IMAGE_SUFFIXES)]
+    names = sorted((e.name for e in entries if e.is_file()), key=natural_key)
+    for entry in entries:
+        if entry.is_symlink() and not os.path.exists(entry.path):  # a user would otherwise miss a frame unawares
+            warnings.warn(f"{entry.path}: a broken link, not read (it points to {os.readlink(entry.path)})",
+                          BrokenLinkWarning, stacklevel=2)
     if not names:
         raise ValueError(f"{folder}: no images (.png, .jpg, .jpeg, .bmp) in this folder")
     poses, matches = folder / "poses.csv", folder / "matches.csv"
@@ -187,18 +198,3 @@ def _read_matches(path: Path, names: list[str]):
             "(give it a row with an empty map_image if its place is not in the map)"
         )
     return {q: frozenset(t) for q, t in result.items()}
-
-
-def read_image(path) -> np.ndarray:
-    """Read an image as uint8 BGR (H, W, 3), or raise ValueError naming the file."""
-    import cv2  # here, not at the top: the format and the evaluation need no OpenCV
-
-    path = os.fspath(path)
-    try:
-        data = np.fromfile(path, dtype=np.uint8)
-    except OSError as exc:
-        raise OSError(f"{path}: cannot read: {exc.strerror or exc}") from None
-    image = cv2.imdecode(data, cv2.IMREAD_COLOR) if data.size else None
-    if image is None:
-        raise ValueError(f"{path}: not a readable image (corrupt or unsupported format)")
-    return image

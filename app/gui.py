@@ -25,8 +25,8 @@ from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
 from visilab.app.render_panel import RenderPanel
 from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded
-from visilab.renderer.context import create_context, set_shared_context
 from visilab.files import write_bytes
+from visilab.renderer.context import create_context, set_shared_context
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 SCREENSHOT_SUFFIXES = (".png", ".jpg", ".jpeg")

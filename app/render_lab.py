@@ -192,4 +192,4 @@ def pass_row(state: Pass) -> tuple[str, str, str, str, str]:
     writes = ", ".join(w for w, on in (("colour", state.color_write), ("depth", state.depth_write)) if on) or "none"
     cull = {"none": "both faces", "back": "front faces", "front": "back faces"}[state.cull]
     depth = f"{state.depth_func}, {cull}"
-    return state.name, state.draws.replace("volumes:", "volumes, "), writes, depth, state.stencil_summary()
+    return state.name, state.label, writes, depth, state.stencil_summary()

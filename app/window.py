@@ -19,7 +19,7 @@ from visilab.renderer.annotate import compose, draw_info, line_height
 from visilab.renderer.context import create_context, set_shared_context
 from visilab.renderer.files import write_png
 from visilab.renderer.gl_stencil import read_screen
-from visilab.renderer.passes import TECHNIQUES
+from visilab.renderer.options import TECHNIQUES, Overlay
 
 KEYS = (
     ("T", "technique"), ("C", "caps"), ("S", "silhouettes"), ("V", "volumes"), ("H", "stencil heat map"),
@@ -35,9 +35,9 @@ def handle_key(lab: RenderLab, key: str) -> bool:
     actions = {
         "t": lambda: lab.set_technique(TECHNIQUES[(TECHNIQUES.index(lab.technique) + 1) % len(TECHNIQUES)]),
         "c": lambda: setattr(lab, "caps", not lab.caps),
-        "s": lambda: lab.toggle_overlay("silhouettes", "silhouettes" not in lab.overlays),
-        "v": lambda: lab.toggle_overlay("volumes", "volumes" not in lab.overlays),
-        "h": lambda: lab.toggle_overlay("stencil", "stencil" not in lab.overlays),
+        "s": lambda: lab.toggle_overlay(Overlay.SILHOUETTES, Overlay.SILHOUETTES not in lab.overlays),
+        "v": lambda: lab.toggle_overlay(Overlay.VOLUMES, Overlay.VOLUMES not in lab.overlays),
+        "h": lambda: lab.toggle_overlay(Overlay.STENCIL, Overlay.STENCIL not in lab.overlays),
         "space": lambda: setattr(lab, "paused", not lab.paused),
         "n": lab.step,
         "up": lambda: lab.move_light(0.25),
@@ -134,7 +134,7 @@ class Window:
         self.lab.advance(dt)
         width, height = self.lab.size
         screen = self.ctx.screen
-        if "stencil" in self.lab.overlays:  # the heat map is drawn from the stencil, read back
+        if Overlay.STENCIL in self.lab.overlays:  # the heat map is drawn from the stencil, read back
             image = compose(self.lab.render_frame(self.ctx, read="all"), self.lab.overlays, info=False)
             screen.use()
             self._draw_image("frame", np.dstack([image, np.full((height, width), 255, np.uint8)]), (0, 0, width, height))

@@ -8,14 +8,20 @@ from __future__ import annotations
 import statistics
 import time
 
+import moderngl
+import numpy as np
 from tqdm import tqdm
 
-from visilab.renderer.camera import preset_camera
+from visilab.renderer import gl_stencil
+from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
 from visilab.renderer.mesh import torus
-from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
-from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, RenderOptions, Technique, VolumeBuilder
+from visilab.renderer.passes import Cull, DepthFunc, Draws, Pass
+from visilab.renderer.scene import Scene, SceneState
+from visilab.renderer.shadow_renderer import BACKGROUND, ShadowRenderer
+from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET
+from visilab.renderer.techniques import UNSEEN, FrameWork, build_volumes, choose_methods
 
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0
@@ -57,10 +63,10 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
                     if volumes == "cpu" and technique in build_ms:
                         build_ms[technique].append(frame.stats.build_ms)
             if index >= warmup:
-                gpu_build_ms.append(renderer.gpu_volume_build_ms(state))
+                gpu_build_ms.append(gpu_volume_build_ms(renderer, state))
                 if (index - warmup) % 10 == 0:  # the fill changes slowly; every tenth frame is plenty
                     for technique in VOLUME_TECHNIQUES:
-                        fill[technique].append(renderer.volume_fill(state, camera, RenderOptions(technique)))
+                        fill[technique].append(volume_fill(renderer, state, camera, RenderOptions(technique)))
     finally:
         renderer.release()
         for other in sweep_renderers.values():
@@ -76,6 +82,56 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
         "fill_pixels": {t: int(median(v)) for t, v in fill.items()},
         "shadowmap": {"size": RenderOptions().shadowmap_size, "pcf": RenderOptions().pcf},
     }
+
+
+def volume_fill(renderer: ShadowRenderer, state: SceneState, camera: Camera, options: RenderOptions) -> int:
+    """Fragments the volume pass(es) of this frame rasterise (depth test off: all of them).
+
+    The fill rate is what shadow volumes cost: their sides and caps are large and
+    drawn into every pixel they cover, whatever is in front. 0 for none/shadowmap.
+    """
+    ctx = renderer.ctx
+    aspect = renderer.size[0] / renderer.size[1]
+    methods = choose_methods(options.technique, state, camera, aspect)
+    if not methods:
+        return 0
+    view_proj = (camera.projection(aspect, options.depth_clamp) @ camera.view()).astype(np.float32)
+    work = FrameWork(state, camera, options, view_proj, methods, volumes=build_volumes(state, methods, options.caps))
+    volumes = renderer.volume_technique.builders[VolumeBuilder.CPU]
+    volumes.upload(work.volumes)
+    renderer.target.clear(BACKGROUND)
+    # Every volume, as the overlay draws them, with the depth test passing everything.
+    gl_stencil.apply(ctx, renderer.target.fbo, Pass("fill", Draws.VOLUME_OVERLAY, "count the volumes' fragments",
+                                                    color_write=False, depth_write=False, depth_func=DepthFunc.ALWAYS,
+                                                    cull=Cull.NONE, depth_clamp=options.depth_clamp))
+    renderer.flat_program["u_view_proj"].write(view_proj.T.copy())
+    query = ctx.query(samples=True)
+    with query:
+        volumes.overlay(work)
+    gl_stencil.reset(ctx)
+    return int(query.samples)
+
+
+def gpu_volume_build_ms(renderer: ShadowRenderer, state: SceneState, caps: bool = True) -> float:
+    """Milliseconds the geometry shader takes to build every occluder's volume with
+    the rasteriser off (the building alone, no fill): wall time to ``ctx.finish()``;
+    llvmpipe's time queries answer 0 or 2**32 ns here, so they are not used."""
+    ctx = renderer.ctx
+    volumes = renderer.volume_technique.builders[VolumeBuilder.GPU]
+    renderer.upload_scene(state)
+    volumes.bind(state)
+    renderer.target.fbo.use()  # a complete framebuffer, though nothing reaches it
+    volumes.program["u_view_proj"].write(np.eye(4, dtype=np.float32).tobytes())
+    volumes.program["u_light"].value = tuple(state.light)
+    volumes.program["u_offset"].value = NEAR_CAP_OFFSET
+    ctx.enable_only(moderngl.RASTERIZER_DISCARD)
+    ctx.finish()
+    started = time.perf_counter()
+    volumes.draw(state, {o.name: Technique.ZFAIL if caps else Technique.ZPASS for o in state.occluders}, caps, UNSEEN)
+    ctx.finish()
+    wall_ms = (time.perf_counter() - started) * 1e3
+    ctx.enable_only(moderngl.NOTHING)
+    return wall_ms
 
 
 def connectivity_times(precisions=CONNECTIVITY_PRECISIONS, pairwise_limit_s: float = PAIRWISE_LIMIT_S) -> dict:

@@ -13,6 +13,9 @@ PRESETS = ("overview", "inside")
 
 @dataclass(frozen=True)
 class Camera:
+    """A pinhole eye at ``eye`` looking at ``target`` (world metres, +y up), ``fov_y``
+    degrees high, its near plane ``near`` metres ahead (the far plane: see ``projection``)."""
+
     eye: tuple[float, float, float]
     target: tuple[float, float, float]
     fov_y: float = 60.0

@@ -10,14 +10,16 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from visilab.renderer.annotate import compose, draw_info
-from visilab.renderer.passes import VOLUME_TECHNIQUES
-from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from visilab.renderer.options import VOLUME_TECHNIQUES, RenderOptions, Technique
+from visilab.renderer.shadow_renderer import Frame, ShadowRenderer
 
 DISAGREE_RGB = (255, 0, 255)
 
 
 @dataclass
 class Comparison:
+    """One frame by shadow volumes and by the shadow map, and the pixels where they disagree."""
+
     volumes: Frame
     shadow_map: Frame
     disagree: np.ndarray  # (H, W) bool: geometry pixels where the two shadow masks differ
@@ -32,9 +34,9 @@ class Comparison:
 def compare(renderer: ShadowRenderer, state, camera, options: RenderOptions = RenderOptions()) -> Comparison:
     """Render ``state`` twice, by volumes (``options.technique`` if it is one, else z-fail)
     and by the shadow map (``options``' map settings), and mark where their masks differ."""
-    technique = options.technique if options.technique in VOLUME_TECHNIQUES else "zfail"
+    technique = options.technique if options.technique in VOLUME_TECHNIQUES else Technique.ZFAIL
     volumes = renderer.render(state, camera, replace(options, technique=technique))
-    shadow_map = renderer.render(state, camera, replace(options, technique="shadowmap"))
+    shadow_map = renderer.render(state, camera, replace(options, technique=Technique.SHADOWMAP))
     disagree = (volumes.shadow != shadow_map.shadow) & (volumes.depth < 1.0)
     return Comparison(volumes, shadow_map, disagree)
 

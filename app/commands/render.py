@@ -6,21 +6,20 @@ import os
 
 from visilab.app.commands import arguments
 from visilab.renderer.camera import PRESETS
-from visilab.renderer.passes import TECHNIQUES
-from visilab.renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
+from visilab.renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, VOLUME_BUILDERS, Overlay, RenderOptions, Technique, VolumeBuilder
 
 
 def overlay_list(text: str) -> frozenset:
-    names = frozenset(part.strip() for part in text.split(",") if part.strip())
-    unknown = names - set(OVERLAYS)
-    if unknown:
-        raise argparse.ArgumentTypeError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
-    return names
+    names = sorted(part.strip() for part in text.split(",") if part.strip())
+    try:
+        return frozenset(Overlay.check(name, "overlay") for name in names)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     """The options that choose what is rendered (shared with the benchmark and the window)."""
-    parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="how shadows are counted (default zfail)")
+    parser.add_argument("--technique", choices=TECHNIQUES, default=Technique.ZFAIL, help="how shadows are counted (default zfail)")
     parser.add_argument("--no-caps", dest="caps", action="store_false", help="leave the volumes open (z-fail then fails)")
     parser.add_argument("--depth-clamp", action="store_true", help="clamp the volumes' far ends instead of an infinite far plane")
     parser.add_argument("--time", type=arguments.finite_float, default=0.0, metavar="T", help="animation time in seconds")
@@ -36,7 +35,7 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="keep an open mesh as it is: its volumes are then open and z-fail miscounts")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
-    parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
+    parser.add_argument("--volumes", choices=VOLUME_BUILDERS, default=VolumeBuilder.CPU,
                         help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
     defaults = RenderOptions()

@@ -5,14 +5,15 @@ import pytest
 
 from visilab import assets
 from visilab.app.cli import main
-from visilab.renderer import cube_faces, shadow_renderer
+from visilab.renderer import cube_faces, techniques
 from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.dump import load_dump
 from visilab.renderer.obj import load_obj
 from visilab.renderer.passes import frame_passes
 from visilab.renderer.raycast import boundary_mask, shadowed, unproject
 from visilab.renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer, map_front_faces_only
+from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.techniques import map_front_faces_only
 
 SIZE = (160, 120)
 PRECISION = 16
@@ -97,7 +98,7 @@ def test_shadow_map_frame_is_six_depth_faces_then_the_lit_pass():
     assert "surface" in frame_passes("shadowmap", set(), map_room=True)[0].purpose
     passes = frame_passes("shadowmap", set())
     faces = [p for p in passes if p.target == "shadow map"]
-    assert [p.draws for p in faces] == [f"shadowmap_face:{k}" for k in range(6)]
+    assert [(p.draws, p.face) for p in faces] == [("shadowmap_face", k) for k in range(6)]
     assert all(p.depth_write and not p.color_write and p.cull == "none" and p.stencil_func is None for p in faces)
     assert [p.name for p in passes[6:]] == ["lit (shadow map)", "light"]
     assert all(p.stencil_func is None for p in passes)
@@ -211,7 +212,7 @@ def test_culling_back_faces_leaves_the_map_as_it_was(ctx, monkeypatch, mesh):
     try:
         maps = []
         for front_only in (True, False):
-            monkeypatch.setattr(shadow_renderer, "map_front_faces_only", lambda state, value=front_only: value)
+            monkeypatch.setattr(techniques, "map_front_faces_only", lambda state, value=front_only: value)
             renderer.render(state, preset_camera("overview", scene, state), RenderOptions("shadowmap"), read="none")
             maps.append(renderer.shadow_map.read())
     finally:

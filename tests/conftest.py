@@ -1,4 +1,5 @@
-"""Shared fixtures: one GL context for the whole run, checked for GL errors around each test."""
+"""Shared fixtures: one GL context for the whole run, checked for GL errors around each test,
+and the renderers the rendering tests draw with (the checks they share: ``render_helpers``)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -21,6 +22,37 @@ def ctx(gl_context):
     assert gl_context.error == "GL_NO_ERROR", "a previous test left a GL error"
     yield gl_context
     assert gl_context.error == "GL_NO_ERROR"
+
+
+@pytest.fixture(scope="module")
+def renderers(gl_context):
+    """``renderers(size)``: one ShadowRenderer a size for the module, released after it."""
+    from visilab.renderer.shadow_renderer import ShadowRenderer
+
+    made = {}
+
+    def renderer_of(size=(160, 120)):
+        if size not in made:
+            made[size] = ShadowRenderer(gl_context, size)
+        return made[size]
+
+    yield renderer_of
+    for renderer in made.values():
+        renderer.release()
+
+
+@pytest.fixture(scope="module")
+def renderer(renderers):
+    """A 160x120 renderer."""
+    return renderers((160, 120))
+
+
+@pytest.fixture(scope="module")
+def lab(renderer):
+    """(the tori at precision 16, a 160x120 renderer)."""
+    from visilab.renderer.scene import Scene
+
+    return Scene(16), renderer
 
 
 @pytest.fixture(scope="session")

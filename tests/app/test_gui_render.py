@@ -2,6 +2,7 @@
 import json
 
 import numpy as np
+from render_helpers import assert_image_close
 
 from visilab.app.render_lab import RenderLab
 from visilab.renderer.camera import Camera
@@ -31,10 +32,7 @@ def test_render_lab_screenshot_shows_the_offscreen_frame(tmp_path, run_visilab, 
     state = json.loads(shot.with_suffix(".json").read_text())["labs"]["render"]
     x, y, width, height = state["rect"]
     assert 0 <= x and x + width <= 1024 and 0 <= y and y + height <= 720
-    shown = picture[y:y + height, x:x + width].astype(int)
-    expected = offscreen_twin(state, gl_context).astype(int)
-    difference = np.abs(shown - expected)
-    assert difference.mean() < 1.0 and np.mean(difference.max(axis=2) > 24) < 0.002
+    assert_image_close(picture[y:y + height, x:x + width], offscreen_twin(state, gl_context), "GUI frame")
     # Not a blank or corrupt window: the controls around the picture are drawn too.
     outside = picture[:, x + width + 10:]
     assert outside.std() > 10

@@ -4,6 +4,7 @@ import pytest
 
 from visilab.app.render_lab import RenderLab, pass_row
 from visilab.app.window import KEYS, handle_key, hud_lines
+from visilab.renderer.annotate import overlay_stencil
 from visilab.renderer.camera import preset_camera
 from visilab.renderer.passes import TECHNIQUES, frame_passes
 
@@ -73,9 +74,22 @@ def test_passes_table_names_the_stencil_operations():
     assert lit[4] == "test equal 0"
 
 
-def test_lab_renders_what_it_says(gl_context):
-    lab = RenderLab(size=(64, 48), precision=6, overlays={"stencil"})
-    image = lab.render(gl_context)
+def test_lab_renders_what_it_says(gl_context, renderers):
+    """The picture is the frame of the lab's state with the stencil heat map over it: the
+    room fills it, part of it (not all) is in shadow, darker than the lit part."""
+    lab = RenderLab(size=(64, 48), precision=6, overlays={"stencil"}, time=1.0)
+    try:
+        image = lab.render(gl_context)
+    finally:
+        lab.release()
+    frame = lab.last_frame
     assert image.shape == (48, 64, 3)
-    assert lab.last_frame.stencil is not None and lab.passes_table()[0][0] == "ambient"
-    lab.release()
+    geometry = frame.depth < 1
+    assert geometry.mean() > 0.9 and 0.05 < frame.shadow[geometry].mean() < 0.5
+    assert frame.color[geometry & ~frame.shadow].mean() > 2 * frame.color[frame.shadow].mean()
+    np.testing.assert_array_equal(image, overlay_stencil(frame.color, frame.stencil))
+    assert np.any(image[frame.stencil != 0] != frame.color[frame.stencil != 0])  # the heat map is drawn
+    state = lab._scene.at(lab.time, lab.light)
+    twin = renderers((64, 48)).render(state, preset_camera("overview", lab._scene, state), frame.options)
+    np.testing.assert_array_equal(frame.color, twin.color)
+    assert lab.passes_table()[0][0] == "ambient"

@@ -1,6 +1,6 @@
 """The built-in default: library rendered and both models trained once into the cache,
 loaded afterwards, rebuilt after an interrupted build; train/evaluate use it without data."""
-import inspect
+import functools
 
 import pytest
 
@@ -50,11 +50,9 @@ def test_an_interrupted_build_is_never_loaded_and_is_rebuilt(tiny_default, monke
 
 def test_a_changed_library_default_rebuilds_the_study(tiny_default, monkeypatch):
     study_module.ensure_default_study()
-    # As if a release changed the keypoint budget: the cached models are no longer the default.
-    names = list(inspect.signature(FabMapLocalizer).parameters)
-    defaults = list(FabMapLocalizer.__init__.__defaults__)
-    defaults[names.index("max_features") - (len(names) - len(defaults))] = 123
-    monkeypatch.setattr(FabMapLocalizer.__init__, "__defaults__", tuple(defaults))
+    # As if a release changed the keypoint budget, which the study's training does not
+    # name: the localizers it makes now default to another one.
+    monkeypatch.setattr(study_module, "FabMapLocalizer", functools.partial(FabMapLocalizer, max_features=123))
     study, _ = study_module.ensure_default_study()
     assert all(r.localizer.extractor.max_features == 123 for r in study.methods.values())
 

@@ -6,19 +6,15 @@ from visilab.renderer.camera import preset_camera
 from visilab.renderer.compare import DISAGREE_RGB, compare, compose_comparison
 from visilab.renderer.files import read_png
 from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import RenderOptions
 
 
-def test_compare_marks_exactly_where_the_masks_differ(gl_context):
-    renderer = ShadowRenderer(gl_context, (160, 120))
+def test_compare_marks_exactly_where_the_masks_differ(renderer):
     scene = Scene(16)
     state = scene.at(2.5)
     camera = preset_camera("overview", scene, state)
-    try:
-        fine = compare(renderer, state, camera, RenderOptions("auto"))
-        coarse = compare(renderer, state, camera, RenderOptions("auto", shadowmap_size=16, pcf=1))
-    finally:
-        renderer.release()
+    fine = compare(renderer, state, camera, RenderOptions("auto"))
+    coarse = compare(renderer, state, camera, RenderOptions("auto", shadowmap_size=16, pcf=1))
     assert fine.volumes.technique == "auto" and fine.shadow_map.technique == "shadowmap"
     np.testing.assert_array_equal(fine.disagree, (fine.volumes.shadow != fine.shadow_map.shadow) & (fine.volumes.depth < 1))
     assert fine.disagreement < 0.01 < coarse.disagreement

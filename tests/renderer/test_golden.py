@@ -7,18 +7,16 @@ with ``pytest tests/renderer/test_golden.py --regen-golden`` after checking them
 """
 from pathlib import Path
 
-import numpy as np
 import pytest
+from render_helpers import assert_image_close
 
 from visilab.renderer.annotate import compose
 from visilab.renderer.camera import preset_camera
 from visilab.renderer.files import read_png, write_png
 from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import RenderOptions
 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
-MAX_MEAN_DIFFERENCE = 1.0  # grey levels, over all pixels and channels
-MAX_CHANGED_SHARE = 0.002  # pixels whose largest channel difference exceeds 24 levels
 
 CASES = {
     "overview_zfail_overlays": (1.0, "overview", RenderOptions("zfail", overlays=frozenset({"stencil", "silhouettes", "volumes"}))),
@@ -31,30 +29,16 @@ CASES = {
 }
 
 
-@pytest.fixture(scope="module")
-def renderer(gl_context):
-    renderer = ShadowRenderer(gl_context, (200, 150))
-    yield renderer
-    renderer.release()
-
-
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_frame_matches_its_golden_image(renderer, regen_golden, name):
+def test_frame_matches_its_golden_image(renderers, regen_golden, name):
     t, preset, options = CASES[name]
     scene = Scene(24)
     state = scene.at(t)
-    frame = renderer.render(state, preset_camera(preset, scene, state), options)
+    frame = renderers((200, 150)).render(state, preset_camera(preset, scene, state), options)
     actual = compose(frame, options.overlays, info=False)
     golden_path = GOLDEN / f"{name}.png"
     if regen_golden or not golden_path.exists():
         write_png(golden_path, actual)
         if not regen_golden:
             pytest.fail(f"{golden_path} did not exist and was written; check it and commit it")
-    golden = read_png(golden_path)
-    difference = np.abs(actual.astype(int) - golden.astype(int))
-    mean, changed = difference.mean(), np.mean(difference.max(axis=2) > 24)
-    if mean > MAX_MEAN_DIFFERENCE or changed > MAX_CHANGED_SHARE:
-        write_png(GOLDEN / f"{name}.actual.png", actual)
-        write_png(GOLDEN / f"{name}.diff.png", np.clip(difference * 4, 0, 255).astype(np.uint8))
-        pytest.fail(f"{name}: mean difference {mean:.2f} (max {MAX_MEAN_DIFFERENCE}), {changed:.2%} of pixels changed "
-                    f"(max {MAX_CHANGED_SHARE:.1%}); see {name}.actual.png and {name}.diff.png in {GOLDEN}")
+    assert_image_close(actual, read_png(golden_path), name, failures=GOLDEN)

@@ -5,11 +5,9 @@ import pytest
 from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.connectivity import build_connectivity
 from visilab.renderer.mesh import box, torus, welded_triangles
-from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import RenderOptions
 from visilab.renderer.shadow_volume import adjacency_indices
 
-SIZE = (160, 120)
 LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
 
 
@@ -37,13 +35,6 @@ def test_an_open_edge_gets_the_triangle_itself_turned_over():
     assert len(open_f) == 4
     for f, k in zip(open_f, open_k):
         assert adjacency[f, 2 * k + 1] == open_box[f, (k + 2) % 3]
-
-
-@pytest.fixture(scope="module")
-def lab(gl_context):
-    renderer = ShadowRenderer(gl_context, SIZE)
-    yield Scene(16), renderer
-    renderer.release()
 
 
 # Not bit-exact: the CPU builds the volume vertices in float64 and rounds them once,

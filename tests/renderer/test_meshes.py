@@ -1,6 +1,7 @@
 """Any mesh: the OBJ reader, the lab's own meshes, and their shadows against the ray cast."""
 import numpy as np
 import pytest
+from render_helpers import agreement as shadow_agreement
 
 from visilab import assets
 from visilab.app.cli import main
@@ -8,9 +9,9 @@ from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.connectivity import build_connectivity, close_two_sided, half_edges
 from visilab.renderer.mesh import open_box
 from visilab.renderer.obj import load_obj, parse_obj, write_obj
-from visilab.renderer.raycast import boundary_mask, shadowed, unproject
+from visilab.renderer.raycast import shadowed
 from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import RenderOptions
 
 MESHES = {name: assets.path(f"meshes/{name}.obj") for name in ("house", "knot", "open_box")}
 LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
@@ -97,19 +98,8 @@ def test_two_sided_closing_pairs_every_half_edge_with_an_equal_edge():
 
 
 # -- shadows of any mesh ---------------------------------------------------------------
-@pytest.fixture(scope="module")
-def renderer(gl_context):
-    renderer = ShadowRenderer(gl_context, (160, 120))
-    yield renderer
-    renderer.release()
-
-
 def agreement(frame) -> float:
-    geometry = frame.depth < 1.0
-    truth = np.zeros_like(geometry)
-    truth[geometry] = shadowed(unproject(frame.depth, frame.view, frame.proj)[geometry], frame.light, frame.occluders)
-    judged = geometry & ~boundary_mask(frame.shadow)
-    return float(np.mean(truth[judged] == frame.shadow[judged]))
+    return shadow_agreement(frame, min_judged=None)
 
 
 def scene_of(name, single_sided=False):

@@ -1,4 +1,6 @@
 """The benchmark's report has what the README and later checks read from it."""
+import re
+
 from visilab.renderer import bench
 from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
 
@@ -36,10 +38,33 @@ def test_table_reports_the_targets():
                    shadowmap={"size": 1024, "pcf": 3}, frame_ms_shadowmap={"256/pcf3": 2.5},
                    ratios_shadowmap={"256/pcf3": 1.25})
     text = bench.table(results)
+    frames = parse_table(text, ["technique", "frame ms", "x none", "volumes ms", "gpu vol. ms", "x none", "fill px", "x screen"])
+    assert list(frames) == ["none", "zpass", "zfail", "auto", "shadowmap"]
+    assert frames["zfail"] == ["6.00", "3.00", "1.00", "5.00", "2.50", "960,000", "2.00"]
+    assert frames["auto"] == ["7.00", "3.50", "1.00", "6.00", "3.00", "480,000", "1.00"]
+    assert frames["shadowmap"] == ["3.00", "1.50", "", "", "", "", ""]
+    assert parse_table(text, ["shadow map", "frame ms", "x none"]) == {"256/pcf3": ["2.50", "1.25"]}
+    assert parse_table(text, ["triangles", "hashing s", "pairwise s"]) == {"1058": ["0.001", "0.010"],
+                                                                            "1002528": ["2.500", "skipped"]}
     assert "shadowmap <= 2x none: 1.50x ok" in text
     assert "CPU numpy 1.50 ms, GPU geometry shader 0.50 ms" in text
-    assert "960,000      2.00" in text
-    assert "256/pcf3            2.50    1.25" in text
     assert "zfail <= 4x none: 3.00x ok" in text
     assert "auto <= zfail: 3.50x vs 3.00x MISSED" in text
     assert "1,002,528 triangles <= 2 s: 2.500 s MISSED" in text
+
+
+def parse_table(text: str, header: list[str]) -> dict[str, list[str]]:
+    """The rows under the line whose column names are ``header``, as {first cell: other
+    cells}, up to the next blank line; each column ends where its header name ends."""
+    lines = text.splitlines()
+    names = [[m for m in re.finditer(r"\S+(?: \S+)*", line)] for line in lines]
+    at = next(i for i, found in enumerate(names) if [m.group() for m in found] == header)
+    ends = [m.end() for m in names[at]]
+    rows = {}
+    for line in lines[at + 1:]:
+        if not line.strip():
+            break
+        assert not line[ends[-1]:].strip(), f"a cell past the last column: {line!r}"
+        cells = [line[start:end].strip() for start, end in zip([0, *ends[:-1]], ends)]
+        rows[cells[0]] = cells[1:]
+    return rows

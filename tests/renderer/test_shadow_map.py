@@ -2,6 +2,8 @@
 rays cast to the light on the CPU, and the classic failures made visible."""
 import numpy as np
 import pytest
+from render_helpers import agreement as shadow_agreement
+from render_helpers import shadow_verdicts
 
 from visilab import assets
 from visilab.app.cli import main
@@ -10,12 +12,11 @@ from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.dump import load_dump
 from visilab.renderer.obj import load_obj
 from visilab.renderer.passes import frame_passes
-from visilab.renderer.raycast import boundary_mask, shadowed, unproject
+from visilab.renderer.raycast import unproject
 from visilab.renderer.scene import ROOM_LOWER, ROOM_UPPER, Scene
 from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
 from visilab.renderer.techniques import map_front_faces_only
 
-SIZE = (160, 120)
 PRECISION = 16
 LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
 HIGH = Camera(eye=(-6.0, 7.5, -5.0), target=(0.0, 2.0, 0.0))
@@ -114,26 +115,9 @@ def test_bad_map_settings_are_refused():
 
 
 # -- the map against the ray cast ------------------------------------------------------
-@pytest.fixture(scope="module")
-def lab(gl_context):
-    renderer = ShadowRenderer(gl_context, SIZE)
-    yield Scene(PRECISION), renderer
-    renderer.release()
-
-
-def verdicts(frame):
-    """(map shadow, ray-cast truth, judged) over the geometry pixels of a frame."""
-    geometry = frame.depth < 1.0
-    truth = np.zeros_like(geometry)
-    truth[geometry] = shadowed(unproject(frame.depth, frame.view, frame.proj)[geometry], frame.light, frame.occluders)
-    return frame.shadow, truth, geometry
-
-
 def agreement(frame) -> float:
-    shadow, truth, geometry = verdicts(frame)
-    judged = geometry & ~boundary_mask(shadow) & ~boundary_mask(truth)
-    assert judged.mean() > 0.7
-    return float(np.mean(truth[judged] == shadow[judged]))
+    """Off both the map's and the ray cast's shadow boundaries (see below)."""
+    return shadow_agreement(frame, off_truth_edges=True, min_judged=0.7)
 
 
 def render(lab, t, camera, **options):
@@ -158,7 +142,7 @@ def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
     With the room in the map the floor and walls show it; by default only the casters
     are in the map, and the acne is on the tori alone."""
     def false_shadow(frame, where=None):
-        shadow, truth, geometry = verdicts(frame)
+        shadow, truth, geometry = shadow_verdicts(frame)
         judged = geometry & ~truth & (True if where is None else where)
         return np.mean(shadow[judged])
     assert false_shadow(render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1, map_room=True)) > 0.05
@@ -173,7 +157,7 @@ def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
 
 def test_too_much_bias_detaches_the_shadows_peter_panning(lab):
     def missed_shadow(frame):
-        shadow, truth, geometry = verdicts(frame)
+        shadow, truth, geometry = shadow_verdicts(frame)
         return np.mean(~shadow[geometry & truth])
     assert missed_shadow(render(lab, 2.5, LOW)) < 0.03
     assert missed_shadow(render(lab, 2.5, LOW, bias=0.6)) > 0.1
@@ -193,30 +177,22 @@ def test_shadowmap_dump_keeps_the_contract(tmp_path, gl_context):
     fields = load_dump(dump)
     assert (fields["technique"], fields["caps"]) == ("shadowmap", False)
     assert not fields["stencil"].any()  # the map's verdict is in `shadow`, not in the stencil
-    geometry = fields["depth"] < 1
-    truth = shadowed(unproject(fields["depth"], fields["view"], fields["proj"])[geometry], fields["light"],
-                     fields["occluders"])
-    shadow = fields["shadow"][geometry]
-    judged = ~boundary_mask(fields["shadow"])[geometry]
-    assert np.mean(truth[judged] == shadow[judged]) >= 0.99
+    assert shadow_agreement(fields, min_judged=None) >= 0.99
 
 
 @pytest.mark.parametrize("mesh", ["tori", "open_box"])
-def test_culling_back_faces_leaves_the_map_as_it_was(ctx, monkeypatch, mesh):
+def test_culling_back_faces_leaves_the_map_as_it_was(ctx, renderers, monkeypatch, mesh):
     """From outside a closed caster (or a two-sided shell) the light meets a front face
     first: the map drawn without back faces is the map drawn with them."""
     scene = Scene(PRECISION) if mesh == "tori" else Scene(PRECISION, load_obj(assets.path(f"meshes/{mesh}.obj")))
     state = scene.at(2.5)
     assert map_front_faces_only(state)
-    renderer = ShadowRenderer(ctx, (64, 48))
-    try:
-        maps = []
-        for front_only in (True, False):
-            monkeypatch.setattr(techniques, "map_front_faces_only", lambda state, value=front_only: value)
-            renderer.render(state, preset_camera("overview", scene, state), RenderOptions("shadowmap"), read="none")
-            maps.append(renderer.shadow_map.read())
-    finally:
-        renderer.release()
+    renderer, maps = renderers((64, 48)), []
+    for front_only in (True, False):
+        monkeypatch.setattr(techniques, "map_front_faces_only", lambda state, value=front_only: value)
+        frame = renderer.render(state, preset_camera("overview", scene, state), RenderOptions("shadowmap"), read="none")
+        assert {p.cull for p in frame.passes if p.draws == "shadowmap_face"} == {"back" if front_only else "none"}
+        maps.append(renderer.shadow_map.read())
     culled, both = maps
     seen = both < cube_faces.NOTHING
     assert np.array_equal(culled < cube_faces.NOTHING, seen)
@@ -231,17 +207,22 @@ def test_open_casters_and_a_light_inside_one_keep_both_sides_in_the_map():
     assert not map_front_faces_only(inside)
 
 
-def test_changing_the_map_settings_between_frames_leaves_no_gl_error(ctx):
-    """The GUI changes the size and kernel live: the map is reallocated, programs made per kernel."""
-    renderer = ShadowRenderer(ctx, (64, 48))
+def test_changing_the_map_settings_between_frames_gives_each_setting_its_own_frame(ctx, renderers):
+    """The GUI changes the size and kernel live: the map is reallocated and a program made
+    per kernel, and each frame is the one a renderer new to that setting draws."""
+    live = renderers((64, 48))
     scene = Scene(8)
     state = scene.at(0.5)
     camera = preset_camera("overview", scene, state)
-    try:
-        masks = [renderer.render(state, camera, RenderOptions("shadowmap", shadowmap_size=size, pcf=pcf)).shadow
-                 for size, pcf in ((64, 1), (256, 5), (64, 1), (128, 7), (256, 3))]
-        renderer.render(state, camera, RenderOptions("zfail", volumes="gpu"))
-    finally:
-        renderer.release()
-    assert np.array_equal(masks[0], masks[2])  # the same settings give the same verdict after a resize
-    assert renderer.shadow_map is not None
+    settings = ((64, 1), (256, 5), (64, 1), (128, 7), (256, 3))
+    frames = [live.render(state, camera, RenderOptions("shadowmap", shadowmap_size=size, pcf=pcf)) for size, pcf in settings]
+    live.render(state, camera, RenderOptions("zfail", volumes="gpu"))
+    assert live.shadow_map.size == 256  # the volumes frame left the last map alone
+    for (size, pcf), frame in zip(settings, frames):
+        fresh = ShadowRenderer(ctx, (64, 48))
+        try:
+            expected = fresh.render(state, camera, RenderOptions("shadowmap", shadowmap_size=size, pcf=pcf))
+        finally:
+            fresh.release()
+        assert np.array_equal(frame.shadow, expected.shadow) and np.array_equal(frame.color, expected.color)
+    assert len({frame.light_share.tobytes() for frame in frames}) == 4  # each setting its own verdict; 1 and 3 alike

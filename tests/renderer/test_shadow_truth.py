@@ -1,40 +1,18 @@
 """The test that matters: the stencil's shadow against rays cast to the light on the CPU."""
 import numpy as np
 import pytest
+from render_helpers import agreement
 
 from visilab.app.cli import main
 from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.dump import load_dump
-from visilab.renderer.raycast import boundary_mask, shadowed, unproject
-from visilab.renderer.scene import Scene
-from visilab.renderer.shadow_renderer import RenderOptions, ShadowRenderer
+from visilab.renderer.raycast import shadowed
+from visilab.renderer.shadow_renderer import RenderOptions
 
-SIZE = (160, 120)
-PRECISION = 16
 TIMES = (0.0, 2.5, 7.0)
 # Low: near the floor, in some shadow at some times. High: above the tori, never in shadow.
 EXTRA_CAMERAS = {"low": Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0)),
                  "high": Camera(eye=(-6.0, 7.5, -5.0), target=(0.0, 2.0, 0.0))}
-
-
-def agreement(frame_or_dump) -> float:
-    """Share of geometry pixels, one pixel or more away from a shadow boundary, where the
-    GL's shadow equals the CPU ray cast."""
-    get = frame_or_dump.__getitem__ if isinstance(frame_or_dump, dict) else frame_or_dump.__getattribute__
-    depth, shadow = get("depth"), get("shadow")
-    geometry = depth < 1.0
-    truth = np.zeros_like(geometry)
-    truth[geometry] = shadowed(unproject(depth, get("view"), get("proj"))[geometry], get("light"), get("occluders"))
-    judged = geometry & ~boundary_mask(shadow)
-    assert judged.mean() > 0.8, "too few pixels judged for the test to mean anything"
-    return float(np.mean(truth[judged] == shadow[judged]))
-
-
-@pytest.fixture(scope="module")
-def lab(gl_context):
-    renderer = ShadowRenderer(gl_context, SIZE)
-    yield Scene(PRECISION), renderer
-    renderer.release()
 
 
 def render(lab, t, camera_name, technique, caps=True):

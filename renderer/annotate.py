@@ -40,6 +40,24 @@ def overlay_stencil(color: np.ndarray, stencil: np.ndarray, opacity: float = 0.6
     return out
 
 
+def stencil_image(stencil: np.ndarray) -> np.ndarray:
+    """The stencil alone as the heat map (count 0 black) with its legend, (H, W, 3) uint8."""
+    out = heat_colors(stencil)
+    _draw_legend(out)
+    return out
+
+
+def depth_image(depth: np.ndarray) -> np.ndarray:
+    """Window depth as grey, (H, W, 3) uint8: near white, far dark, stretched over what
+    was drawn (depth < 1); nothing drawn (the cleared 1.0) is black."""
+    drawn = depth < 1.0
+    grey = np.zeros(depth.shape)
+    if drawn.any():
+        low, high = float(depth[drawn].min()), float(depth[drawn].max())
+        grey[drawn] = 255 - 195 * (depth[drawn] - low) / max(high - low, 1e-9)
+    return np.repeat(grey.astype(np.uint8)[..., None], 3, axis=2)
+
+
 def _draw_legend(image: np.ndarray) -> None:
     height, width = image.shape[:2]
     scale = max(0.28, min(width, height) / 1400)

@@ -11,6 +11,7 @@ kinds of pass; this module runs the list and reads the frame back.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import moderngl
@@ -132,9 +133,12 @@ class ShadowRenderer:
 
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
-               read: str = "all") -> Frame:
+               read: str = "all", after_pass: Callable[[Pass], None] | None = None) -> Frame:
         """Render one frame and read back ``all`` buffers, the ``color`` only, or ``none``
-        (the benchmark: the GPU work is finished but nothing is copied back)."""
+        (the benchmark: the GPU work is finished but nothing is copied back).
+
+        ``after_pass(pass)`` is called after each pass is drawn, the frame's buffers as that
+        pass left them (``visilab.renderer.steps`` reads them there)."""
         started = time.perf_counter()
         # The GUI's or another lab's framebuffer is given back at the end (ModernGL's scopes
         # restore whatever was bound last, so it must never be ours once we are gone).
@@ -163,6 +167,8 @@ class ShadowRenderer:
             if state_pass.target == Target.FRAME:  # a shadow-map face aims the map at its tile first
                 gl_stencil.apply(self.ctx, self.target.fbo, state_pass)
             drawers[state_pass.draws](state_pass, work)
+            if after_pass is not None:
+                after_pass(state_pass)
         gl_stencil.reset(self.ctx)
 
         # No pass after the volumes writes depth or stencil, so both read back as the
@@ -173,8 +179,7 @@ class ShadowRenderer:
         else:
             color, light_share = technique.read_color(self.target)
         if read == "all":
-            depth = np.flipud(self.target.read_depth())
-            stencil = np.flipud(self.target.read_stencil())
+            depth, stencil = self.read_depth_stencil()
         shadow_map = technique.shadow_map_image(work)
         caller_framebuffer.use()
         frame_ms = (time.perf_counter() - started) * 1e3
@@ -187,6 +192,10 @@ class ShadowRenderer:
                      caps=any(gets_caps(method, options.caps) for method in work.methods.values()),
                      passes=passes, stats=stats, volumes=work.volumes, shadow_map=shadow_map, options=options,
                      light_share=light_share, mesh_health=state.mesh_health)
+
+    def read_depth_stencil(self) -> tuple[np.ndarray, np.ndarray]:
+        """The depth (float32 window depth) and stencil (uint8) buffers as they stand, top row first."""
+        return np.flipud(self.target.read_depth()), np.flipud(self.target.read_stencil())
 
     # -- what every technique draws alike -----------------------------------------------------
     def _draw_silhouettes(self, state_pass: Pass, work: FrameWork) -> None:

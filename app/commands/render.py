@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from visilab.app.commands import arguments
+from visilab.app.commands import arguments, render_instruments
 from visilab.renderer.camera import PRESETS
 from visilab.renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, VOLUME_BUILDERS, Overlay, RenderOptions, Technique, VolumeBuilder
 
@@ -72,6 +72,7 @@ def register(commands) -> None:
     parser.add_argument("--compare", action="store_true",
                         help="shadow volumes (the --technique, z-fail if it is not one) beside the shadow map, "
                              "disagreements in magenta; the PNG is twice as wide")
+    render_instruments.add_arguments(parser)
     parser.set_defaults(run=run)
 
 
@@ -104,9 +105,14 @@ def run(args) -> int:
 
     if args.compare and args.dump:
         raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
+    render_instruments.check(args)
     _, state, camera = scene_and_camera(args)
     options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
+    if args.split:
+        render_instruments.run_split(args, renderer, state, camera, options)
+        renderer.release()
+        return 0
     if args.compare:
         from visilab.renderer.compare import compare, compose_comparison
 
@@ -115,7 +121,10 @@ def run(args) -> int:
         print(f"shadow volumes and shadow map disagree on {comparison.disagreement:.2%} of the geometry pixels")
         renderer.release()
         return 0
-    frame = renderer.render(state, camera, options)
+    if args.passes:
+        frame = render_instruments.render_with_passes(args, renderer, state, camera, options)
+    else:
+        frame = renderer.render(state, camera, options)
     image = compose(frame, args.overlay, info=args.info)
     write_png(args.out, image)
     if args.dump:

@@ -8,6 +8,7 @@ tests check them without a GL context. Every field is checked when a pass is mad
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 from visilab.renderer.options import COUNTING_METHODS, TECHNIQUES, VOLUME_TECHNIQUES, Choice, Overlay, Technique
@@ -218,7 +219,14 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
     (``{"zpass"}``, ``{"zfail"}`` or both for ``auto``); ``map_room`` and
     ``map_front_faces_only`` are :func:`shadow_map_passes`'.
     """
-    technique = Technique.check(technique, "technique")
+    return list(_frame_passes(Technique.check(technique, "technique"), frozenset(methods_used), frozenset(overlays),
+                              depth_clamp, map_room, map_front_faces_only))
+
+
+@functools.lru_cache(maxsize=256)
+def _frame_passes(technique: Technique, methods_used: frozenset, overlays: frozenset, depth_clamp: bool, map_room: bool,
+                  map_front_faces_only: bool) -> tuple[Pass, ...]:
+    # Made once per combination: checking each pass costs ~0.2 ms a frame otherwise.
     if technique == Technique.NONE:
         passes = [Pass("lit scene", Draws.SCENE, "draw the scene fully lit, no shadows")]
     elif technique == Technique.SHADOWMAP:
@@ -238,7 +246,7 @@ def frame_passes(technique: str, methods_used: set[str], overlays: frozenset[str
         passes.append(Pass("silhouettes", Draws.SILHOUETTES, "draw the silhouette edges the volumes are extruded from",
                            depth_write=False, depth_func=DepthFunc.LEQUAL, shading=Shading.FLAT))
     passes.append(Pass("light", Draws.LIGHT, "mark the point light", depth_write=False, shading=Shading.FLAT))
-    return passes
+    return tuple(passes)
 
 
 def shadow_map_passes(map_room: bool = False, front_faces_only: bool = False) -> list[Pass]:

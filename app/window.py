@@ -19,7 +19,7 @@ from visilab.app.render_lab import RenderLab
 from visilab.renderer.annotate import compose, draw_info, line_height
 from visilab.renderer.context import create_context, set_shared_context
 from visilab.renderer.gl_stencil import read_screen
-from visilab.renderer.passes import TECHNIQUES
+from visilab.renderer.options import TECHNIQUES, Overlay
 
 KEYS = (
     ("T", "technique"), ("C", "caps"), ("S", "silhouettes"), ("V", "volumes"), ("H", "stencil heat map"),
@@ -35,9 +35,9 @@ def handle_key(lab: RenderLab, key: str) -> bool:
     actions = {
         "t": lambda: lab.set_technique(TECHNIQUES[(TECHNIQUES.index(lab.technique) + 1) % len(TECHNIQUES)]),
         "c": lambda: setattr(lab, "caps", not lab.caps),
-        "s": lambda: lab.toggle_overlay("silhouettes", "silhouettes" not in lab.overlays),
-        "v": lambda: lab.toggle_overlay("volumes", "volumes" not in lab.overlays),
-        "h": lambda: lab.toggle_overlay("stencil", "stencil" not in lab.overlays),
+        "s": lambda: lab.toggle_overlay(Overlay.SILHOUETTES, Overlay.SILHOUETTES not in lab.overlays),
+        "v": lambda: lab.toggle_overlay(Overlay.VOLUMES, Overlay.VOLUMES not in lab.overlays),
+        "h": lambda: lab.toggle_overlay(Overlay.STENCIL, Overlay.STENCIL not in lab.overlays),
         "space": lambda: setattr(lab, "paused", not lab.paused),
         "n": lab.step,
         "up": lambda: lab.move_light(0.25),
@@ -153,8 +153,8 @@ class Window:
         width, height = self.lab.size
         screen = self.ctx.screen
         # The heat map is drawn from the stencil, read back; a picture to save or record is read back too.
-        if "stencil" in self.lab.overlays or self.recorder.recording or self._save_next:
-            read = "all" if "stencil" in self.lab.overlays else "color"
+        if Overlay.STENCIL in self.lab.overlays or self.recorder.recording or self._save_next:
+            read = "all" if Overlay.STENCIL in self.lab.overlays else "color"
             image = compose(self.lab.render_frame(self.ctx, read=read), self.lab.overlays, info=False)
             self.recorder.add(image, dt)
             if self._save_next:

@@ -4,11 +4,10 @@ from __future__ import annotations
 import argparse
 import os
 
-from visilab.app.commands import arguments
+from visilab.app.commands import arguments, render_instruments
 from visilab.renderer import cube_faces
 from visilab.renderer.camera import PRESETS
-from visilab.renderer.passes import TECHNIQUES
-from visilab.renderer.shadow_renderer import OVERLAYS, PCF_KERNELS, RenderOptions
+from visilab.renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, VOLUME_BUILDERS, Overlay, RenderOptions, Technique, VolumeBuilder
 
 # 2 * 1024^2 triangles a torus, 8.4 million in the scene: 14 s and 3.5 GB for one frame on a
 # 2-core llvmpipe machine; 2048 would need about four times that.
@@ -25,16 +24,16 @@ def precision(text: str) -> int:
 
 
 def overlay_list(text: str) -> frozenset:
-    names = frozenset(part.strip() for part in text.split(",") if part.strip())
-    unknown = names - set(OVERLAYS)
-    if unknown:
-        raise argparse.ArgumentTypeError(f"unknown overlay {sorted(unknown)[0]!r}: use {', '.join(OVERLAYS)}")
-    return names
+    names = sorted(part.strip() for part in text.split(",") if part.strip())
+    try:
+        return frozenset(Overlay.check(name, "overlay") for name in names)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     """The options that choose what is rendered (shared with the benchmark and the window)."""
-    parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="how shadows are counted (default zfail)")
+    parser.add_argument("--technique", choices=TECHNIQUES, default=Technique.ZFAIL, help="how shadows are counted (default zfail)")
     parser.add_argument("--no-caps", dest="caps", action="store_false", help="leave the volumes open (z-fail then fails)")
     parser.add_argument("--depth-clamp", action="store_true", help="clamp the volumes' far ends instead of an infinite far plane")
     parser.add_argument("--time", type=arguments.finite_float, default=0.0, metavar="T", help="animation time in seconds")
@@ -50,7 +49,7 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="keep an open mesh as it is: its volumes are then open and z-fail miscounts")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
-    parser.add_argument("--volumes", choices=("cpu", "gpu"), default="cpu",
+    parser.add_argument("--volumes", choices=VOLUME_BUILDERS, default=VolumeBuilder.CPU,
                         help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
     defaults = RenderOptions()
@@ -88,6 +87,7 @@ def register(commands) -> None:
     parser.add_argument("--compare", action="store_true",
                         help="shadow volumes (the --technique, z-fail if it is not one) beside the shadow map, "
                              "disagreements in magenta; the PNG is twice as wide")
+    render_instruments.add_arguments(parser)
     parser.set_defaults(run=run)
 
 
@@ -130,9 +130,14 @@ def run(args) -> int:
     if args.compare and args.dump:
         raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
     check_outputs(args)
+    render_instruments.check(args)
     _, state, camera = scene_and_camera(args)
     options = render_options(args)
     renderer = ShadowRenderer(shared_context(), args.size)
+    if args.split:
+        render_instruments.run_split(args, renderer, state, camera, options)
+        renderer.release()
+        return 0
     if args.compare:
         from visilab.renderer.compare import compare, compose_comparison
 
@@ -141,7 +146,10 @@ def run(args) -> int:
         print(f"shadow volumes and shadow map disagree on {comparison.disagreement:.2%} of the geometry pixels")
         renderer.release()
         return 0
-    frame = renderer.render(state, camera, options)
+    if args.passes:
+        frame = render_instruments.render_with_passes(args, renderer, state, camera, options)
+    else:
+        frame = renderer.render(state, camera, options)
     image = compose(frame, args.overlay, info=args.info)
     write_png(args.out, image)
     if args.dump:

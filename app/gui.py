@@ -18,19 +18,24 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
+from visilab.app.capture import picture_path
 from visilab.app.describe import describe_window
 from visilab.app.errors import CliError
+from visilab.app.help_text import LESSON_HELP
+from visilab.app.lesson_state import apply_localize, apply_render, current_lesson
+from visilab.app.lessons import Lesson, LessonError, load_lesson, save_lesson
 from visilab.app.localize_lab import LocalizeLab
 from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
 from visilab.app.render_panel import RenderPanel
-from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded
+from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded, with_help
 from visilab.files import write_bytes
 from visilab.renderer.context import create_context, set_shared_context
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 SCREENSHOT_SUFFIXES = (".png", ".jpg", ".jpeg")
 ERROR_COLOUR = (255, 90, 90)
+LESSON_COLOUR = (255, 220, 120)
 PANEL_GAP = 12
 DESCRIBE_AFTER_FRAMES = 3  # items have their places once a frame or two laid them out
 WAITING_FRAME_S = 0.05  # while the localisation lab trains: no frames flat out
@@ -49,6 +54,7 @@ class GuiOptions:
     localize_tab: str = "step"  # the localisation panel's tab shown first: step or evaluation
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
     describe: str | None = None  # a JSON file kept up to date with every widget's place on screen
+    lesson: str | None = None  # a shipped lesson's name or a lesson file: both labs' state to open with
     technique: str = "zfail"  # the rendering lab's first technique
     overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
 
@@ -75,6 +81,11 @@ def check_display() -> Callable[[], None]:
 
 def run(options: GuiOptions) -> int:
     started = time.perf_counter()
+    if options.lesson:
+        try:
+            load_lesson(options.lesson)  # a bad lesson is one line, before any window opens
+        except LessonError as exc:
+            raise CliError(str(exc)) from None
     if options.screenshot and Path(options.screenshot).suffix.lower() not in SCREENSHOT_SUFFIXES:
         raise CliError(f"{options.screenshot}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)")
     close_check = check_display()
@@ -116,6 +127,7 @@ class StudyApp:
         set_shared_context(self.ctx)
         dpg.set_global_font_scale(options.font_scale)
         self.step = SCREENSHOT_STEP if options.screenshot else None
+        self.lesson: Lesson | None = None
         self.first_frame_s = self.first_frame_at = None
         self._last = time.perf_counter()
         self._resize_pending = False
@@ -135,6 +147,9 @@ class StudyApp:
         self.render_panel = self.localize_panel = None
         with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
             with dpg.group(horizontal=True) as self.banner:
+                with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
+                          "save_lesson", LESSON_HELP)
+                self.lesson_text = dpg.add_text("", color=LESSON_COLOUR)
                 self.error_text = dpg.add_text("", color=ERROR_COLOUR)
                 self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
                                                                                       lambda _: ERRORS.clear()))
@@ -156,9 +171,37 @@ class StudyApp:
                         lab.play_rate = options.play_rate
                     self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale)
                     self.localize_panel.show_tab(options.localize_tab)
-                    lab.load(options.data)
+                    if not options.lesson:  # a lesson names its own dataset
+                        lab.load(options.data)
         dpg.set_primary_window("main", True)
+        if options.lesson:
+            self.open_lesson(load_lesson(options.lesson))
         dpg.set_viewport_resize_callback(on("window resize", lambda _: setattr(self, "_resize_pending", True)))
+
+    # -- lessons ---------------------------------------------------------------------------
+    def open_lesson(self, lesson: Lesson) -> None:
+        """Both labs as the lesson left them; its title and what to look at in the banner."""
+        self.lesson = lesson
+        if self.render_panel:
+            apply_render(self.render_panel.lab, lesson.render)
+            self.render_panel.show_lab_state()
+        if self.localize_panel:
+            apply_localize(self.localize_panel.lab, lesson.localize)
+            self.localize_panel.show_tab(lesson.localize.tab)
+            self.localize_panel.show_lab_state()
+        dpg.set_value(self.lesson_text, f"{lesson.title}: {lesson.look_at}")
+
+    def save_lesson(self, path=None) -> Path:
+        """The current state of both labs as a lesson file (in the working folder unless ``path`` says)."""
+        title = self.lesson.title if self.lesson else "A saved view"
+        look_at = self.lesson.look_at if self.lesson else "What the labs showed when this lesson was saved."
+        tab = self.localize_panel.current_tab() if self.localize_panel else "step"
+        lesson = current_lesson(self.render_panel.lab if self.render_panel else None,
+                                self.localize_panel.lab if self.localize_panel else None, tab, title, look_at)
+        path = Path(path) if path else picture_path("lesson", ".json")
+        save_lesson(path, lesson)
+        dpg.set_value(self.lesson_text, f"saved {path}")
+        return path
 
     # -- one frame -------------------------------------------------------------------------
     def frame(self) -> None:

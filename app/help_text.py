@@ -83,3 +83,9 @@ LOCALIZE_HELP = {
                 "the place is not in the map. Right means within the tolerance of the query's true position (poses.csv)\n"
                 "or listed for it in matches.csv.",
 }
+
+LESSON_HELP = {
+    "save_lesson": "Save both labs as they are now (technique, camera, time, overlays, mesh; dataset, method,\n"
+                   "thresholds, query, tab) as a lesson file in the folder visilab was started from; open it again\n"
+                   "with visilab gui --lesson FILE. visilab lessons lists the shipped ones.",
+}

@@ -122,6 +122,8 @@ class LocalizeLab:
         self._main_thread_work = None
         self._views: dict[str, MethodView] = {}
         self.gist_distances: np.ndarray | None = None
+        self.pending_view = None  # a lesson's LocalizeState, applied when its study is in
+        self._model_theta_gist: float | None = None
 
     # -- loading -------------------------------------------------------------------------
     @property
@@ -191,7 +193,24 @@ class LocalizeLab:
         self._views, self.study = views, study
         self.theta_gist = float(study.methods["fabmap-star"].localizer.gist_threshold_)
         self.index = min(self.index, len(study.queries) - 1)
+        self._model_theta_gist = self.theta_gist
         self.gist_distances = consecutive_distances(study.map_gist)  # (M - 1,): between consecutive map frames
+
+    def theta_gist_changed(self) -> bool:
+        """Whether theta_GIST was moved from the one FAB-MAP* was trained with."""
+        return self.ready and self.theta_gist != self._model_theta_gist
+
+    def apply_pending_view(self) -> None:
+        """A lesson's method, thresholds and query, on the study now loaded (theta_GIST retrains FAB-MAP*)."""
+        view, self.pending_view = self.pending_view, None
+        if view is None or not self.ready:
+            return
+        self.method, self.theta_fabmap = view.method, view.theta_fabmap
+        self.index = int(np.clip(view.query, 0, len(self.study.queries) - 1))
+        if view.theta_gist is not None and abs(view.theta_gist - self._model_theta_gist) > 1e-9:
+            self.theta_gist = float(view.theta_gist)
+            self.pending_view = view  # the query again once FAB-MAP* is retrained
+            self.retrain()
 
     def wait(self, timeout: float | None = None) -> None:
         """Block until background work ends (tests and screenshot runs)."""
@@ -210,6 +229,8 @@ class LocalizeLab:
 
     def advance(self, seconds: float) -> None:
         """``seconds`` of "play": ``play_rate`` queries a second, stopping at the end."""
+        if self.pending_view is not None and self.ready and not self.busy:
+            self.apply_pending_view()  # a lesson's view, now that its study is in
         if not (self.playing and self.ready):
             self._play_clock = 0.0
             return

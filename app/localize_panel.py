@@ -71,7 +71,7 @@ class LocalizePanel:
                 self.method_radio = with_help(dpg.add_radio_button(
                     [METHOD_LABELS[m] for m in METHODS], horizontal=True, default_value=METHOD_LABELS[lab.method],
                     callback=on("method", self._on_method)), "method", LOCALIZE_HELP)
-                with_help(dpg.add_slider_float(label="theta_FABMAP", width=int(150 * font_scale),
+                self.theta_slider = with_help(dpg.add_slider_float(label="theta_FABMAP", width=int(150 * font_scale),
                                                default_value=lab.theta_fabmap, min_value=0.0, max_value=1.0,
                                                callback=on("theta_FABMAP", self._on_theta)), "theta_fabmap", LOCALIZE_HELP)
             with dpg.tab_bar() as self.tab_bar:
@@ -84,6 +84,11 @@ class LocalizePanel:
 
     def show_tab(self, name: str) -> None:
         dpg.set_value(self.tab_bar, self.tabs[name])
+
+    def show_lab_state(self) -> None:
+        """The method and theta_FABMAP controls show the lab's values (set from outside, by a lesson)."""
+        dpg.set_value(self.method_radio, METHOD_LABELS[self.lab.method])
+        dpg.set_value(self.theta_slider, self.lab.theta_fabmap)
 
     def current_tab(self) -> str:
         shown = dpg.get_value(self.tab_bar)

@@ -15,9 +15,10 @@ from visilab.renderer.annotate import compose
 from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.compare import compare, compose_comparison
 from visilab.renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
+from visilab.renderer.options import Overlay
 from visilab.renderer.passes import TECHNIQUES, Pass
 from visilab.renderer.scene import DEFAULT_LIGHT, Scene
-from visilab.renderer.shadow_renderer import OVERLAYS, Frame, RenderOptions, ShadowRenderer
+from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
 
@@ -63,6 +64,7 @@ class RenderLab:
     pcf: int = RenderOptions.pcf
     volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
     mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
+    map_room: bool = RenderOptions.map_room  # the shadow map holds the room too, not only the casters
     compare: bool = False  # shadow volumes and the shadow map side by side
     preset: str | None = "overview"  # None once the user has moved the camera
     orbit: Orbit | None = None
@@ -94,8 +96,7 @@ class RenderLab:
         self.technique = technique
 
     def toggle_overlay(self, name: str, on: bool) -> None:
-        if name not in OVERLAYS:
-            raise ValueError(f"unknown overlay {name!r}: use {', '.join(OVERLAYS)}")
+        name = Overlay.check(name, "overlay")
         (self.overlays.add if on else self.overlays.discard)(name)
 
     def set_precision(self, precision: int) -> None:
@@ -141,7 +142,8 @@ class RenderLab:
 
     def options(self) -> RenderOptions:
         return RenderOptions(self.technique, self.caps, frozenset(self.overlays), shadowmap_size=self.shadowmap_size,
-                             bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes)
+                             bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes,
+                             map_room=self.map_room)
 
     def render(self, ctx) -> np.ndarray:
         """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""

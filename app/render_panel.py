@@ -12,11 +12,11 @@ from visilab.app.help_text import RENDER_HELP
 from visilab.app.render_lab import RenderLab
 from visilab.app.widgets import TOOLTIP_DELAY, on, rgba_float, with_help
 from visilab.renderer.obj import SHIPPED_MESHES
-from visilab.renderer.passes import TECHNIQUES, VOLUME_TECHNIQUES
+from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
-OVERLAY_LABELS = {"silhouettes": "silhouettes", "volumes": "volumes", "stencil": "stencil counts",
-                  "shadowmap": "the shadow map"}
+OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes", Overlay.STENCIL: "stencil counts",
+                  Overlay.SHADOWMAP: "the shadow map"}
 CONTROLS_WIDTH = 250  # at font scale 1; the column scrolls instead of widening
 SLIDER_WIDTH = 120
 BELOW_PICTURE = 300  # room under the picture, side by side: counts, controls, passes (px at font scale 1)
@@ -151,14 +151,17 @@ class RenderPanel:
             self.pause_button = with_help(dpg.add_button(label="pause", callback=on("pause", lambda _: self._toggle_pause())),
                                           "pause", RENDER_HELP)
             with_help(dpg.add_button(label="step", callback=on("step", lambda _: lab.step())), "step", RENDER_HELP)
-        with_help(dpg.add_slider_float(label="speed", width=slider, default_value=lab.speed, min_value=0.0, max_value=3.0,
-                                       callback=on("speed", lambda v: setattr(lab, "speed", float(v)))), "speed", RENDER_HELP)
-        with_help(dpg.add_slider_float(label="light y", width=slider, default_value=float(lab.light[1]), min_value=0.5,
-                                       max_value=8.5, callback=on("light y", lambda v: lab.move_light(
-                                           position=[lab.light[0], float(v), lab.light[2]]))), "light", RENDER_HELP)
-        with_help(dpg.add_slider_int(label="precision", width=slider, default_value=lab.precision, min_value=3, max_value=96,
-                                     callback=on("precision", lambda v: lab.set_precision(int(v)))), "precision", RENDER_HELP)
-        with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=slider, default_value=lab.mesh,
+        self.controls["speed"] = with_help(dpg.add_slider_float(
+            label="speed", width=slider, default_value=lab.speed, min_value=0.0, max_value=3.0,
+            callback=on("speed", lambda v: setattr(lab, "speed", float(v)))), "speed", RENDER_HELP)
+        self.controls["light y"] = with_help(dpg.add_slider_float(
+            label="light y", width=slider, default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
+            callback=on("light y", lambda v: lab.move_light(position=[lab.light[0], float(v), lab.light[2]]))),
+            "light", RENDER_HELP)
+        self.controls["precision"] = with_help(dpg.add_slider_int(
+            label="precision", width=slider, default_value=lab.precision, min_value=3, max_value=96,
+            callback=on("precision", lambda v: lab.set_precision(int(v)))), "precision", RENDER_HELP)
+        self.controls["mesh"] = with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=slider, default_value=lab.mesh,
                                 callback=on("mesh", lambda v: lab.set_mesh(v))), "mesh", RENDER_HELP)
         dpg.add_separator()
         dpg.add_text("Camera")
@@ -183,6 +186,18 @@ class RenderPanel:
                     self.series = dpg.add_line_series([], [])
         with_help(plot_group, "frame_time", RENDER_HELP)
         dpg.pop_container_stack()
+
+    def show_lab_state(self) -> None:
+        """Every control shows the lab's value (after the lab was set from outside, by a lesson)."""
+        lab = self.lab
+        values = {"technique": TECHNIQUE_LABELS[lab.technique], "caps": lab.caps, "volumes": lab.volumes == "gpu",
+                  "compare": lab.compare, "texels": str(lab.shadowmap_size), "bias": lab.bias, "slope": lab.slope_bias,
+                  "pcf": str(lab.pcf), "speed": lab.speed, "light y": float(lab.light[1]), "precision": lab.precision,
+                  "mesh": lab.mesh}
+        values |= {f"show {name}": name in lab.overlays for name in OVERLAY_LABELS}
+        for name, value in values.items():
+            dpg.set_value(self.controls[name], value)
+        dpg.configure_item(self.pause_button, label="play" if lab.paused else "pause")
 
     def resize(self, size: tuple[int, int]) -> None:
         """Lay the panel out for a panel of ``size`` (the window was resized)."""

@@ -3,8 +3,7 @@ from __future__ import annotations
 
 from visilab.app.commands import arguments
 from visilab.app.commands.render import overlay_list
-from visilab.renderer.passes import TECHNIQUES
-from visilab.renderer.shadow_renderer import OVERLAYS
+from visilab.renderer.options import OVERLAYS, TECHNIQUES
 
 LABS = ("render", "localize")
 
@@ -28,6 +27,8 @@ def add_gui_arguments(parser) -> None:
     parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="the rendering lab's first technique")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"overlays shown from the start, comma-separated: {', '.join(OVERLAYS)}")
+    parser.add_argument("--lesson", metavar="NAME|FILE",
+                        help="open both labs as a lesson left them: a shipped lesson (visilab lessons) or a lesson file")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
                                                       "default: the built-in synthetic library")
 
@@ -47,4 +48,4 @@ def run(args) -> int:
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
                               localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
-                              overlays=tuple(sorted(args.overlay))))
+                              overlays=tuple(sorted(args.overlay)), lesson=args.lesson))

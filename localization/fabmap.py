@@ -245,6 +245,14 @@ class FabMap:
         state = states[words]
         return float(self._mf_sum00 + (self._mf_tab[words, state] - self._mf_tab[words, 0]).sum())
 
+    def mean_field_terms(self, z: np.ndarray) -> np.ndarray:
+        """The mean-field new place's log term of each word for query ``z``, shape (K,).
+
+        They sum to ``log p(Z | L_new)`` by the mean-field method (what
+        :meth:`new_place_log_likelihood` computes from the all-zero state's sum)."""
+        states = self._states(self._check_query(z))
+        return self._mf_tab[np.arange(self.tree.n_words), states]
+
     def posterior(self, z: np.ndarray, path: str = "full") -> np.ndarray:
         """``p(L_i | Z)`` for the N places, then the new place.
 

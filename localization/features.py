@@ -99,21 +99,34 @@ class FeatureExtractor:
         descriptors : ndarray of shape (M, self.dimension), float32
             M may be 0 for a blank image.
         """
+        return self.detect(grey)[1]
+
+    def detect(self, grey: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Keypoints and descriptors of one image: where each descriptor was taken.
+
+        Returns
+        -------
+        points : ndarray of shape (M, 2), float64
+            Keypoint (x, y) in ``grey``'s own pixels (before any shrinking).
+        descriptors : ndarray of shape (M, self.dimension), float32
+            The same rows as :meth:`__call__` gives.
+        """
         grey = np.asarray(grey)
         if grey.ndim != 2 or grey.dtype != np.uint8:
             raise ValueError(f"features need a uint8 grey image of shape (H, W), got {grey.dtype} {grey.shape}")
-        scale = self.max_side / max(grey.shape)
+        scale = min(1.0, self.max_side / max(grey.shape))
         if scale < 1:
             size = (max(1, round(grey.shape[1] * scale)), max(1, round(grey.shape[0] * scale)))
             grey = cv2.resize(grey, size, interpolation=cv2.INTER_AREA)
-        _, desc = self._detector().detectAndCompute(grey, None)
+        keypoints, desc = self._detector().detectAndCompute(grey, None)
         if desc is None or len(desc) == 0:
-            return np.zeros((0, self.dimension), dtype=np.float32)
+            return np.zeros((0, 2)), np.zeros((0, self.dimension), dtype=np.float32)
+        points = np.array([k.pt for k in keypoints], dtype=np.float64).reshape(-1, 2) / scale
         if self.kind == "orb":
             desc = np.unpackbits(desc, axis=1)
         elif self.kind == "surf" and len(desc) > self.max_features:
-            desc = desc[: self.max_features]
-        return np.ascontiguousarray(desc, dtype=np.float32)
+            desc, points = desc[: self.max_features], points[: self.max_features]
+        return points, np.ascontiguousarray(desc, dtype=np.float32)
 
 
 _THREAD_LOCAL = threading.local()

@@ -1,4 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
-from visilab.app.commands import bench, dataset, gui, localization, probe, render, window
+from visilab.app.commands import bench, dataset, explain, gui, localization, probe, render, window
 
-COMMAND_MODULES = [render, probe, localization, dataset, bench, gui, window]
+COMMAND_MODULES = [render, probe, localization, explain, dataset, bench, gui, window]

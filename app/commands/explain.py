@@ -1,0 +1,71 @@
+"""``visilab explain``: one query's FAB-MAP match, word by word, as a picture and JSON."""
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from visilab.app.commands.arguments import positive_int, writable_file
+
+
+def register(commands) -> None:
+    parser = commands.add_parser(
+        "explain", help="explain one query's match word by word (picture and JSON)",
+        description="Localise IMAGE against MODEL and split log p(Z | best place) - log p(Z | reference) into one "
+                    "contribution per vocabulary word along the Chow-Liu tree. The picture shows the query and the "
+                    "chosen place with their keypoints coloured by word, shared words joined, and the top words.")
+    parser.add_argument("model", metavar="MODEL", help="model file from visilab train")
+    parser.add_argument("image", metavar="IMAGE", help="query image")
+    parser.add_argument("--out", type=writable_file, metavar="PNG", help="the picture (.png, .pdf or .svg)")
+    parser.add_argument("--json", type=writable_file, metavar="FILE", help="the explanation as JSON (every word)")
+    parser.add_argument("--reference", choices=("auto", "new-place", "runner-up"), default="auto",
+                        help="L_ref: the mean-field new place or the runner-up place (default auto: the new place "
+                             "when the model estimates it by mean field)")
+    parser.add_argument("--map-dir", metavar="DIR",
+                        help="folder of the map images the model was trained on (default: map/ beside the "
+                             "query's folder, as in a dataset folder)")
+    parser.add_argument("--top", type=positive_int, default=12, metavar="N", help="words listed and drawn (default 12)")
+    parser.set_defaults(run=run)
+
+
+def place_image_path(map_dir, image: str, name: str) -> Path:
+    """The map image of a place: in ``map_dir``, or map/ beside the query's folder."""
+    folder = Path(map_dir) if map_dir else Path(os.path.abspath(image)).parent.parent / "map"
+    path = folder / name
+    if not path.is_file():
+        hint = "" if map_dir else "; give --map-dir, the folder of the map images the model was trained on"
+        raise ValueError(f"{path}: the chosen place's map image is not there{hint}")
+    return path
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from visilab.localization import load_model, read_image
+    from visilab.localization._atomic import write_text
+    from visilab.localization.explain import explain_observation, image_words
+    from visilab.localization.explain_plot import plot_explanation
+    from visilab.localization.figures import plot_format
+
+    if args.out:
+        plot_format(args.out)
+    localizer = load_model(args.model)
+    query = read_image(args.image)
+    points, words = image_words(localizer, query)
+    z = np.zeros(localizer.vocabulary_.n_words, bool)
+    z[words] = True  # the word presence localize() computes from the same descriptors
+    explanation = explain_observation(localizer, z, args.reference)
+    if args.json:
+        write_text(args.json, json.dumps(explanation.as_dict(), indent=1) + "\n")
+    if args.out:
+        place_path = place_image_path(args.map_dir, args.image, explanation.best_name)
+        place = read_image(place_path)
+        plot_explanation(args.out, explanation, query, place, (points, words), image_words(localizer, place),
+                         query_name=os.path.basename(args.image), top=args.top)
+    against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")
+    print(f"{os.path.basename(args.image)}: best place {explanation.best_name} (p = {explanation.probability:.3f}); "
+          f"log p(Z | best) - log p(Z | {against}) = {explanation.log_likelihood_ratio:.3f}")
+    for w in explanation.words[:args.top]:
+        print(f"  word {w.word:>5}  parent {w.parent:>5}  query {'yes' if w.in_query else 'no ':<3}  "
+              f"place {'yes' if w.in_place else 'no ':<3}  {w.contribution:+.3f}")
+    return 0

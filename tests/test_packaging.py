@@ -48,6 +48,7 @@ def test_wheel_has_one_top_level_package_and_renders_outside_the_checkout(tmp_pa
     names = zipfile.ZipFile(wheel).namelist()
     assert {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")} == {"visilab"}
     assert "visilab/assets/shaders/scene.vert.glsl" in names and "visilab/assets/meshes/knot.obj" in names
+    assert "visilab/assets/lessons/zpass-eye-inside.json" in names
     site = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(site), str(wheel)],
                    check=True, capture_output=True)
@@ -61,3 +62,6 @@ def test_wheel_has_one_top_level_package_and_renders_outside_the_checkout(tmp_pa
     where = subprocess.run([sys.executable, "-c", "import visilab.renderer; print(visilab.renderer.__file__)"],
                            capture_output=True, text=True, cwd=outside, env=env).stdout
     assert where.startswith(str(site))  # the wheel's copy ran, not the checkout's
+    lessons = subprocess.run([sys.executable, "-m", "visilab", "lessons", "--names"], capture_output=True, text=True,
+                             cwd=outside, env=env)
+    assert lessons.returncode == 0 and "zpass-eye-inside" in lessons.stdout.split(), lessons.stderr

@@ -281,7 +281,10 @@ def describe(probe: PixelProbe, technique: str, caps: bool = True) -> str:
         lines.append(f"the eye is inside the volume of {names}: z-pass starts counting at 0 where it should start at "
                      f"{len(probe.eye_inside)}, so every count it leaves is {len(probe.eye_inside)} short; z-fail "
                      "counts from infinity, which every capped volume leaves at 0")
-    verdict = {None: "not a stencil frame", True: "shadowed", False: "lit"}[probe.shadowed]
-    lines.append(f"the {technique} frame calls it {verdict}; the ray cast to the light says "
-                 f"{'shadowed' if probe.truth else 'lit'}")
+    truth = "shadowed" if probe.truth else "lit"
+    if probe.shadowed is None:
+        lines.append(f"no {technique} frame to ask; the ray cast to the light says {truth}")
+    else:
+        lines.append(f"the {technique} frame calls it {'shadowed' if probe.shadowed else 'lit'}; "
+                     f"the ray cast to the light says {truth}")
     return "\n".join(lines)

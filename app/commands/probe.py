@@ -32,7 +32,6 @@ def run(args) -> int:
     renderer = ShadowRenderer(shared_context(), args.size)
     frame = renderer.render(state, camera, options)
     renderer.release()
-    frame_shadow = bool(frame.shadow[args.y, args.x]) if options.technique != "none" else None
-    answer = probe.at(args.x, args.y, frame_shadow)
+    answer = probe.at(args.x, args.y, frame_shadow=bool(frame.shadow[args.y, args.x]))
     print(json.dumps(answer.as_dict(), indent=2) if args.json else describe(answer, options.technique, options.caps))
     return 0

@@ -23,7 +23,7 @@ from visilab.app.lessons import (
 from visilab.renderer.dump import load_dump
 from visilab.renderer.raycast import boundary_mask, shadowed, unproject
 
-WANTED = {"zpass-eye-inside", "zfail-needs-caps", "shadow-acne"}
+WANTED = {"zpass-eye-inside", "zfail-needs-caps", "shadow-acne", "fabmap-vs-fabmap-star"}
 
 
 def test_the_four_lessons_the_issue_asks_for_are_shipped_and_load():

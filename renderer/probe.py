@@ -250,13 +250,6 @@ def _line_order(crossing: Crossing) -> float:
     return crossing.depth
 
 
-def probe_pixel(state: SceneState, camera: Camera, size: tuple[int, int], x: int, y: int, caps: bool = True,
-                depth_clamp: bool = False, frame_shadow: bool | None = None, technique: str | None = None,
-                methods: dict | None = None) -> PixelProbe:
-    """One pixel probed: :class:`VolumeProbe` for a single question."""
-    return VolumeProbe(state, camera, size, caps, depth_clamp).at(x, y, frame_shadow, technique, methods)
-
-
 def describe(probe: PixelProbe, technique: str, caps: bool = True) -> str:
     """The probe as text for a reader: the crossings in order, the counts, the verdicts."""
     surface = (f"{probe.surface} at {probe.surface_depth:.3f} m" if probe.surface else "the background (no surface)")

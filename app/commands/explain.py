@@ -41,6 +41,7 @@ def place_image_path(map_dir, image: str, name: str) -> Path:
 def run(args) -> int:
     import numpy as np
 
+    from visilab.app.commands.localization import _check_outputs
     from visilab.localization import load_model, read_image
     from visilab.localization._atomic import write_text
     from visilab.localization.explain import explain_observation, image_words
@@ -49,6 +50,7 @@ def run(args) -> int:
 
     if args.out:
         plot_format(args.out)
+    _check_outputs({"--out": args.out, "--json": args.json}, args.model)
     localizer = load_model(args.model)
     query = read_image(args.image)
     points, words = image_words(localizer, query)

@@ -57,11 +57,10 @@ def run(args) -> int:
     z = np.zeros(localizer.vocabulary_.n_words, bool)
     z[words] = True  # the word presence localize() computes from the same descriptors
     explanation = explain_observation(localizer, z, args.reference)
-    if args.json:
+    place = read_image(place_image_path(args.map_dir, args.image, explanation.best_name)) if args.out else None
+    if args.json:  # after the place image is found: a refused run writes nothing
         write_text(args.json, json.dumps(explanation.as_dict(), indent=1) + "\n")
     if args.out:
-        place_path = place_image_path(args.map_dir, args.image, explanation.best_name)
-        place = read_image(place_path)
         plot_explanation(args.out, explanation, query, place, (points, words), image_words(localizer, place),
                          query_name=os.path.basename(args.image), top=args.top)
     against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")

@@ -27,7 +27,7 @@ def describe_window(app) -> dict:
     for lab, area in labs.items():
         for item in _items_under(area):
             widgets.extend(_entries(item, lab, app.options.font_scale))
-    for item in (app.dismiss,):
+    for item in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab
         widgets.extend(_entries(item, None, app.options.font_scale))
     return {"window": {"x": int(x), "y": int(y), "width": dpg.get_viewport_client_width(),
                        "height": dpg.get_viewport_client_height()},

@@ -143,14 +143,23 @@ class StudyApp:
     def _build(self) -> None:
         options = self.options
         registry = dpg.add_texture_registry()
+        with dpg.theme() as theme:
+            # Dear PyGui draws a disabled control like an enabled one unless told: grey it out.
+            for kind in (dpg.mvCheckbox, dpg.mvSliderFloat, dpg.mvSliderInt, dpg.mvCombo, dpg.mvRadioButton, dpg.mvButton):
+                with dpg.theme_component(kind, enabled_state=False):
+                    dpg.add_theme_color(dpg.mvThemeCol_Text, (115, 115, 115))
+                    dpg.add_theme_color(dpg.mvThemeCol_CheckMark, (100, 100, 100))
+                    dpg.add_theme_color(dpg.mvThemeCol_FrameBg, (38, 38, 42))
+                    dpg.add_theme_color(dpg.mvThemeCol_SliderGrab, (70, 70, 75))
+        dpg.bind_theme(theme)
         panel = self._panel_size(options.size)
         self.render_panel = self.localize_panel = None
         with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
             with dpg.group(horizontal=True) as self.banner:
                 with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
                           "save_lesson", LESSON_HELP)
-                self.lesson_text = dpg.add_text("", color=LESSON_COLOUR)
-                self.error_text = dpg.add_text("", color=ERROR_COLOUR)
+                self.lesson_text = dpg.add_text("", color=LESSON_COLOUR, wrap=options.size[0] - 140)
+                self.error_text = dpg.add_text("", color=ERROR_COLOUR, wrap=options.size[0] - 140)
                 self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
                                                                                       lambda _: ERRORS.clear()))
             with dpg.group(horizontal=True) as self.row:

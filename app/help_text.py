@@ -37,7 +37,9 @@ RENDER_HELP = {
     "precision": "Tessellation of each torus (2 N^2 triangles). More triangles: smoother silhouettes, more volume faces to fill.",
     "overview": "A view of the whole room, from outside every shadow.",
     "inside": "The eye inside the green torus' shadow volume: compare z-pass (wrong everywhere) with z-fail.",
-    "image": "Drag to orbit the camera, use the wheel to zoom.",
+    "image": "Drag to orbit the camera, use the wheel to zoom. Click a pixel (without moving) to probe it: every\n"
+             "shadow-volume face the eye ray crosses, in order, before or behind the surface, the counts z-pass and\n"
+             "z-fail leave there, and what the ray cast to the light says.",
     "passes": "The passes of this frame, in order: what each draws, which buffers it writes, the depth and stencil tests.",
     "save_picture": "Save the picture alone (no controls) as a PNG in the folder visilab was started from.",
     "record": "Record the picture as it changes (at most 10 s, 15 frames a second), then stop: an animated GIF\n"

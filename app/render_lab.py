@@ -158,6 +158,7 @@ class RenderLab:
         renderer = self._renderer_of((self.size[0] // 2 - 1, self.size[1]), ctx)
         comparison = compare(renderer, self._scene.at(self.time, self.light), self.camera(), self.options())
         self.last_frame, self.disagreement = comparison.volumes, comparison.disagreement
+        self.last_frame_size = renderer.size  # the left half: its pixels are the volumes' frame
         self.frame_ms.append(comparison.volumes.stats.frame_ms + comparison.shadow_map.stats.frame_ms)
         return compose_comparison(comparison, self.overlays, info=False)
 
@@ -172,13 +173,29 @@ class RenderLab:
         """Render the current state into the lab's framebuffer (see ``show_on``)."""
         renderer = self._renderer_of(self.size, ctx)
         frame = renderer.render(self._scene.at(self.time, self.light), self.camera(), self.options(), read=read)
-        self.last_frame = frame
+        self.last_frame, self.last_frame_size = frame, tuple(self.size)
         self.frame_ms.append(frame.stats.frame_ms)
         return frame
 
     def show_on(self, screen) -> None:
         """Copy the last frame to ``screen`` on the GPU."""
         self._renderer.target.blit_color(screen)
+
+    def probe(self, x: int, y: int) -> str:
+        """What the eye ray through pixel (x, y) of the last frame crosses, counted on the CPU (``visilab probe``)."""
+        from visilab.renderer.probe import VolumeProbe, describe
+
+        if self.last_frame is None:
+            raise ValueError("no frame yet to probe")
+        width, height = self.last_frame_size
+        if not (0 <= x < width and 0 <= y < height):
+            raise ValueError(f"pixel ({x}, {y}) is outside the {width}x{height} picture")
+        options = self.options()
+        probe = VolumeProbe(self._scene.at(self.time, self.light), self.camera(), (width, height), caps=options.caps,
+                            depth_clamp=options.depth_clamp)
+        technique = str(self.technique) if self.technique in ("zpass", "zfail", "auto") else "zfail"
+        methods = getattr(self.last_frame.stats, "methods", None)
+        return describe(probe.at(x, y, technique=technique, methods=methods), technique, options.caps)
 
     def notes(self) -> list[str]:
         """What the current settings mean on screen: controls that do nothing here, and what breaks."""

@@ -65,6 +65,7 @@ class RenderPanel:
         self._font_scale = font_scale
         self._passes_shown = None
         self._last_mouse = None
+        self._pressed_at, self._moved = None, 0.0  # where a press on the picture began, and how far it moved
         self.picture: np.ndarray | None = None
         self.recorder = Recorder()
         self.saved: str = ""  # what the last save wrote, shown under the buttons
@@ -97,6 +98,7 @@ class RenderPanel:
         self.image = with_help(dpg.add_image(self.texture, parent=parent), "image", RENDER_HELP)
         self.counts = dpg.add_text("", parent=parent, wrap=self.lab.size[0])
         self.notes = dpg.add_text("", parent=parent, wrap=self.lab.size[0], color=(255, 200, 90))
+        self.probe_text = dpg.add_text("", parent=parent, wrap=self.lab.size[0], color=(170, 210, 255))
 
     def _passes_table(self, parent) -> None:
         with dpg.group(parent=parent) as table_group:
@@ -215,6 +217,7 @@ class RenderPanel:
         dpg.configure_item(self.image, texture_tag=self.texture, width=width, height=height)
         dpg.configure_item(self.counts, wrap=width)
         dpg.configure_item(self.notes, wrap=width)
+        dpg.configure_item(self.probe_text, wrap=width)
         dpg.delete_item(old)
 
     def save_picture(self, path=None) -> Path:
@@ -249,11 +252,29 @@ class RenderPanel:
             self.lab.zoom(delta)
 
     def _poll_drag(self) -> None:
+        """A drag on the picture orbits the camera; a click without moving probes the pixel."""
         mouse = dpg.get_mouse_pos(local=False)
         dragging = dpg.is_mouse_button_down(dpg.mvMouseButton_Left)
         if dragging and self._last_mouse is not None:
             self.lab.drag(mouse[0] - self._last_mouse[0], mouse[1] - self._last_mouse[1])
+            self._moved += abs(mouse[0] - self._last_mouse[0]) + abs(mouse[1] - self._last_mouse[1])
+        elif dragging and dpg.is_item_hovered(self.image):
+            self._pressed_at, self._moved = mouse, 0.0
+        elif not dragging and self._pressed_at is not None:
+            if self._moved < 3:
+                self.probe_at(self._pressed_at)
+            self._pressed_at = None
         self._last_mouse = mouse if dragging and (self._last_mouse is not None or dpg.is_item_hovered(self.image)) else None
+
+    def probe_at(self, screen_point) -> None:
+        """Probe the picture's pixel under ``screen_point`` (window coordinates) and show what the ray crosses."""
+        x, y = dpg.get_item_rect_min(self.image)
+        pixel = int(screen_point[0] - x), int(screen_point[1] - y)
+        text = ""
+        try:
+            text = self.lab.probe(*pixel)
+        finally:
+            dpg.set_value(self.probe_text, text)
 
     # -- every frame -------------------------------------------------------------------
     def update(self, ctx, dt: float) -> None:

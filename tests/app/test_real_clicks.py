@@ -28,7 +28,7 @@ class App:
         self.display, self.describe = display, tmp_path / "describe.json"
         env = dict(os.environ, DISPLAY=display, VISILAB_CACHE_DIR=str(tmp_path / "cache"))
         self.process = subprocess.Popen([sys.executable, "-m", "visilab", "gui", "--describe", str(self.describe), *args],
-                                        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                                        env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
         self.wait_for(lambda d: True, what="the first description", timeout=120)
 
     def read(self) -> dict | None:
@@ -251,3 +251,26 @@ def _eventually(condition, timeout: float = 20.0) -> bool:
             return True
         time.sleep(0.3)
     return False
+
+
+def test_a_saved_lesson_reopens_to_the_same_picture(display, tmp_path, run_visilab):
+    app = App(display, tmp_path, "--lab", "render", "--size", "1024x700", "--lesson", "zfail-needs-caps")
+    try:
+        app.wait_for(lambda d: d["labs"]["render"]["technique"] == "zfail" and not d["labs"]["render"]["caps"],
+                     "the lesson's state")
+        app.click("save lesson", "button")
+        deadline = time.monotonic() + 20
+        while not list(tmp_path.glob("visilab-lesson-*.json")) and time.monotonic() < deadline:
+            time.sleep(0.2)
+    finally:
+        app.close()
+    (saved,) = tmp_path.glob("visilab-lesson-*.json")
+    pictures = []
+    for lesson in ("zfail-needs-caps", str(saved)):
+        shot = tmp_path / f"{len(pictures)}.png"
+        result = run_visilab("gui", "--lab", "render", "--size", "1024x700", "--lesson", lesson, "--frames", "3",
+                             "--screenshot", str(shot))
+        assert result.returncode == 0, result.stderr
+        x, y, w, h = json.loads(shot.with_suffix(".json").read_text())["labs"]["render"]["rect"]
+        pictures.append(np.asarray(ImageGrab.Image.open(shot))[y:y + h, x:x + w])
+    assert np.array_equal(pictures[0], pictures[1])

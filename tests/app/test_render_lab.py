@@ -93,3 +93,25 @@ def test_lab_renders_what_it_says(gl_context, renderers):
     twin = renderers((64, 48)).render(state, preset_camera("overview", lab._scene, state), frame.options)
     np.testing.assert_array_equal(frame.color, twin.color)
     assert lab.passes_table()[0][0] == "ambient"
+
+
+def test_a_clicked_pixel_is_probed_on_the_frame_shown(gl_context):
+    """The panel's probe of a pixel: its z-fail count is the frame's stencil there, and with the
+    eye inside a volume it names the volume."""
+    import re
+
+    lab = RenderLab(size=(96, 72), technique="zfail", overlays={"stencil"}, time=2.5, paused=True)
+    lab.set_preset("inside")
+    try:
+        frame = lab.render_frame(gl_context, read="all")
+        texts = []
+        for x, y in ((20, 20), (48, 36), (80, 60), (10, 65)):
+            text = lab.probe(x, y)
+            stored = int(re.search(r"z-fail [+-]\d+ \(stored (\d+)\)", text).group(1))
+            assert stored == int(frame.stencil[y, x]), (x, y, text)
+            texts.append(text)
+        assert any("the eye is inside the volume of" in t for t in texts)
+        with pytest.raises(ValueError, match="outside the 96x72 picture"):
+            lab.probe(96, 10)
+    finally:
+        lab.release()

@@ -14,7 +14,13 @@ RENDER_HELP = {
     ),
     "gpu_volumes": "Build the volumes in a geometry shader over TRIANGLES_ADJACENCY: each triangle sees its three\n"
                    "neighbours, so it can find its silhouette edges and extrude them on the GPU, with no CPU work a frame.",
-    "compare": "Shadow volumes (left) and the shadow map (right) of the same frame; pixels where they disagree in magenta.",
+    "compare": "Render the same frame by a second technique beside the first (left: the technique chosen above,\n"
+               "right: this one); pixels where their shadows disagree in magenta. z-pass beside z-fail with the\n"
+               "eye inside shows where z-pass miscounts; shadow map beside z-fail shows aliasing and acne.",
+    "pass_view": "Stop the picture after one pass of the frame and show its colour, depth or stencil buffer as that\n"
+                 "pass left them (the stencil as the heat map): ambient lays down depth, the volumes count into the\n"
+                 "stencil without touching colour, lit adds light only where the stencil is 0. The pass shown is\n"
+                 "marked >> in the passes table.",
     "map_size": "Texels along a side of each cube face: fewer make blocky, aliased shadow edges.",
     "bias": "Constant depth bias: too little and lit surfaces shadow themselves (acne, stripes);\n"
             "too much and shadows detach from their casters (peter-panning).",

@@ -11,16 +11,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from visilab.renderer.annotate import compose
+from visilab.renderer.annotate import compose, depth_image, draw_info, stencil_image
 from visilab.renderer.camera import Camera, preset_camera
-from visilab.renderer.compare import compare, compose_comparison
+from visilab.renderer.compare import compose_comparison, split, technique_label
 from visilab.renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
-from visilab.renderer.options import Overlay
+from visilab.renderer.options import Overlay, Technique
 from visilab.renderer.passes import TECHNIQUES, Pass
 from visilab.renderer.scene import DEFAULT_LIGHT, Scene
 from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
+PASS_BUFFERS = ("colour", "depth", "stencil")
 
 
 @dataclass
@@ -65,7 +66,10 @@ class RenderLab:
     volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
     mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
     map_room: bool = RenderOptions.map_room  # the shadow map holds the room too, not only the casters
-    compare: bool = False  # shadow volumes and the shadow map side by side
+    compare: str | None = None  # a second technique rendered beside the first (None: one picture)
+    pass_view: bool = False  # show the frame as it stood after one of its passes
+    pass_index: int = 0  # which pass (0 = the first), clamped to the frame's passes
+    pass_buffer: str = "colour"  # colour, depth or stencil (PASS_BUFFERS)
     preset: str | None = "overview"  # None once the user has moved the camera
     orbit: Orbit | None = None
     frame_ms: deque = field(default_factory=lambda: deque(maxlen=FRAME_HISTORY))
@@ -147,20 +151,53 @@ class RenderLab:
 
     def render(self, ctx) -> np.ndarray:
         """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""
+        if self.pass_view:
+            return self._render_pass(ctx)
         if self.compare:
             return self._render_comparison(ctx)
         self.disagreement = None
         frame = self.render_frame(ctx, read="all" if "stencil" in self.overlays else "color")
         return compose(frame, self.overlays, info=False)
 
+    def _render_pass(self, ctx) -> np.ndarray:
+        """The frame as it stood after pass ``pass_index``: its colour, depth or stencil (the heat map)."""
+        from visilab.renderer.steps import render_steps
+
+        self.disagreement = None
+        renderer = self._renderer_of(self.size, ctx)
+        frame, steps = render_steps(renderer, self._scene.at(self.time, self.light), self.camera(), self.options())
+        self.last_frame, self.last_frame_size, self.steps = frame, tuple(self.size), steps
+        self.frame_ms.append(frame.stats.frame_ms)
+        self.pass_index = int(np.clip(self.pass_index, 0, len(steps) - 1))
+        step = steps[self.pass_index]
+        if self.pass_buffer == "depth":
+            return depth_image(step.depth)
+        if self.pass_buffer == "stencil":
+            return stencil_image(step.stencil)
+        return step.color
+
+    def set_pass_buffer(self, name: str) -> None:
+        if name not in PASS_BUFFERS:
+            raise ValueError(f"unknown buffer {name!r}: use {', '.join(PASS_BUFFERS)}")
+        self.pass_buffer = name
+
+    def set_compare(self, technique: str | None) -> None:
+        """Render ``technique`` beside the lab's own (None: one picture)."""
+        self.compare = None if technique is None else str(Technique.check(technique, "technique"))
+
     def _render_comparison(self, ctx) -> np.ndarray:
-        """Volumes | shadow map, each half as wide, their disagreement in magenta."""
+        """The lab's technique | the compared one, each half as wide, their disagreement in magenta."""
         renderer = self._renderer_of((self.size[0] // 2 - 1, self.size[1]), ctx)
-        comparison = compare(renderer, self._scene.at(self.time, self.light), self.camera(), self.options())
+        comparison = split(renderer, self._scene.at(self.time, self.light), self.camera(), self.options(),
+                           (self.technique, self.compare))
         self.last_frame, self.disagreement = comparison.volumes, comparison.disagreement
         self.last_frame_size = renderer.size  # the left half: its pixels are the volumes' frame
         self.frame_ms.append(comparison.volumes.stats.frame_ms + comparison.shadow_map.stats.frame_ms)
-        return compose_comparison(comparison, self.overlays, info=False)
+        picture = compose_comparison(comparison, self.overlays, info=False)
+        half = renderer.size[0] + 2  # each half is labelled with its technique, in its top-left corner
+        picture[:, :half - 2] = draw_info(picture[:, :half - 2], [technique_label(self.technique)])
+        picture[:, half:] = draw_info(picture[:, half:], [technique_label(self.compare)])
+        return picture
 
     def _renderer_of(self, size, ctx) -> ShadowRenderer:
         if self._renderer is None or self._renderer.size != size:

@@ -9,7 +9,7 @@ import numpy as np
 
 from visilab.app.capture import Recorder, picture_path, write_image
 from visilab.app.help_text import RENDER_HELP
-from visilab.app.render_lab import RenderLab
+from visilab.app.render_lab import PASS_BUFFERS, RenderLab
 from visilab.app.widgets import TOOLTIP_DELAY, on, rgba_float, with_help
 from visilab.renderer.obj import SHIPPED_MESHES
 from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
@@ -20,6 +20,7 @@ OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes"
 CONTROLS_WIDTH = 250  # at font scale 1; the column scrolls instead of widening
 SLIDER_WIDTH = 120
 BELOW_PICTURE = 300  # room under the picture, side by side: counts, controls, passes (px at font scale 1)
+COMPARE_NOTHING = "nothing"
 MAX_ASPECT = 2.0  # wider pictures leave the room's walls as thin strips
 PASS_COLUMNS = ("pass", "draws", "writes", "depth test", "stencil")
 
@@ -125,9 +126,11 @@ class RenderPanel:
         self.controls["volumes"] = with_help(dpg.add_checkbox(
             label="volumes on the GPU", default_value=lab.volumes == "gpu",
             callback=on("volumes on the GPU", lambda v: setattr(lab, "volumes", "gpu" if v else "cpu"))), "gpu_volumes", RENDER_HELP)
-        self.controls["compare"] = with_help(dpg.add_checkbox(
-            label="compare with shadow map", default_value=lab.compare,
-            callback=on("compare with shadow map", lambda v: setattr(lab, "compare", bool(v)))), "compare", RENDER_HELP)
+        self.controls["compare"] = with_help(dpg.add_combo(
+            [COMPARE_NOTHING, *(TECHNIQUE_LABELS[t] for t in TECHNIQUES)], label="beside", width=slider,
+            default_value=COMPARE_NOTHING if not lab.compare else TECHNIQUE_LABELS[lab.compare],
+            callback=on("beside", lambda v: lab.set_compare(None if v == COMPARE_NOTHING else _technique_from_label(v)))),
+            "compare", RENDER_HELP)
         with dpg.tree_node(label="shadow map", default_open=False) as self.controls["shadow map"]:
             self.controls["texels"] = with_help(dpg.add_combo(
                 ["256", "512", "1024", "2048"], label="texels", width=slider, default_value=str(lab.shadowmap_size),
@@ -141,6 +144,16 @@ class RenderPanel:
             self.controls["pcf"] = with_help(dpg.add_combo(
                 ["1", "3", "5", "7"], label="PCF", width=slider, default_value=str(lab.pcf),
                 callback=on("shadow map PCF", lambda v: setattr(lab, "pcf", int(v)))), "pcf", RENDER_HELP)
+        with dpg.tree_node(label="pass by pass", default_open=False):
+            self.controls["pass view"] = with_help(dpg.add_checkbox(
+                label="stop after a pass", default_value=lab.pass_view,
+                callback=on("stop after a pass", lambda v: setattr(lab, "pass_view", bool(v)))), "pass_view", RENDER_HELP)
+            self.controls["pass"] = with_help(dpg.add_slider_int(
+                label="pass", width=slider, min_value=1, max_value=4, default_value=lab.pass_index + 1,
+                callback=on("pass", lambda v: setattr(lab, "pass_index", int(v) - 1))), "pass_view", RENDER_HELP)
+            self.controls["buffer"] = with_help(dpg.add_radio_button(
+                list(PASS_BUFFERS), horizontal=True, default_value=lab.pass_buffer,
+                callback=on("buffer", lambda v: lab.set_pass_buffer(v))), "pass_view", RENDER_HELP)
         dpg.add_separator()
         dpg.add_text("Show")
         for name, label in OVERLAY_LABELS.items():
@@ -193,9 +206,10 @@ class RenderPanel:
         """Every control shows the lab's value (after the lab was set from outside, by a lesson)."""
         lab = self.lab
         values = {"technique": TECHNIQUE_LABELS[lab.technique], "caps": lab.caps, "volumes": lab.volumes == "gpu",
-                  "compare": lab.compare, "texels": str(lab.shadowmap_size), "bias": lab.bias, "slope": lab.slope_bias,
-                  "pcf": str(lab.pcf), "speed": lab.speed, "light y": float(lab.light[1]), "precision": lab.precision,
-                  "mesh": lab.mesh}
+                  "compare": TECHNIQUE_LABELS[lab.compare] if lab.compare else COMPARE_NOTHING,
+                  "texels": str(lab.shadowmap_size), "bias": lab.bias, "slope": lab.slope_bias, "pcf": str(lab.pcf),
+                  "speed": lab.speed, "light y": float(lab.light[1]), "precision": lab.precision, "mesh": lab.mesh,
+                  "pass view": lab.pass_view, "pass": lab.pass_index + 1, "buffer": lab.pass_buffer}
         values |= {f"show {name}": name in lab.overlays for name in OVERLAY_LABELS}
         for name, value in values.items():
             dpg.set_value(self.controls[name], value)
@@ -300,6 +314,9 @@ class RenderPanel:
         dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)
         dpg.set_axis_limits(self.y_axis, 0, max(10.0, 1.2 * max(history)))
         rows = self.lab.passes_table()
+        if self.lab.pass_view:  # the pass shown is marked in its table
+            dpg.configure_item(self.controls["pass"], max_value=len(rows))
+            rows = [((">> " if i == self.lab.pass_index else "") + row[0], *row[1:]) for i, row in enumerate(rows)]
         if rows != self._passes_shown:
             dpg.delete_item(self.table, children_only=True, slot=1)
             for row, state in zip(rows, self.lab.last_frame.passes):
@@ -313,7 +330,7 @@ class RenderPanel:
     def _enable_what_applies(self) -> None:
         """Grey out the controls the current technique ignores (their notes say why)."""
         technique, volumes = self.lab.technique, self.lab.technique in VOLUME_TECHNIQUES
-        shadow_map = technique == "shadowmap" or self.lab.compare
+        shadow_map = technique == "shadowmap" or self.lab.compare == "shadowmap"
         states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or self.lab.compare,
                   "texels": shadow_map, "bias": shadow_map, "slope": shadow_map, "pcf": shadow_map,
                   "show silhouettes": technique != "none", "show volumes": volumes or self.lab.compare,

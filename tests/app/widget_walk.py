@@ -157,7 +157,10 @@ EXPECTATIONS = {
     "technique": lambda r, lz, v, b: _expect(r.technique == _technique(v), f"technique is {r.technique}"),
     "caps": lambda r, lz, v, b: _expect(r.caps == v, f"caps is {r.caps}"),
     "volumes on the GPU": lambda r, lz, v, b: _expect(r.volumes == ("gpu" if v else "cpu"), f"volumes {r.volumes}"),
-    "compare with shadow map": lambda r, lz, v, b: _expect(r.compare == v, f"compare {r.compare}"),
+    "beside": lambda r, lz, v, b: _expect(r.compare == (None if v == "nothing" else _technique(v)), f"beside {r.compare}"),
+    "stop after a pass": lambda r, lz, v, b: _expect(r.pass_view == v, f"pass view {r.pass_view}"),
+    "pass": lambda r, lz, v, b: _expect(r.pass_index == v - 1 or not r.pass_view, f"pass {r.pass_index}"),
+    "buffer": lambda r, lz, v, b: _expect(r.pass_buffer == v, f"buffer {r.pass_buffer}"),
     "show silhouettes": lambda r, lz, v, b: _expect(("silhouettes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show volumes": lambda r, lz, v, b: _expect(("volumes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show stencil counts": lambda r, lz, v, b: _expect(("stencil" in r.overlays) == v, f"overlays {r.overlays}"),
@@ -199,7 +202,8 @@ PICTURE_CONTROLS = {
     "mesh": lambda r, v: True,
     "step": lambda r, v: True,
     "camera eye inside": lambda r, v: True,
-    "compare with shadow map": lambda r, v: True,
+    "beside": lambda r, v: v != "nothing",
+    "stop after a pass": lambda r, v: v,  # the last pass alone differs from the whole frame with its light
 }
 
 

@@ -83,6 +83,9 @@ LOCALIZE_HELP = {
                "Blue squares: the correct places. Green dots: accepted and right. Red crosses: accepted and wrong.\n"
                "Orange rings: rejected though right (missed). Faint red crosses: rejected and wrong.\n"
                "The vertical line is the query being stepped through.",
+    "explain": "Why this place: the visual words of the query and of the chosen place drawn on both images (shared\n"
+               "words joined), and the words that moved the decision most, each with its contribution to\n"
+               "log p(Z | best) - log p(Z | reference) and its Chow-Liu parent (reference: the new place).",
     "save_picture": "Save the query and the chosen place side by side as a PNG in the folder visilab was started from.",
     "record": "Record each query shown (play or step through the run), then stop: an animated GIF for a slide,\n"
               "in the folder visilab was started from.",

@@ -270,6 +270,27 @@ class LocalizeLab:
             correct_names=tuple(localizer.place_names_[p] for p in sorted(right)),
         )
 
+    def explain(self) -> tuple[object, np.ndarray]:
+        """Why the method chose its place for the current query: the words that moved the decision most
+        (``visilab explain``), and the picture of both images with their words, as (H, W, 3) uint8."""
+        from visilab.localization.dataset import read_image
+        from visilab.localization.explain import explain_observation, image_words
+        from visilab.localization.explain_plot import explanation_figure
+
+        localizer = self.view.results.localizer
+        query_path = self.study.queries.paths[self.index]
+        query = read_image(query_path)
+        points, words = image_words(localizer, query)
+        z = np.zeros(localizer.vocabulary_.n_words, bool)
+        z[words] = True
+        explanation = explain_observation(localizer, z, "auto")
+        place = read_image(self.study.map.folder / explanation.best_name)
+        figure = explanation_figure(explanation, query, place, (points, words), image_words(localizer, place),
+                                    query_name=query_path.name)
+        figure.canvas.draw()
+        picture = np.asarray(figure.canvas.buffer_rgba())[:, :, :3].copy()
+        return explanation, picture
+
     def route(self) -> dict:
         """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""
         study = self.study

@@ -57,6 +57,7 @@ class LocalizePanel:
         self.size = size
         self.picture: np.ndarray | None = None  # query | chosen place, what "save picture" writes
         self.recorder = Recorder(fps=4.0, max_seconds=30.0, max_width=2 * TEXTURE_WIDTH)
+        self._explain_window = None
         blank = np.zeros(TEXTURE_WIDTH * 240 * 4, np.float32)
         self.query_texture = dpg.add_raw_texture(TEXTURE_WIDTH, 240, blank, format=dpg.mvFormat_Float_rgba,
                                                  parent=texture_registry)
@@ -115,6 +116,8 @@ class LocalizePanel:
                                            default_value=self.lab.play_rate, format="%.0f",
                                            callback=on("queries a second", lambda v: setattr(self.lab, "play_rate", float(v)))),
                       "play_rate", LOCALIZE_HELP)
+            with_help(dpg.add_button(label="explain", callback=on("explain this match", lambda _: self.show_explanation())),
+                      "explain", LOCALIZE_HELP)
             with_help(dpg.add_button(label="save picture", callback=on("save query picture", lambda _: self.save_picture())),
                       "save_picture", LOCALIZE_HELP)
             self.record_button = with_help(dpg.add_button(label="record", callback=on("record queries",
@@ -332,6 +335,26 @@ class LocalizePanel:
         self._texture_size = (first.shape[1], first.shape[0])
         self.resize(self.size, force=True)
         self._fill_table()
+
+    def show_explanation(self) -> None:
+        """A window of its own: the query and the chosen place with their words, and the words that decided."""
+        if not self.lab.ready:
+            raise ValueError("no study loaded yet")
+        explanation, picture = self.lab.explain()
+        height, width = picture.shape[:2]
+        if self._explain_window is not None and dpg.does_item_exist(self._explain_window):
+            dpg.delete_item(self._explain_window)
+        texture = dpg.add_raw_texture(width, height, rgba_float(picture), format=dpg.mvFormat_Float_rgba,
+                                      parent=self._registry)
+        scale = min(1.0, (self.size[0] * 2 - 60) / width, (self.size[1] - 80) / height)
+        against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")
+        with dpg.window(label=f"Why {explanation.best_name}: log p(Z | best) - log p(Z | {against}) = "
+                              f"{explanation.log_likelihood_ratio:.2f}", pos=(20, 40), no_collapse=True,
+                        on_close=on("close the explanation", lambda _: None)) as self._explain_window:
+            dpg.add_image(texture, width=int(width * scale), height=int(height * scale))
+            dpg.add_text("Each word's contribution to log p(Z | best) - log p(Z | reference), with its Chow-Liu parent; "
+                         "they add up to the difference (visilab explain MODEL IMAGE --json lists every word).",
+                         wrap=int(width * scale))
 
     def save_picture(self, path=None) -> Path:
         """The query and the chosen place side by side, as PNG (in the working folder unless ``path`` says)."""

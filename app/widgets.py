@@ -92,7 +92,7 @@ def fire(item, app_data=None) -> None:
 def with_help(item, key: str, texts: dict):
     """Hover help ``texts[key]`` on ``item`` (the concept, not what the widget does); returns ``item``."""
     with dpg.tooltip(item, delay=TOOLTIP_DELAY["seconds"]):
-        dpg.add_text(texts[key], wrap=560)
+        dpg.add_text(texts[key])  # the texts break their own lines
     return item
 
 

@@ -89,6 +89,13 @@ LOCALIZE_HELP = {
     "save_picture": "Save the query and the chosen place side by side as a PNG in the folder visilab was started from.",
     "record": "Record each query shown (play or step through the run), then stop: an animated GIF for a slide,\n"
               "in the folder visilab was started from.",
+    "probability": "p = p(L_best | Z): the method's probability that the query was taken at the chosen place, given the\n"
+                   "words seen; the new place's probability is that it was taken somewhere not in the map. Honest\n"
+                   "probabilities mean: of all answers with p near 0.8, about 80% are right (the evaluation tab's\n"
+                   "reliability diagram draws that, and the expected calibration error sums how far off it is).",
+    "reliability": "The reliability diagram: the answers binned by p (0-0.1, 0.1-0.2, ...); each bar is the share of\n"
+                   "that bin's answers that are right. On the grey diagonal p means what it says. The expected\n"
+                   "calibration error is the count-weighted mean gap between each bin's mean p and its share right.",
     "verdicts": "TP (true positive): accepted (p >= theta_FABMAP) and right. FP (false positive): accepted but wrong.\n"
                 "FN (false negative): rejected though the query's place is in the map. TN (true negative): rejected, and\n"
                 "the place is not in the map. Right means within the tolerance of the query's true position (poses.csv)\n"

@@ -189,12 +189,27 @@ class LocalizePanel:
                                                             colours.METHODS[m]) for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
-            with dpg.group() as table_group:
-                with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
-                    dpg.add_table_column(label="theta", init_width_or_weight=0.6)
-                    for method in METHODS:
-                        dpg.add_table_column(label=f"{METHOD_LABELS[method]}\nrecall / precision")
-            with_help(table_group, "table", LOCALIZE_HELP)
+            with dpg.tab_bar():
+                with dpg.tab(label="table") as table_tab:
+                    with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
+                        dpg.add_table_column(label="theta", init_width_or_weight=0.6)
+                        for method in METHODS:
+                            dpg.add_table_column(label=f"{METHOD_LABELS[method]}\nrecall / precision")
+                with_help(table_tab, "table", LOCALIZE_HELP)
+                with dpg.tab(label="reliability") as reliability_tab:
+                    self.ece_text = dpg.add_text("")
+                    with dpg.plot(no_menus=True, no_mouse_pos=True) as self.reliability_plot:
+                        dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthWest)
+                        x_axis = dpg.add_plot_axis(dpg.mvXAxis, label="p of the best place (bin)")
+                        dpg.set_axis_limits(x_axis, 0, 1)
+                        with dpg.plot_axis(dpg.mvYAxis, label="share right") as y_axis:
+                            self.reliability_bars = _styled_bars("share right in the bin", colours.TRUTH)
+                            self.reliability_diagonal = _styled_series("calibrated (p = share right)", None, 1,
+                                                                       colours.ROUTE)
+                            dpg.set_value(self.reliability_diagonal, [[0, 1], [0, 1]])
+                        dpg.set_axis_limits(y_axis, 0, 1.05)
+                    self.reliability_counts = dpg.add_text("", wrap=width // 2)
+                with_help(reliability_tab, "reliability", LOCALIZE_HELP)
         with dpg.group() as matches:
             self.match_summary = dpg.add_text("", wrap=width - 10)
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.match_plot:
@@ -233,6 +248,7 @@ class LocalizePanel:
         dpg.configure_item(self.gist_plot, width=width - 20, height=int(rest * 0.25))
         dpg.configure_item(self.pr_plot, width=half, height=int(rest * 0.38))
         dpg.configure_item(self.table, width=half)
+        dpg.configure_item(self.reliability_plot, width=half, height=int(rest * 0.38) - int(60 * self._scale))
         dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.37) - int(20 * self._scale))
         route = self.lab.route() if self.lab.ready else {}
         if route:
@@ -300,7 +316,8 @@ class LocalizePanel:
                                    f"p = {answer.probability:.3f}   new place {answer.new_place_probability:.3f}")
         dpg.set_value(self.context, f"{answer.verdict} at theta_FABMAP {lab.theta_fabmap:.2f}: {answer.context()}")
         dpg.configure_item(self.context, color=rgba(colours.RIGHT if answer.correct else colours.WRONG))
-        dpg.set_value(self.answer_help_text, f"{answer.verdict}: {VERDICTS[answer.verdict]}.\n\n{LOCALIZE_HELP['verdicts']}")
+        dpg.set_value(self.answer_help_text, f"{answer.verdict}: {VERDICTS[answer.verdict]}.\n\n{LOCALIZE_HELP['verdicts']}"
+                                             f"\n\n{LOCALIZE_HELP['probability']}")
         self._show_bars(answer)
         route = lab.route()
         if route:
@@ -310,6 +327,7 @@ class LocalizePanel:
             dpg.set_value(self.route_series["chosen, wrong"], [[], []] if answer.correct else chosen)
         self._show_gist()
         self._show_matches(new_study)
+        self._show_reliability()
         for method, (recall, precision, point) in lab.curves().items():
             dpg.set_value(self.pr_lines[method], [recall.tolist(), precision.tolist()])
             if point["recall"] is not None and point["precision"] is not None:
@@ -430,6 +448,17 @@ class LocalizePanel:
         dpg.set_value(self.gist_dropped, [frames[~is_kept].tolist(), lab.gist_distances[~is_kept].tolist()])
         dpg.set_value(self.gist_threshold, [[0, len(frames) + 1], [lab.theta_gist, lab.theta_gist]])
         dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
+
+    def _show_reliability(self) -> None:
+        """The chosen method's reliability diagram: in each bin of p, the share of answers that are right."""
+        calibration = self.lab.view.evaluation.calibration
+        rows = [r for r in calibration["bins"] if r["count"]]
+        dpg.set_value(self.reliability_bars, [[(r["lo"] + r["hi"]) / 2 for r in rows], [r["accuracy"] for r in rows]])
+        dpg.configure_item(self.reliability_bars, weight=0.08)
+        dpg.set_value(self.ece_text, f"{METHOD_LABELS[self.lab.method]}: expected calibration error "
+                                     f"{calibration['ece']:.3f} (0 is honest)")
+        dpg.set_value(self.reliability_counts, "answers a bin: " + ", ".join(
+            f"{r['lo']:.1f}-{r['hi']:.1f}: {r['count']}" for r in rows))
 
     def _show_matches(self, new_study: bool) -> None:
         panel = self.lab.matches()

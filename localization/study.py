@@ -227,7 +227,9 @@ def ensure_folder_study(folder, progress: Progress | None = None) -> Study:
         save_study(built["study"], into)
 
     entry = ensure_cached(f"study-{key['content']}", build, key)
-    return built.get("study") or load_study(entry, folder)
+    study = built.get("study") or load_study(entry, folder)
+    progress("done", 1, 1)
+    return study
 
 
 def _extract(paths, extractor, with_gist: bool, stage: str, progress: Progress) -> Frames:

@@ -9,6 +9,14 @@ import pytest
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
 
+@pytest.fixture(scope="session", autouse=True)
+def private_cache(tmp_path_factory):
+    """The run's own cache of built-in data and trained studies: never the user's."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("VISILAB_CACHE_DIR", str(tmp_path_factory.mktemp("visilab-cache")))
+        yield
+
+
 @pytest.fixture(scope="session")
 def gl_context():
     from visilab.renderer.context import shared_context

@@ -34,8 +34,9 @@ def test_render_lab_screenshot_shows_the_offscreen_frame(tmp_path, run_visilab, 
     assert 0 <= x and x + width <= 1024 and 0 <= y and y + height <= 720
     assert_image_close(picture[y:y + height, x:x + width], offscreen_twin(state, gl_context), "GUI frame")
     # Not a blank or corrupt window: the controls around the picture are drawn too.
-    outside = picture[:, x + width + 10:]
-    assert outside.std() > 10
+    outside = np.ones(picture.shape[:2], bool)
+    outside[y:y + height, x:x + width] = False
+    assert picture[outside].std() > 10
 
 
 def test_gui_without_a_display_is_one_clear_line(tmp_path):

@@ -61,12 +61,18 @@ def test_the_current_answer_is_judged_with_the_papers_rules(lab):
     for theta in (0.0, 1.01):
         lab.theta_fabmap = theta
         answer = lab.current()
-        assert answer["accepted"] is (theta == 0.0)
-        assert answer["verdict"] in (("TP", "FP") if theta == 0.0 else ("FN", "TN"))
-        assert answer["query_image"].exists() and answer["place_image"].exists()
-        assert len(answer["top"]) == 5 and answer["top"][0][1] == pytest.approx(answer["probability"])
+        assert answer.accepted is (theta == 0.0)
+        assert answer.verdict in (("TP", "FP") if theta == 0.0 else ("FN", "TN"))
+        assert answer.query_image.exists() and answer.place_image.exists()
+        assert len(answer.top) == 5 and answer.top[0].probability == pytest.approx(answer.probability)
+        assert answer.top[0].name == answer.best_name
     route = lab.route()
     assert route["route"].shape == (40, 2) and route["query"].shape == (2,)
+    # The context of the verdict: the distance to the truth against the tolerance, as correctness uses it.
+    distance = float(np.linalg.norm(route["chosen"] - route["query"]))
+    assert answer.distance == pytest.approx(distance, abs=0.5) and answer.tolerance == 0.4
+    assert answer.correct == (answer.distance <= 0.4)
+    assert ("within" in answer.context()) == answer.correct
 
 
 def test_the_match_view_counts_what_the_table_counts_at_the_current_theta(lab):
@@ -81,7 +87,7 @@ def test_the_match_view_counts_what_the_table_counts_at_the_current_theta(lab):
             assert panel.query_frames.tolist() == list(range(len(lab.study.queries)))
             # The chosen map frame is the frame of the place shown beside the query.
             lab.index = 7
-            assert lab.study.map.paths[panel.chosen_frames[7]] == lab.current()["place_image"]
+            assert lab.study.map.paths[panel.chosen_frames[7]] == lab.current().place_image
     lab.method, lab.theta_fabmap = "fabmap-star", 0.4
 
 

@@ -11,8 +11,10 @@ Public API (everything else is private to its module):
 - :class:`FabMapLocalizer`, :class:`Localization`, :func:`extract_frames` (``.pipeline``: the estimator)
 - :class:`Traversal`, :func:`load_traversal`, :func:`read_image` (``.dataset``)
 - :func:`save_model`, :func:`load_model`, :data:`FORMAT_VERSION` (``.model_io``)
-- :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize` (``.evaluation``)
-- :func:`plot_pr` (``.pr_plot``); :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
+- :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize`,
+  :func:`reliability`, :func:`expected_calibration_error` (``.evaluation``)
+- :func:`plot_pr` (``.pr_plot``); :func:`plot_reliability` (``.reliability_plot``);
+  :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
 """
 
 # Names load their module on first use (PEP 562), so the FAB-MAP and Chow-Liu maths
@@ -34,6 +36,8 @@ _MODULE_OF = {
     "Evaluation": "evaluation",
     "correct_places": "evaluation",
     "correctness": "evaluation",
+    "expected_calibration_error": "evaluation",
+    "reliability": "evaluation",
     "pr_table": "evaluation",
     "summarize": "evaluation",
     "DetectorModel": "fabmap",
@@ -55,6 +59,7 @@ _MODULE_OF = {
     "match_panel": "match_plot",
     "plot_matches": "match_plot",
     "plot_pr": "pr_plot",
+    "plot_reliability": "reliability_plot",
     "Vocabulary": "vocabulary",
     "learn_vocabulary": "vocabulary",
     "presence_matrix": "vocabulary",

@@ -125,14 +125,14 @@ def _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, que
         c, m = correctness(loc, query_t, res)
         p = [r.probability for r in res]
         ev = summarize(p, c, m, DEFAULT_THRESHOLDS)
-        per_seed.append(dict(seed=seed, top1=ev.top1, auc=ev.auc, recall_at_100_precision=ev.recall_at_100_precision,
+        per_seed.append(dict(seed=seed, top1=ev.top1, auc=ev.auc, ece=ev.ece, recall_at_100_precision=ev.recall_at_100_precision,
                              places=len(loc.place_names_), gist_threshold=loc.gist_threshold_, fit_s=fit_s,
                              localize_ms_per_query=1000 * loc_s / len(res)))
         probabilities += p
         correct.append(c)
         in_map.append(m)
     pooled = summarize(probabilities, np.concatenate(correct), np.concatenate(in_map), DEFAULT_THRESHOLDS)
-    return dict(pooled.as_dict(method=method), queries=len(query_frames.names), seeds=per_seed)
+    return dict(pooled.as_dict(method=method), ece=pooled.ece, queries=len(query_frames.names), seeds=per_seed)
 
 
 def bench_gardens_point(root: Path, n_words: int, seeds=(0, 1, 2), log=None) -> dict:
@@ -157,10 +157,11 @@ def bench_gardens_point(root: Path, n_words: int, seeds=(0, 1, 2), log=None) -> 
             row = _evaluate_over_seeds(method, n_words, seeds, map_t, query_t, map_frames, query_frames)
             results["methods"][method] = row
             top1 = [s["top1"] for s in row["seeds"]]
+            ece = [s["ece"] for s in row["seeds"]]
             _say(log, f"\n{METHOD_LABELS[method]}: {row['seeds'][0]['places']} places; {len(seeds)} vocabulary seeds pooled "
                       f"({len(seeds)} x {row['queries']} answers): top-1 {row['top1']:.3f} (one seed "
                       f"{min(top1):.3f}-{max(top1):.3f}), recall@100%P {row['recall_at_100_precision']:.3f}, "
-                      f"AUC {row['auc']:.3f}")
+                      f"AUC {row['auc']:.3f}, ECE {row['ece']:.3f} (one seed {min(ece):.3f}-{max(ece):.3f})")
             _say(log, format_table(row["thresholds"]))
         # Target: FAB-MAP* at least as good as FAB-MAP wherever precision >= 90%. None when
         # no threshold reaches 90% precision for either method (nothing to compare).

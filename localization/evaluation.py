@@ -9,7 +9,13 @@ For a threshold theta and each query with best place probability ``p``:
 - ``p >= theta`` otherwise: **FP**.
 
 ``precision = TP / (TP + FP)`` (undefined, ``None``, when nothing is accepted) and
-``recall = TP / (TP + FN)``. A place is correct when (poses) its map position lies
+``recall = TP / (TP + FN)``.
+
+Calibration: the queries are put in 10 equal-width bins of their best place's
+probability; a bin's *accuracy* is the fraction of its queries whose best place is
+correct, its *confidence* their mean probability, and the expected calibration error is
+``ECE = sum over bins |confidence - accuracy| * count / Q``. A calibrated localiser's
+"p = 0.8" is right 8 times in 10, whatever the data. A place is correct when (poses) its map position lies
 within ``tolerance`` metres (Euclidean, x, y, z) of the query's position, or (matches)
 its image is one of the query's listed map images.
 """
@@ -21,11 +27,13 @@ import numpy as np
 
 from .dataset import Traversal
 
-__all__ = ["DEFAULT_THRESHOLDS", "correct_places", "correctness", "unknown_map_images", "format_rows", "pr_table", "pr_curve",
+__all__ = ["DEFAULT_THRESHOLDS", "CALIBRATION_BINS", "reliability", "expected_calibration_error",
+           "correct_places", "correctness", "unknown_map_images", "format_rows", "pr_table", "pr_curve",
            "summarize", "Evaluation",
            "format_table", "format_side_by_side", "format_metric"]
 
 DEFAULT_THRESHOLDS = tuple(round(0.1 * i, 1) for i in range(1, 10))
+CALIBRATION_BINS = 10
 
 
 def correct_places(localizer, queries: Traversal, results, tolerance: float = 0.4) -> list[np.ndarray]:
@@ -166,6 +174,50 @@ def _arrays(probabilities, correct, in_map):
     return prob, correct, in_map
 
 
+def reliability(probabilities, correct, bins: int = CALIBRATION_BINS) -> list[dict]:
+    """The reliability diagram's bins: equal-width bins of the best place's probability.
+
+    Parameters
+    ----------
+    probabilities : ndarray of shape (Q,)
+        Best place probability of each query, in [0, 1].
+    correct : ndarray of shape (Q,), bool
+        Whether that best place is correct.
+    bins : int
+
+    Returns
+    -------
+    bins : list of dict, one per bin, lowest first
+        ``lo``, ``hi`` (bin edges; a probability on an edge belongs to the bin above it,
+        1.0 to the last bin), ``count``, ``confidence`` (mean probability) and
+        ``accuracy`` (fraction correct); both None for an empty bin.
+    """
+    prob, correct, _ = _arrays(probabilities, correct, None)
+    if int(bins) < 1:
+        raise ValueError(f"bins must be >= 1, got {bins}")
+    if ((prob < 0) | (prob > 1)).any():
+        raise ValueError("probabilities must lie in [0, 1]")
+    bins = int(bins)
+    which = np.minimum((prob * bins).astype(np.int64), bins - 1)
+    rows = []
+    for b in range(bins):
+        inside = which == b
+        count = int(np.count_nonzero(inside))
+        rows.append({"lo": b / bins, "hi": (b + 1) / bins, "count": count,
+                     "confidence": float(prob[inside].mean()) if count else None,
+                     "accuracy": float(correct[inside].mean()) if count else None})
+    return rows
+
+
+def expected_calibration_error(probabilities, correct, bins: int = CALIBRATION_BINS) -> float:
+    """``sum over bins |confidence - accuracy| * count / Q`` (see :func:`reliability`)."""
+    rows = reliability(probabilities, correct, bins)
+    total = sum(r["count"] for r in rows)
+    if not total:
+        raise ValueError("no queries to compute a calibration error of")
+    return float(sum(abs(r["confidence"] - r["accuracy"]) * r["count"] for r in rows if r["count"]) / total)
+
+
 @dataclass
 class Evaluation:
     """Everything ``visilab evaluate`` reports."""
@@ -176,10 +228,15 @@ class Evaluation:
     top1: float
     queries: int
     curve: tuple[np.ndarray, np.ndarray, np.ndarray]
+    calibration: dict  # {"ece": float, "bins": reliability(...)}
+
+    @property
+    def ece(self) -> float:
+        return self.calibration["ece"]
 
     def as_dict(self, **extra) -> dict:
         return dict(extra, thresholds=self.table, recall_at_100_precision=self.recall_at_100_precision,
-                    auc=self.auc, top1=self.top1, queries=self.queries)
+                    auc=self.auc, top1=self.top1, queries=self.queries, calibration=self.calibration)
 
 
 def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS) -> Evaluation:
@@ -190,7 +247,8 @@ def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS
     step-wise PR curve (average precision: ``sum (R_k - R_{k-1}) P_k`` over the distinct
     thresholds, highest first). Both are None when no query has a correct place in the
     map (recall is undefined). ``top1`` is the fraction of queries whose best place is
-    correct, whatever its probability.
+    correct, whatever its probability. ``calibration`` holds the expected calibration
+    error and the reliability bins (:func:`reliability`).
     """
     prob, correct, in_map = _arrays(probabilities, correct, in_map)
     if len(prob) == 0:
@@ -202,8 +260,9 @@ def summarize(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS
     auc = float(np.sum(np.diff(np.concatenate([[0.0], recall])) * precision))
     if not in_map.any():
         r100 = auc = None
+    calibration = {"ece": expected_calibration_error(prob, correct), "bins": reliability(prob, correct)}
     return Evaluation(pr_table(prob, correct, in_map, thresholds), r100, auc,
-                      float(np.mean(correct)), int(len(prob)), curve)
+                      float(np.mean(correct)), int(len(prob)), curve, calibration)
 
 
 def format_metric(value) -> str:
@@ -236,7 +295,7 @@ def format_side_by_side(evaluations: dict) -> str:
                  else f"{100 * r['recall']:.2f}% / {100 * r['precision']:.2f}%" for r in rows]
         lines.append(f"{rows[0]['threshold']:>6g}" + "".join(f" {cell:>30}" for cell in cells))
     for name, key in (("recall at 100% precision", "recall_at_100_precision"), ("area under the PR curve", "auc"),
-                      ("top-1 correct", "top1")):
+                      ("top-1 correct", "top1"), ("calibration error (ECE)", "ece")):
         lines.append(f"{name:<26}" + "".join(f" {label} {format_metric(getattr(evaluations[label], key))}"
                                              for label in labels))
     return "\n".join(lines)

@@ -107,6 +107,8 @@ def register(subparsers) -> None:
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
     evaluate.add_argument("--plot", type=writable_file, metavar="FILE",
                           help="write the precision/recall curve (.png, .pdf or .svg)")
+    evaluate.add_argument("--reliability-plot", type=writable_file, metavar="FILE",
+                          help="write the reliability diagram: fraction right per bin of p (.png, .pdf or .svg)")
     evaluate.add_argument("--match-plot", type=writable_file, metavar="FILE",
                           help="write each query's chosen map frame against the truth (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
@@ -259,15 +261,16 @@ def _tolerance_of(args) -> float:
 def _check_evaluate_outputs(args, queries=None) -> None:
     from visilab.localization.figures import plot_format
 
-    for path in (args.plot, args.match_plot):
+    for path in (args.plot, args.match_plot, args.reliability_plot):
         if path:
             plot_format(path)
-    _check_outputs({"--json": args.json, "--plot": args.plot, "--match-plot": args.match_plot}, args.model, queries)
+    _check_outputs({"--json": args.json, "--plot": args.plot, "--match-plot": args.match_plot,
+                    "--reliability-plot": args.reliability_plot}, args.model, queries)
 
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
-    from visilab.localization import match_panel, plot_matches, plot_pr
+    from visilab.localization import match_panel, plot_matches, plot_pr, plot_reliability
     from visilab.localization._atomic import write_text
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from visilab.localization.pipeline import METHOD_LABELS
@@ -286,6 +289,9 @@ def run_evaluate_default(args) -> int:
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+    if args.reliability_plot:
+        plot_reliability({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.reliability_plot,
+                         title="Reliability: built-in library")
     if args.match_plot:
         panels = [match_panel(METHOD_LABELS[m], r.localizer, study.queries, study.localizations(m), tolerance)
                   for m, r in study.methods.items()]
@@ -294,7 +300,7 @@ def run_evaluate_default(args) -> int:
 
 
 def run_evaluate(args) -> int:
-    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, summarize
+    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability, summarize
     from visilab.localization._atomic import write_text
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
     from visilab.localization.pipeline import METHOD_LABELS
@@ -334,12 +340,16 @@ def run_evaluate(args) -> int:
     print(f"recall at 100% precision: {format_metric(evaluation.recall_at_100_precision)}")
     print(f"area under the PR curve:  {format_metric(evaluation.auc)}")
     print(f"top-1 correct:            {evaluation.top1:.4f}")
+    print(f"calibration error (ECE):  {evaluation.ece:.4f}")
     if args.json:
         payload = evaluation.as_dict(method=method, tolerance=tolerance, model=args.model,
                                      query_dir=str(queries.folder), skipped=skipped)
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({label: evaluation}, args.plot, title=f"{label} ({os.path.basename(args.model)}) on {queries.folder}")
+    if args.reliability_plot:
+        plot_reliability({label: evaluation}, args.reliability_plot,
+                         title=f"Reliability: {label} ({os.path.basename(args.model)})")
     if args.match_plot:
         plot_matches([match_panel(label, localizer, queries, results, tolerance)], args.match_plot,
                      title=f"{os.path.basename(args.model)} on {queries.folder} ("

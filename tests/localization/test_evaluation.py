@@ -9,7 +9,7 @@ import pytest
 
 from visilab.localization import pr_table, summarize
 from visilab.localization.dataset import Traversal
-from visilab.localization.evaluation import correctness, format_rows, unknown_map_images
+from visilab.localization.evaluation import correctness, expected_calibration_error, format_rows, reliability, unknown_map_images
 from visilab.localization.pipeline import Localization
 
 PROB = np.array([0.95, 0.85, 0.6, 0.45, 0.3, 0.05])
@@ -87,3 +87,40 @@ def test_rows_are_listed_first_few_then_counted():
     rows = [(f"q{i}.png", f"m{i}.png") for i in range(5)]
     assert format_rows(rows[:2]) == "q0.png -> m0.png, q1.png -> m1.png"
     assert format_rows(rows) == "q0.png -> m0.png, q1.png -> m1.png, q2.png -> m2.png, ... (2 more)"
+
+
+def test_reliability_bins_on_a_hand_made_case():
+    # Bin [0.9, 1]: 0.95 (right), 0.92 (wrong), 1.0 (right); bin [0.3, 0.4): 0.3 (wrong, on
+    # the edge: the bin above); bin [0, 0.1): 0.05 (right).
+    prob = [0.95, 0.92, 1.0, 0.3, 0.05]
+    correct = [True, False, True, False, True]
+    bins = reliability(prob, correct)
+    assert len(bins) == 10 and bins[0]["lo"] == 0.0 and bins[-1]["hi"] == 1.0
+    assert [b["count"] for b in bins] == [1, 0, 0, 1, 0, 0, 0, 0, 0, 3]
+    assert bins[9]["confidence"] == pytest.approx((0.95 + 0.92 + 1.0) / 3)
+    assert bins[9]["accuracy"] == pytest.approx(2 / 3)
+    assert bins[3]["accuracy"] == 0.0 and bins[0]["accuracy"] == 1.0
+    assert bins[1]["confidence"] is None and bins[1]["accuracy"] is None
+    gaps = abs((0.95 + 0.92 + 1.0) / 3 - 2 / 3) * 3 + abs(0.3 - 0) + abs(0.05 - 1)
+    assert expected_calibration_error(prob, correct) == pytest.approx(gaps / 5)
+
+
+def test_a_calibrated_localiser_has_no_calibration_error_and_an_overconfident_one_has():
+    # p = 0.8 right 8 times in 10 and p = 0.25 right once in 4: calibrated.
+    prob = [0.8] * 10 + [0.25] * 4
+    assert expected_calibration_error(prob, [True] * 8 + [False] * 2 + [True] + [False] * 3) == pytest.approx(0)
+    # Always sure, right half the time: ECE 0.5.
+    assert expected_calibration_error([1.0] * 4, [True, False, True, False]) == pytest.approx(0.5)
+
+
+def test_summary_reports_calibration():
+    ev = summarize(PROB, CORRECT)
+    data = json.loads(json.dumps(ev.as_dict()))
+    assert data["calibration"]["ece"] == pytest.approx(expected_calibration_error(PROB, CORRECT))
+    assert [set(b) for b in data["calibration"]["bins"]] == [{"lo", "hi", "count", "confidence", "accuracy"}] * 10
+    assert sum(b["count"] for b in data["calibration"]["bins"]) == len(PROB)
+
+
+def test_reliability_refuses_a_probability_outside_0_1():
+    with pytest.raises(ValueError, match=r"\[0, 1\]"):
+        reliability([1.2], [True])

@@ -40,5 +40,6 @@ def test_gardens_point_accuracy_pools_the_seeds(tmp_path):
         assert row["method"] == method and row["queries"] == 10
         assert [s["seed"] for s in row["seeds"]] == [0, 1]
         assert row["top1"] == pytest.approx(np.mean([s["top1"] for s in row["seeds"]]))
+        assert 0 <= row["ece"] <= 1 and sum(b["count"] for b in row["calibration"]["bins"]) == 20
         for r in row["thresholds"]:  # every answer of both seeds is counted once
             assert r["tp"] + r["fp"] + r["fn"] + r["tn"] == 20

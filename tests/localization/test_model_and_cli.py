@@ -95,10 +95,16 @@ def test_localize_writes_best_place_probabilities_and_top5(model, folders, tmp_p
 def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_path, capsys):
     _, query_dir = folders
     js, png, svg = tmp_path / "m.json", tmp_path / "pr.png", tmp_path / "matches.svg"
+    reliability = tmp_path / "reliability.svg"
     assert main(["evaluate", str(model), str(query_dir), "--tolerance", "0.4", "--json", str(js),
-                 "--plot", str(png), "--match-plot", str(svg), "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
+                 "--plot", str(png), "--match-plot", str(svg), "--reliability-plot", str(reliability),
+                 "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "recall" in text and "precision" in text and "recall at 100% precision" in text
+    data = json.loads(js.read_text())
+    assert f"calibration error (ECE):  {data['calibration']['ece']:.4f}" in text
+    assert sum(b["count"] for b in data["calibration"]["bins"]) == 4
+    assert reliability.read_bytes()[:5] == b"<?xml" and b"ECE" in reliability.read_bytes()
     data = json.loads(js.read_text())
     assert data["method"] == "fabmap" and data["queries"] == 4
     assert [r["threshold"] for r in data["thresholds"]] == [0.2, 0.5, 0.9]

@@ -157,6 +157,9 @@ class Localization:
         ``p(L_new | Z)``.
     posterior : ndarray of shape (N + 1,)
         All places, then the new place.
+    featureless : bool
+        The image had no local feature (black, flat, tiny): it is reported as a new place
+        with probability 1 (``best_place`` is then only the first place, with p = 0).
     """
 
     query: str
@@ -165,6 +168,7 @@ class Localization:
     probability: float
     new_place_probability: float
     posterior: np.ndarray
+    featureless: bool = False
 
     def top(self, k: int = 5) -> list[tuple[int, float]]:
         """The k most probable places as (index, probability), best first."""
@@ -362,10 +366,21 @@ class FabMapLocalizer:
         return self.vocabulary_.presence(descriptors)
 
     def localize_observation(self, z: np.ndarray, query: str = "") -> Localization:
-        """Localise one word-presence vector of shape (K,)."""
-        post = self.fabmap_.posterior(z, self.path)
+        """Localise one word-presence vector of shape (K,).
+
+        An observation without any word (an image without local features) is a new place
+        with probability 1: FAB-MAP would score it by which places saw the fewest words and
+        place it with p = 0.97 on a small model, though nothing was recognised.
+        """
+        featureless = not np.any(z)
+        if featureless:
+            post = np.zeros(len(self.place_names_) + 1)
+            post[-1] = 1.0
+        else:
+            post = self.fabmap_.posterior(z, self.path)
         best = int(np.argmax(post[:-1]))
-        return Localization(query, best, self.place_names_[best], float(post[best]), float(post[-1]), post)
+        return Localization(query, best, self.place_names_[best], float(post[best]), float(post[-1]), post,
+                            featureless)
 
     def localize(self, image) -> Localization:
         """Localise one query image (a path or an array (H, W[, 3]) uint8)."""

@@ -244,12 +244,20 @@ def run_localize(args) -> int:
     # best_place_index counts the model's places from 0, in map order.
     writer.writerow(["query_image", "best_image", "best_place_index", "probability", "new_place_probability", "top5"])
     for r in results:
+        if r.featureless:  # no best place to name: a new place, p_new = 1
+            writer.writerow([r.query, "", "", "0", "1", ""])
+            continue
         top = ";".join(f"{localizer.place_names_[i]}:{p:.6g}" for i, p in r.top(5))
         writer.writerow([r.query, r.best_name, r.best_place, f"{r.probability:.6g}",
                          f"{r.new_place_probability:.6g}", top])
     write_text(args.out, buffer.getvalue())
     accepted = sum(r.probability >= localizer.accept_threshold for r in results)
     print(f"{args.out}: {len(results)} queries, {accepted} localised with p >= {localizer.accept_threshold:g}")
+    featureless = [r.query for r in results if r.featureless]
+    if featureless:
+        shown = ", ".join(featureless[:3]) + (f", ... ({len(featureless) - 3} more)" if len(featureless) > 3 else "")
+        print(f"{len(featureless)} query image(s) without local features, reported as a new place "
+              f"(empty best_image, new_place_probability 1): {shown}")
     _report_skipped("localize", skipped)
     return 0
 

@@ -245,3 +245,23 @@ def test_without_words_a_small_map_gets_one_word_per_five_descriptors(folders, t
     assert loaded.n_words is None
     assert loaded.vocabulary_.n_words == auto_words(sum(len(d) for d in frames.descriptors)) < DEFAULT_WORDS
     assert f"{loaded.vocabulary_.n_words} words" in capsys.readouterr().out
+
+
+def test_a_query_without_features_is_a_new_place(model, tmp_path, capsys):
+    import cv2
+
+    loc = load_model(model)
+    for image in (np.zeros((120, 160, 3), np.uint8), np.full((120, 160), 128, np.uint8), np.zeros((1, 1), np.uint8)):
+        res = loc.localize(image)
+        assert res.featureless and res.new_place_probability == 1.0 and res.probability == 0.0
+    query_dir = tmp_path / "blank"
+    query_dir.mkdir()
+    cv2.imwrite(str(query_dir / "black.png"), np.zeros((120, 160, 3), np.uint8))
+    cv2.imwrite(str(query_dir / "grey.png"), np.full((120, 160), 128, np.uint8))
+    cv2.imwrite(str(query_dir / "dot.png"), np.zeros((1, 1), np.uint8))
+    out = tmp_path / "blank.csv"
+    assert main(["localize", str(model), str(query_dir), "--out", str(out), "--no-progress"]) == 0
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert [(r["best_image"], r["probability"], r["new_place_probability"]) for r in rows] == [("", "0", "1")] * 3
+    printed = capsys.readouterr().out
+    assert "0 localised" in printed and "3 query image(s) without local features, reported as a new place" in printed

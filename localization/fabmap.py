@@ -39,6 +39,7 @@ import numpy as np
 import scipy.sparse
 from scipy.special import logsumexp
 
+from .calibration import Calibration, log_posterior
 from .chow_liu import ChowLiuTree
 
 __all__ = ["DetectorModel", "FabMap", "NEW_PLACE_METHODS"]
@@ -75,11 +76,13 @@ class FabMap:
         Training observations for ``new_place="sampling"``.
     new_place_prior : float
         ``p(L_new)`` in (0, 1); the N places share ``1 - new_place_prior``.
+    calibration : Calibration
+        Temperature and new-place offset applied by :meth:`posterior` (default: none).
     """
 
     def __init__(self, tree: ChowLiuTree, places: np.ndarray, detector: DetectorModel = DetectorModel(),
                  new_place: str = "mean-field", samples: np.ndarray | None = None,
-                 new_place_prior: float = 0.1):
+                 new_place_prior: float = 0.1, calibration: Calibration = Calibration()):
         places = np.asarray(places)
         if places.ndim != 2 or places.shape[1] != tree.n_words or places.shape[0] < 1:
             raise ValueError(f"places must have shape (N >= 1, {tree.n_words}), got {places.shape}")
@@ -99,6 +102,7 @@ class FabMap:
         self.new_place = new_place
         self.samples = samples
         self.new_place_prior = float(new_place_prior)
+        self.calibration = calibration
         self._precompute()
 
     # -- precomputation -------------------------------------------------------
@@ -246,13 +250,12 @@ class FabMap:
         return float(self._mf_sum00 + (self._mf_tab[words, state] - self._mf_tab[words, 0]).sum())
 
     def posterior(self, z: np.ndarray, path: str = "full") -> np.ndarray:
-        """``p(L_i | Z)`` for the N places, then the new place.
+        """``p(L_i | Z)`` for the N places, then the new place (calibrated, see
+        :mod:`visilab.localization.calibration`).
 
         Returns
         -------
         posterior : ndarray of shape (N + 1,), float64, sums to 1
         """
-        log_joint = np.empty(self.places.shape[0] + 1)
-        log_joint[:-1] = self.log_likelihoods(z, path) + self._log_place_prior
-        log_joint[-1] = self.new_place_log_likelihood(z) + self._log_new_prior
-        return np.exp(log_joint - logsumexp(log_joint))
+        return np.exp(log_posterior(self.log_likelihoods(z, path), self.new_place_log_likelihood(z),
+                                    self._log_place_prior, self._log_new_prior, self.calibration))

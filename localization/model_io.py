@@ -3,7 +3,8 @@
 Contents (all plain arrays, loaded with ``allow_pickle=False``):
 
 ``format`` ("visilab-localization"), ``version`` (int), ``params`` (JSON text of the
-constructor parameters plus the learned theta_GIST), ``vocabulary`` (K, D) float32,
+constructor parameters plus the learned theta_GIST and calibration; a file without them
+is uncalibrated), ``vocabulary`` (K, D) float32,
 ``tree_parents`` (K,), ``tree_marginals`` (K,), ``tree_conditionals`` (K, 2),
 ``places`` (N, ceil(K / 8)) uint8 (bit-packed word presences), ``place_names`` (N,) str,
 ``place_frames`` (N,), ``place_positions`` (N, 3) or (0, 3) when unknown,
@@ -20,6 +21,7 @@ import zipfile
 import numpy as np
 
 from ._atomic import atomic_path
+from .calibration import Calibration
 from .chow_liu import ChowLiuTree
 from .fabmap import DetectorModel
 from .pipeline import FabMapLocalizer
@@ -34,7 +36,9 @@ FORMAT_VERSION = 1
 def save_model(localizer: FabMapLocalizer, path) -> None:
     """Write a fitted localizer to ``path`` (atomically: a complete file or none)."""
     localizer._check_fitted()
-    params = dict(localizer.params(), gist_threshold_=localizer.gist_threshold_)
+    params = dict(localizer.params(), gist_threshold_=localizer.gist_threshold_,
+                  temperature_=localizer.calibration_.temperature,
+                  new_place_offset_=localizer.calibration_.new_place_offset)
     positions = localizer.place_positions_
     arrays = {
         "format": np.array(FORMAT),
@@ -124,6 +128,7 @@ def load_model(path) -> FabMapLocalizer:
             new_place=params["new_place"], n_samples=params["n_samples"],
             new_place_prior=params["new_place_prior"], alpha=params["alpha"], path=params["path"],
             seed=params["seed"], accept_threshold=params["accept_threshold"],
+            calibration=params.get("calibration", "none"),
         )
         if vocabulary.dimension != loc.extractor.dimension:
             raise ValueError(f"vocabulary of dimension {vocabulary.dimension} for {loc.extractor.kind} features")
@@ -138,6 +143,7 @@ def load_model(path) -> FabMapLocalizer:
         loc.n_training_frames_ = n_frames
         loc.frame_names_ = frame_names
         loc.skipped_ = []
+        loc.calibration_ = Calibration(float(params.get("temperature_", 1.0)), float(params.get("new_place_offset_", 0.0)))
         loc._build()  # FabMap checks the parameters it uses (the new-place prior, ...)
     except KeyError as exc:
         raise ValueError(f"{path}: corrupt visilab model file (missing {exc})") from None

@@ -18,6 +18,7 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
+from .calibration import Calibration, fit_calibration, held_out_examples
 from .chow_liu import learn_chow_liu
 from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
@@ -29,6 +30,7 @@ from .vocabulary import learn_vocabulary, presence_matrix
 __all__ = ["METHODS", "METHOD_LABELS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning", "auto_words"]
 
 METHODS = ("fabmap", "fabmap-star")
+CALIBRATIONS = ("map", "none")
 METHOD_LABELS = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}  # as the paper writes them
 # The vocabulary size when none is given. Top-1 with 1,000 against 2,600-3,000 words: built-in
 # library 0.77 -> 0.82, Gardens Point 0.58 -> 0.80 (RTAB-Map: 0.89 at 500, 0.93-0.98 at
@@ -216,6 +218,10 @@ class FabMapLocalizer:
     seed : int
     accept_threshold : float
         theta_FABMAP: a query is a known place when its best probability >= this.
+    calibration : {"map", "none"}
+        "map": fit a temperature and a new-place offset on the map's own places held out
+        in turn (:mod:`visilab.localization.calibration`), so that p means what it says;
+        "none": FAB-MAP's raw posterior.
 
     Attributes
     ----------
@@ -238,13 +244,15 @@ class FabMapLocalizer:
         Their names (places are a subset); None for a model file written without them.
     skipped_ : list of str
         Unreadable map images that ``fit(skip_bad=True)`` skipped.
+    calibration_ : Calibration
+        The fitted temperature and new-place offset (identity for ``calibration="none"``).
     """
 
     def __init__(self, method: str = "fabmap-star", n_words: int | None = None, features: str = "sift",
                  max_features: int = DEFAULT_MAX_FEATURES, max_side: int = 640, gist_threshold="auto", gist_reference: str = "previous",
                  detector: DetectorModel = DetectorModel(), new_place: str = "mean-field",
                  n_samples: int = 100, new_place_prior: float = 0.1, alpha: float = 1.0,
-                 path: str = "full", seed: int = 0, accept_threshold: float = 0.4):
+                 path: str = "full", seed: int = 0, accept_threshold: float = 0.4, calibration: str = "map"):
         if method not in METHODS:
             raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
         if gist_threshold != "auto":
@@ -257,6 +265,8 @@ class FabMapLocalizer:
             raise ValueError(f"new_place must be one of {', '.join(NEW_PLACE_METHODS)}, got {new_place!r}")
         if path not in ("full", "fast"):
             raise ValueError(f"path must be 'full' or 'fast', got {path!r}")
+        if calibration not in CALIBRATIONS:
+            raise ValueError(f"calibration must be one of {', '.join(CALIBRATIONS)}, got {calibration!r}")
         if not 0 <= accept_threshold <= 1:
             raise ValueError(f"accept_threshold must be in [0, 1], got {accept_threshold}")
         if n_words is not None and int(n_words) < 2:
@@ -278,6 +288,8 @@ class FabMapLocalizer:
         self.path = path
         self.seed = int(seed)
         self.accept_threshold = float(accept_threshold)
+        self.calibration = calibration
+        self.calibration_ = Calibration()
         self._fabmap = None
 
     # -- fitting --------------------------------------------------------------
@@ -343,12 +355,22 @@ class FabMapLocalizer:
         self.n_training_frames_ = len(frames.names)
         self.frame_names_ = list(frames.names)
         self.skipped_ = list(frames.skipped)
+        self.calibration_ = Calibration()
         self._build()
+        if self.calibration == "map":
+            with _stage("calibration", progress):
+                self.calibration_ = self._fit_calibration()
+            self._build()
         return self
+
+    def _fit_calibration(self) -> Calibration:
+        fm = self._fabmap
+        examples = held_out_examples(fm, self.place_frames_, self.place_positions_)
+        return fit_calibration(examples, fm._log_place_prior, fm._log_new_prior)
 
     def _build(self):
         self._fabmap = FabMap(self.tree_, self.places_, self.detector, self.new_place,
-                              self.samples_, self.new_place_prior)
+                              self.samples_, self.new_place_prior, self.calibration_)
 
     def _check_fitted(self):
         if self._fabmap is None:
@@ -416,5 +438,5 @@ class FabMapLocalizer:
             "p_z_given_e": self.detector.p_z_given_e, "p_z_given_not_e": self.detector.p_z_given_not_e,
             "new_place": self.new_place, "n_samples": self.n_samples,
             "new_place_prior": self.new_place_prior, "alpha": self.alpha, "path": self.path,
-            "seed": self.seed, "accept_threshold": self.accept_threshold,
+            "seed": self.seed, "accept_threshold": self.accept_threshold, "calibration": self.calibration,
         }

@@ -52,4 +52,5 @@ def draw_reliability(ax, evaluations: dict, title: str = "Reliability") -> None:
     ax.set_ylabel("fraction of answers right")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8, frameon=False)
+    # Under the axes, so that it covers no bar.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=len(evaluations) + 1, fontsize=8, frameon=False)

@@ -25,7 +25,7 @@ from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_fr
 from .synthetic.cache import default_dataset_key, ensure_cached, ensure_default_dataset
 
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
-STUDY_VERSION = 2
+STUDY_VERSION = 3
 DEFAULT_STUDY = "default-study"
 DEFAULT_TRAINING = {"n_words": None, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"

@@ -78,6 +78,9 @@ def register(subparsers) -> None:
                        help="shrink images to this longer side before feature detection (default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
+    train.add_argument("--calibration", choices=("map", "none"), default="map",
+                       help="map: fit a temperature and new-place offset on the map's own frames held out in turn, "
+                            "so that p means what it says (default); none: FAB-MAP's raw posterior")
     train.add_argument("--seed", type=seed, default=0, metavar="S", help="seed for k-means and sampling (default 0)")
     train.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     train.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -181,7 +184,8 @@ def localizer_options(args) -> dict:
     """FabMapLocalizer's keyword arguments from ``visilab train``'s options."""
     return dict(method=args.method, n_words=args.words, features=args.features, max_features=args.max_features,
                 max_side=args.max_side, gist_threshold="auto" if args.gist_threshold is None else args.gist_threshold,
-                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
+                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed,
+                calibration=args.calibration)
 
 
 def run_train(args) -> int:

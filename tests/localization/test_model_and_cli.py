@@ -10,6 +10,7 @@ from helpers import write_traversal
 
 from visilab.app.cli import main
 from visilab.localization import FabMapLocalizer, available_features, load_model, load_traversal, save_model
+from visilab.localization.calibration import Calibration
 
 MAP_SEEDS = list(range(8))
 
@@ -38,12 +39,15 @@ def model(folders, tmp_path_factory):
 def test_model_round_trip_keeps_every_learned_attribute(folders, tmp_path):
     map_dir, query_dir = folders
     loc = FabMapLocalizer(method="fabmap-star", n_words=30, gist_threshold=0.0).fit(load_traversal(map_dir))
+    loc.calibration_ = Calibration(4.0, -1.5)  # 8 far-apart frames give nothing to fit: set one
+    loc._build()
     save_model(loc, tmp_path / "m.npz")
     back = load_model(tmp_path / "m.npz")
     np.testing.assert_array_equal(back.vocabulary_.centers_, loc.vocabulary_.centers_)
     np.testing.assert_array_equal(back.tree_.parents_, loc.tree_.parents_)
     np.testing.assert_array_equal(back.places_, loc.places_)
     assert back.place_names_ == loc.place_names_ and back.gist_threshold_ == loc.gist_threshold_
+    assert back.calibration_ == loc.calibration_ == Calibration(4.0, -1.5)
     assert back.frame_names_ == loc.frame_names_ == [f"{i}.png" for i in range(len(MAP_SEEDS))]
     np.testing.assert_array_equal(back.place_positions_, loc.place_positions_)
     q = load_traversal(query_dir).paths[0]

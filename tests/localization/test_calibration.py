@@ -1,0 +1,79 @@
+"""The calibration fit: it recovers a known temperature and new-place offset, and its
+held-out examples leave out a place's neighbours and name the right answers."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.special import softmax
+
+from visilab.localization.calibration import Calibration, HeldOut, fit_calibration, held_out_examples, log_posterior
+
+LOG_PLACE, LOG_NEW = np.log(0.9 / 20), np.log(0.1)
+
+
+def sampled_problems(temperature, offset, n_problems=3000, n_places=20, seed=0) -> HeldOut:
+    """Likelihoods whose posterior at (temperature, offset) is the truth: each answer is
+    drawn from it."""
+    rng = np.random.default_rng(seed)
+    log_lik = rng.normal(0, 30, (n_problems, n_places))
+    new_log_lik = rng.normal(0, 30, n_problems)
+    posterior = np.exp(log_posterior(log_lik, new_log_lik, LOG_PLACE, LOG_NEW, Calibration(temperature, offset)))
+    answers = np.array([rng.choice(n_places + 1, p=p / p.sum()) for p in posterior])
+    correct = np.zeros((n_problems, n_places), dtype=bool)
+    rows = np.flatnonzero(answers < n_places)
+    correct[rows, answers[rows]] = True
+    return HeldOut(log_lik, new_log_lik, correct)
+
+
+@pytest.mark.parametrize("temperature, offset", [(12.0, -2.0), (3.0, 1.5)])
+def test_fit_recovers_a_known_temperature_and_offset(temperature, offset):
+    fitted = fit_calibration(sampled_problems(temperature, offset), LOG_PLACE, LOG_NEW)
+    assert fitted.temperature == pytest.approx(temperature, rel=0.1)
+    assert fitted.new_place_offset == pytest.approx(offset, abs=0.4)
+
+
+def test_posterior_is_tempered_and_sums_to_one():
+    logp = log_posterior(np.array([0.0, -10.0]), np.array(-10.0), 0.0, 0.0, Calibration(10.0, 0.0))
+    p = np.exp(logp)
+    assert p.sum() == pytest.approx(1.0)
+    assert p[0] == pytest.approx(softmax([0.0, -1.0, -1.0])[0])
+
+
+class _Map:
+    """A stand-in FabMap: a place's likelihood is minus its distance along the route."""
+
+    def __init__(self, n):
+        self.places = np.arange(n)
+
+    def log_likelihoods(self, z):
+        return -np.abs(self.places - z).astype(float)
+
+    def new_place_log_likelihood(self, z):
+        return -5.0
+
+
+def test_held_out_examples_leave_out_the_neighbours_and_name_the_right_answers():
+    frames = np.array([0, 1, 2, 3, 4, 10])
+    examples = held_out_examples(_Map(6), frames, gap=1, tolerance_frames=3)
+    # Place 2 (frame 2): frames 1-3 left out; frames 0 and 4 remain within 3 frames.
+    assert np.isneginf(examples.log_lik[2, [1, 2, 3]]).all() and np.isfinite(examples.log_lik[2, [0, 4, 5]]).all()
+    assert examples.correct[2].tolist() == [True, False, False, False, True, False]
+    # Place 5 (frame 10): nothing remains within 3 frames: the new place is the answer.
+    assert not examples.correct[5].any()
+    positions = np.column_stack([frames * 0.1, np.zeros(6), np.zeros(6)])
+    by_metres = held_out_examples(_Map(6), frames, positions, gap=1, tolerance_m=0.15)
+    assert by_metres.correct[2].tolist() == [False] * 6  # frames 0 and 4 are 0.2 m away
+
+
+def test_too_few_examples_with_a_right_answer_leave_the_posterior_alone():
+    examples = sampled_problems(5.0, 0.0, n_problems=30)
+    examples.correct[:] = False
+    examples.correct[:5, 0] = True
+    assert fit_calibration(examples, LOG_PLACE, LOG_NEW) == Calibration()
+
+
+def test_a_calibration_must_be_positive_and_finite():
+    with pytest.raises(ValueError, match="temperature"):
+        Calibration(0.0)
+    with pytest.raises(ValueError, match="offset"):
+        Calibration(1.0, float("nan"))

@@ -14,10 +14,12 @@ with a temperature ``T`` and a new-place offset ``b`` fitted by maximum likeliho
 
 Nothing is fitted on queries. The examples are the map's own places, each held out in
 turn (:func:`held_out_examples`): place j's observation is localised against the map
-*without* the places whose frames lie within ``gap`` frames of j (its neighbours see
-nearly the same image, a repeat a query from another traversal never gets), and the
-right answer is any remaining place within the tolerance of j (metres when the map has
-poses, route frames otherwise), or the new place when none remains.
+without the places whose frames lie within ``gap`` frames of j, and the right answer is
+any remaining place within the tolerance of j (metres when the map has poses, route
+frames otherwise), or the new place when none remains. The default ``gap=0`` leaves out
+place j alone: leaving out its neighbours too (``gap=1``, 2) makes the held-out problems
+harder than a query from another traversal, and the fitted temperature then makes every
+dataset under-confident (docs/calibration.md has the numbers).
 """
 from __future__ import annotations
 
@@ -72,7 +74,7 @@ def log_posterior(log_lik, new_log_lik, log_place_prior, log_new_prior, calibrat
     return joint - logsumexp(joint, axis=-1, keepdims=True)
 
 
-def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 1, tolerance_m: float = 0.4,
+def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 0, tolerance_m: float = 0.4,
                       tolerance_frames: int = 3, every: int = 1) -> HeldOut:
     """Each ``every``-th place localised against the map without itself and its neighbours.
 

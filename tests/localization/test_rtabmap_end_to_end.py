@@ -43,6 +43,10 @@ def test_localises_far_better_than_chance(rtabmap, tmp_path, method, capsys):
     assert data["queries"] == 44 and data["method"] == method
     assert main(["localize", str(model), str(query_dir), "--out", str(results), "--no-progress"]) == 0
     rows = list(csv.DictReader(results.read_text().splitlines()))
+    # 46.jpg (a bare wall) has no SIFT keypoint: a new place, with no best image to name.
+    blank = [r for r in rows if not r["best_image"]]
+    assert [(r["query_image"], r["new_place_probability"]) for r in blank] == [("46.jpg", "1")]
+    rows = [r for r in rows if r["best_image"]]
     places = {row.split(":")[0] for r in rows for row in r["top5"].split(";")} | {r["best_image"] for r in rows}
     n_places = 40 if method == "fabmap" else None
     # Chance: a uniformly random place among the map's places is correct this often.

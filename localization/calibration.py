@@ -109,8 +109,11 @@ def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 0, tol
     return HeldOut(log_lik, new_log_lik, correct)
 
 
+LOG_T_RANGE = (-20.0, 20.0)  # the simplex may wander far where the likelihood is flat
+
+
 def _negative_log_likelihood(params, examples: HeldOut, log_place_prior, log_new_prior) -> float:
-    cal = Calibration(float(np.exp(params[0])), float(params[1]))
+    cal = Calibration(float(np.exp(np.clip(params[0], *LOG_T_RANGE))), float(params[1]))
     logp = log_posterior(examples.log_lik, examples.new_log_lik, log_place_prior, log_new_prior, cal)
     target = np.concatenate([examples.correct, ~examples.correct.any(axis=1, keepdims=True)], axis=1)
     return -float(np.sum(logsumexp(np.where(target, logp, -np.inf), axis=1)))
@@ -134,4 +137,4 @@ def fit_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: fl
     result = minimize(_negative_log_likelihood, start, args=(examples, log_place_prior, log_new_prior),
                       method="Nelder-Mead", options={"xatol": 1e-4, "fatol": 1e-6, "maxiter": 2000})
     log_t, offset = result.x
-    return Calibration(float(np.exp(np.clip(log_t, -20, 20))), float(np.clip(offset, -1e3, 1e3)))
+    return Calibration(float(np.exp(np.clip(log_t, *LOG_T_RANGE))), float(np.clip(offset, -1e3, 1e3)))

@@ -18,8 +18,8 @@ without the places whose frames lie within ``gap`` frames of j, and the right an
 any remaining place within the tolerance of j (metres when the map has poses, route
 frames otherwise), or the new place when none remains. The default ``gap=0`` leaves out
 place j alone: leaving out its neighbours too (``gap=1``, 2) makes the held-out problems
-harder than a query from another traversal, and the fitted temperature then makes every
-dataset under-confident (docs/calibration.md has the numbers).
+harder than a query from another traversal, and the fitted temperature then makes the
+built-in library and RTAB-Map under-confident (docs/calibration.md has the numbers).
 """
 from __future__ import annotations
 

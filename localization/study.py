@@ -31,7 +31,7 @@ from .synthetic.cache import CacheWarning, default_dataset_key, ensure_cached, e
 FrameSets = tuple[Frames, Frames]
 
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
-STUDY_VERSION = 2
+STUDY_VERSION = 3
 DEFAULT_STUDY = "default-study"
 DEFAULT_TRAINING = {"n_words": None, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"

@@ -78,6 +78,9 @@ def register(subparsers) -> None:
                        help="shrink images to this longer side before feature detection (default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
+    train.add_argument("--calibration", choices=("map", "none"), default="map",
+                       help="map: fit a temperature and new-place offset on the map's own frames held out in turn, "
+                            "so that p means what it says (default); none: FAB-MAP's raw posterior")
     train.add_argument("--seed", type=seed, default=0, metavar="S", help="seed for k-means and sampling (default 0)")
     train.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     train.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -107,6 +110,8 @@ def register(subparsers) -> None:
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
     evaluate.add_argument("--plot", type=writable_file, metavar="FILE",
                           help="write the precision/recall curve (.png, .pdf or .svg)")
+    evaluate.add_argument("--reliability-plot", type=writable_file, metavar="FILE",
+                          help="write the reliability diagram: fraction right per bin of p (.png, .pdf or .svg)")
     evaluate.add_argument("--match-plot", type=writable_file, metavar="FILE",
                           help="write each query's chosen map frame against the truth (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
@@ -179,7 +184,8 @@ def localizer_options(args) -> dict:
     """FabMapLocalizer's keyword arguments from ``visilab train``'s options."""
     return dict(method=args.method, n_words=args.words, features=args.features, max_features=args.max_features,
                 max_side=args.max_side, gist_threshold="auto" if args.gist_threshold is None else args.gist_threshold,
-                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed)
+                gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed,
+                calibration=args.calibration)
 
 
 def run_train(args) -> int:
@@ -242,12 +248,20 @@ def run_localize(args) -> int:
     # best_place_index counts the model's places from 0, in map order.
     writer.writerow(["query_image", "best_image", "best_place_index", "probability", "new_place_probability", "top5"])
     for r in results:
+        if r.featureless:  # no best place to name: a new place, p_new = 1
+            writer.writerow([r.query, "", "", "0", "1", ""])
+            continue
         top = ";".join(f"{localizer.place_names_[i]}:{p:.6g}" for i, p in r.top(5))
         writer.writerow([r.query, r.best_name, r.best_place, f"{r.probability:.6g}",
                          f"{r.new_place_probability:.6g}", top])
     write_text(args.out, buffer.getvalue())
     accepted = sum(r.probability >= localizer.accept_threshold for r in results)
     print(f"{args.out}: {len(results)} queries, {accepted} localised with p >= {localizer.accept_threshold:g}")
+    featureless = [r.query for r in results if r.featureless]
+    if featureless:
+        shown = ", ".join(featureless[:3]) + (f", ... ({len(featureless) - 3} more)" if len(featureless) > 3 else "")
+        print(f"{len(featureless)} query image(s) without local features, reported as a new place "
+              f"(empty best_image, new_place_probability 1): {shown}")
     _report_skipped("localize", skipped)
     return 0
 
@@ -259,16 +273,17 @@ def _tolerance_of(args) -> float:
 def _check_evaluate_outputs(args, queries=None) -> None:
     from visilab.localization.figures import plot_format
 
-    for path in (args.plot, args.match_plot):
+    for path in (args.plot, args.match_plot, args.reliability_plot):
         if path:
             plot_format(path)
-    _check_outputs({"--json": args.json, "--plot": args.plot, "--match-plot": args.match_plot}, args.model, queries)
+    _check_outputs({"--json": args.json, "--plot": args.plot, "--match-plot": args.match_plot,
+                    "--reliability-plot": args.reliability_plot}, args.model, queries)
 
 
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
     from visilab.files import write_text
-    from visilab.localization import match_panel, plot_matches, plot_pr
+    from visilab.localization import match_panel, plot_matches, plot_pr, plot_reliability
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from visilab.localization.pipeline import METHOD_LABELS
 
@@ -286,6 +301,9 @@ def run_evaluate_default(args) -> int:
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+    if args.reliability_plot:
+        plot_reliability({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.reliability_plot,
+                         title="Reliability: built-in library")
     if args.match_plot:
         panels = [match_panel(METHOD_LABELS[m], r.localizer, study.queries, study.localizations(m), tolerance)
                   for m, r in study.methods.items()]
@@ -295,7 +313,7 @@ def run_evaluate_default(args) -> int:
 
 def run_evaluate(args) -> int:
     from visilab.files import write_text
-    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, summarize
+    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability, summarize
     from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
     from visilab.localization.pipeline import METHOD_LABELS
 
@@ -334,12 +352,16 @@ def run_evaluate(args) -> int:
     print(f"recall at 100% precision: {format_metric(evaluation.recall_at_100_precision)}")
     print(f"area under the PR curve:  {format_metric(evaluation.auc)}")
     print(f"top-1 correct:            {evaluation.top1:.4f}")
+    print(f"calibration error (ECE):  {evaluation.ece:.4f}")
     if args.json:
         payload = evaluation.as_dict(method=method, tolerance=tolerance, model=args.model,
                                      query_dir=str(queries.folder), skipped=skipped)
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({label: evaluation}, args.plot, title=f"{label} ({os.path.basename(args.model)}) on {queries.folder}")
+    if args.reliability_plot:
+        plot_reliability({label: evaluation}, args.reliability_plot,
+                         title=f"Reliability: {label} ({os.path.basename(args.model)})")
     if args.match_plot:
         plot_matches([match_panel(label, localizer, queries, results, tolerance)], args.match_plot,
                      title=f"{os.path.basename(args.model)} on {queries.folder} ("

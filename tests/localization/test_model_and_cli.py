@@ -10,6 +10,7 @@ from helpers import write_traversal
 
 from visilab.app.cli import main
 from visilab.localization import FabMapLocalizer, available_features, load_model, load_traversal, save_model
+from visilab.localization.calibration import Calibration
 
 MAP_SEEDS = list(range(8))
 
@@ -38,12 +39,15 @@ def model(folders, tmp_path_factory):
 def test_model_round_trip_keeps_every_learned_attribute(folders, tmp_path):
     map_dir, query_dir = folders
     loc = FabMapLocalizer(method="fabmap-star", n_words=30, gist_threshold=0.0).fit(load_traversal(map_dir))
+    loc.calibration_ = Calibration(4.0, -1.5)  # 8 far-apart frames give nothing to fit: set one
+    loc._build()
     save_model(loc, tmp_path / "m.npz")
     back = load_model(tmp_path / "m.npz")
     np.testing.assert_array_equal(back.vocabulary_.centers_, loc.vocabulary_.centers_)
     np.testing.assert_array_equal(back.tree_.parents_, loc.tree_.parents_)
     np.testing.assert_array_equal(back.places_, loc.places_)
     assert back.place_names_ == loc.place_names_ and back.gist_threshold_ == loc.gist_threshold_
+    assert back.calibration_ == loc.calibration_ == Calibration(4.0, -1.5)
     assert back.frame_names_ == loc.frame_names_ == [f"{i}.png" for i in range(len(MAP_SEEDS))]
     np.testing.assert_array_equal(back.place_positions_, loc.place_positions_)
     q = load_traversal(query_dir).paths[0]
@@ -95,10 +99,16 @@ def test_localize_writes_best_place_probabilities_and_top5(model, folders, tmp_p
 def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_path, capsys):
     _, query_dir = folders
     js, png, svg = tmp_path / "m.json", tmp_path / "pr.png", tmp_path / "matches.svg"
+    reliability = tmp_path / "reliability.svg"
     assert main(["evaluate", str(model), str(query_dir), "--tolerance", "0.4", "--json", str(js),
-                 "--plot", str(png), "--match-plot", str(svg), "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
+                 "--plot", str(png), "--match-plot", str(svg), "--reliability-plot", str(reliability),
+                 "--thresholds", "0.2,0.5,0.9", "--no-progress"]) == 0
     text = capsys.readouterr().out
     assert "recall" in text and "precision" in text and "recall at 100% precision" in text
+    data = json.loads(js.read_text())
+    assert f"calibration error (ECE):  {data['calibration']['ece']:.4f}" in text
+    assert sum(b["count"] for b in data["calibration"]["bins"]) == 4
+    assert reliability.read_bytes()[:5] == b"<?xml" and b"ECE" in reliability.read_bytes()
     data = json.loads(js.read_text())
     assert data["method"] == "fabmap" and data["queries"] == 4
     assert [r["threshold"] for r in data["thresholds"]] == [0.2, 0.5, 0.9]
@@ -239,3 +249,23 @@ def test_without_words_a_small_map_gets_one_word_per_five_descriptors(folders, t
     assert loaded.n_words is None
     assert loaded.vocabulary_.n_words == auto_words(sum(len(d) for d in frames.descriptors)) < DEFAULT_WORDS
     assert f"{loaded.vocabulary_.n_words} words" in capsys.readouterr().out
+
+
+def test_a_query_without_features_is_a_new_place(model, tmp_path, capsys):
+    import cv2
+
+    loc = load_model(model)
+    for image in (np.zeros((120, 160, 3), np.uint8), np.full((120, 160), 128, np.uint8), np.zeros((1, 1), np.uint8)):
+        res = loc.localize(image)
+        assert res.featureless and res.new_place_probability == 1.0 and res.probability == 0.0
+    query_dir = tmp_path / "blank"
+    query_dir.mkdir()
+    cv2.imwrite(str(query_dir / "black.png"), np.zeros((120, 160, 3), np.uint8))
+    cv2.imwrite(str(query_dir / "grey.png"), np.full((120, 160), 128, np.uint8))
+    cv2.imwrite(str(query_dir / "dot.png"), np.zeros((1, 1), np.uint8))
+    out = tmp_path / "blank.csv"
+    assert main(["localize", str(model), str(query_dir), "--out", str(out), "--no-progress"]) == 0
+    rows = list(csv.DictReader(out.read_text().splitlines()))
+    assert [(r["best_image"], r["probability"], r["new_place_probability"]) for r in rows] == [("", "0", "1")] * 3
+    printed = capsys.readouterr().out
+    assert "0 localised" in printed and "3 query image(s) without local features, reported as a new place" in printed

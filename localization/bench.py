@@ -28,9 +28,12 @@ from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["run_bench", "OPENFABMAP_PEER", "TARGETS"]
 
-# Measured by the author on this machine, same pairing (see README).
+# openFABMAP on the same pairing (Gardens Point day_left -> day_right), measured on this
+# kind of machine (README, Results). Its sampled new place, averaged over training images
+# that are also the map, is 1/(N+1) for every query, so at 0.4 it accepts nearly every
+# query and its precision is its top-1 (these two were once quoted swapped).
 OPENFABMAP_PEER = {
-    "top1": 0.505, "recall_at_0.4": 0.505, "precision_at_0.4": 0.98, "recall_at_100_precision": 0.0,
+    "top1": 0.505, "recall_at_0.4": 0.98, "precision_at_0.4": 0.505, "recall_at_100_precision": 0.0,
     "sift_s": 33.0, "clustering_s": 60.0, "word_histograms_s": 29.0, "chow_liu_s": 24.0,
     "query_full_ms": 78.0, "query_fast_ms": 0.36, "words": 2600, "training_images": 200,
 }

@@ -199,7 +199,7 @@ class LocalizePanel:
                 with dpg.tab(label="reliability") as reliability_tab:
                     self.ece_text = dpg.add_text("")
                     with dpg.plot(no_menus=True, no_mouse_pos=True) as self.reliability_plot:
-                        dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthWest)
+                        dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
                         x_axis = dpg.add_plot_axis(dpg.mvXAxis, label="p of the best place (bin)")
                         dpg.set_axis_limits(x_axis, 0, 1)
                         with dpg.plot_axis(dpg.mvYAxis, label="share right") as y_axis:

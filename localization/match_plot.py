@@ -11,12 +11,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from visilab import colours
+from visilab.colours import hex_colour
+
 from .evaluation import correct_places
 from .figures import new_figure, save_figure
 
 __all__ = ["MatchPanel", "match_panel", "match_figure", "plot_matches"]
 
-RIGHT, WRONG, TRUTH = "#1a9641", "#d7191c", "0.80"
+RIGHT, WRONG, TRUTH = hex_colour(colours.RIGHT), hex_colour(colours.WRONG), "0.80"  # truth: grey under the answers
 STYLES = {
     "accepted, right": dict(marker="o", s=12, c=RIGHT),
     "accepted, wrong": dict(marker="X", s=22, c=WRONG),

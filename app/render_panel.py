@@ -331,10 +331,11 @@ class RenderPanel:
         """Grey out the controls the current technique ignores (their notes say why)."""
         technique, volumes = self.lab.technique, self.lab.technique in VOLUME_TECHNIQUES
         shadow_map = technique == "shadowmap" or self.lab.compare == "shadowmap"
-        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or self.lab.compare,
+        compared = bool(self.lab.compare)
+        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or compared,
                   "texels": shadow_map, "bias": shadow_map, "slope": shadow_map, "pcf": shadow_map,
-                  "show silhouettes": technique != "none", "show volumes": volumes or self.lab.compare,
-                  "show stencil": volumes or self.lab.compare, "show shadowmap": shadow_map}
+                  "show silhouettes": technique != "none", "show volumes": volumes or compared,
+                  "show stencil": volumes or compared, "show shadowmap": shadow_map}
         for name, enabled in states.items():
             dpg.configure_item(self.controls[name], enabled=enabled)
 

@@ -28,7 +28,7 @@ MATCH_STYLES = {
 }
 ROUTE_STYLES = {  # series label -> (marker or None for a line, size, colour)
     "map route": (None, 2, colours.ROUTE),
-    "truth": (dpg.mvPlotMarker_Diamond, 6, colours.TRUTH),
+    "truth": (dpg.mvPlotMarker_Square, 5, colours.TRUTH),
     "chosen, right": (dpg.mvPlotMarker_Circle, 6, colours.RIGHT),
     "chosen, wrong": (dpg.mvPlotMarker_Cross, 7, colours.WRONG),
 }

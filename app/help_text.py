@@ -83,6 +83,8 @@ LOCALIZE_HELP = {
                "Blue squares: the correct places. Green dots: accepted and right. Red crosses: accepted and wrong.\n"
                "Orange rings: rejected though right (missed). Faint red crosses: rejected and wrong.\n"
                "The vertical line is the query being stepped through.",
+    "tree": "The Chow-Liu tree of the chosen method: its strongest edges, each word shown by a patch of a map image\n"
+            "where it occurs, with the mutual information on the edge (visilab tree draws the same).",
     "explain": "Why this place: the visual words of the query and of the chosen place drawn on both images (shared\n"
                "words joined), and the words that moved the decision most, each with its contribution to\n"
                "log p(Z | best) - log p(Z | reference) and its Chow-Liu parent (reference: the new place).",

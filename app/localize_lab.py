@@ -291,6 +291,18 @@ class LocalizeLab:
         picture = np.asarray(figure.canvas.buffer_rgba())[:, :, :3].copy()
         return explanation, picture
 
+    def tree_picture(self, count: int = 12) -> np.ndarray:
+        """The chosen method's Chow-Liu tree, its ``count`` strongest edges with a patch of each word
+        (``visilab tree``), as (H, W, 3) uint8."""
+        from visilab.localization.tree_plot import strongest_edges, tree_figure, word_patches
+
+        localizer = self.view.results.localizer
+        edges = strongest_edges(localizer, count)
+        patches = word_patches(localizer, self.study.map.folder, {w for e in edges for w in (e.word, e.parent)})
+        figure = tree_figure(edges, patches, title=f"{METHOD_LABELS[self.method]}: the Chow-Liu tree's strongest edges")
+        figure.canvas.draw()
+        return np.asarray(figure.canvas.buffer_rgba())[:, :, :3].copy()
+
     def route(self) -> dict:
         """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""
         study = self.study

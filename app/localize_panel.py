@@ -166,6 +166,8 @@ class LocalizePanel:
                                          "theta_gist", LOCALIZE_HELP)
             with_help(dpg.add_button(label="retrain FAB-MAP*", callback=on("retrain", lambda _: self.lab.retrain())),
                       "retrain", LOCALIZE_HELP)
+            with_help(dpg.add_button(label="Chow-Liu tree", callback=on("Chow-Liu tree", lambda _: self.show_tree())),
+                      "tree", LOCALIZE_HELP)
             self.kept = dpg.add_text("")
         with dpg.group() as gist:
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.gist_plot:
@@ -359,20 +361,30 @@ class LocalizePanel:
         if not self.lab.ready:
             raise ValueError("no study loaded yet")
         explanation, picture = self.lab.explain()
+        against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")
+        self._picture_window(f"Why {explanation.best_name}: log p(Z | best) - log p(Z | {against}) = "
+                             f"{explanation.log_likelihood_ratio:.2f}", picture,
+                             "Each word's contribution to log p(Z | best) - log p(Z | reference), with its Chow-Liu "
+                             "parent; they add up to the difference (visilab explain MODEL IMAGE --json lists every word).")
+
+    def show_tree(self) -> None:
+        """A window of its own: the chosen method's Chow-Liu tree, its strongest edges as word patches."""
+        if not self.lab.ready:
+            raise ValueError("no study loaded yet")
+        self._picture_window(f"{METHOD_LABELS[self.lab.method]}: Chow-Liu tree", self.lab.tree_picture(),
+                             "Each edge joins a word to its parent in the tree, labelled with their mutual information "
+                             "over the map's places: the words the tree says to expect together.")
+
+    def _picture_window(self, title: str, picture: np.ndarray, caption: str) -> None:
         height, width = picture.shape[:2]
         if self._explain_window is not None and dpg.does_item_exist(self._explain_window):
             dpg.delete_item(self._explain_window)
         texture = dpg.add_raw_texture(width, height, rgba_float(picture), format=dpg.mvFormat_Float_rgba,
                                       parent=self._registry)
         scale = min(1.0, (self.size[0] * 2 - 60) / width, (self.size[1] - 80) / height)
-        against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")
-        with dpg.window(label=f"Why {explanation.best_name}: log p(Z | best) - log p(Z | {against}) = "
-                              f"{explanation.log_likelihood_ratio:.2f}", pos=(20, 40), no_collapse=True,
-                        on_close=on("close the explanation", lambda _: None)) as self._explain_window:
+        with dpg.window(label=title, pos=(20, 40), no_collapse=True) as self._explain_window:
             dpg.add_image(texture, width=int(width * scale), height=int(height * scale))
-            dpg.add_text("Each word's contribution to log p(Z | best) - log p(Z | reference), with its Chow-Liu parent; "
-                         "they add up to the difference (visilab explain MODEL IMAGE --json lists every word).",
-                         wrap=int(width * scale))
+            dpg.add_text(caption, wrap=int(width * scale))
 
     def save_picture(self, path=None) -> Path:
         """The query and the chosen place side by side, as PNG (in the working folder unless ``path`` says)."""

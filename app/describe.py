@@ -22,9 +22,8 @@ FONT_SIZE, FRAME_PADDING_Y, ITEM_SPACING, INNER_SPACING, POPUP_PADDING_Y = 13, 3
 def describe_window(app) -> dict:
     """The window's client area in screen pixels and its widgets in window pixels."""
     x, y = dpg.get_viewport_pos()
-    labs = {lab: area for lab, area in app.areas.items()}
     widgets = []
-    for lab, area in labs.items():
+    for lab, area in app.areas.items():
         for item in _items_under(area):
             widgets.extend(_entries(item, lab, app.options.font_scale))
     for item in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab

@@ -64,6 +64,22 @@ def lab(renderer):
 
 
 @pytest.fixture(scope="session")
+def small_library(tmp_path_factory, gl_context):
+    """``small_library(seed, frames)``: a folder of the synthetic library at 160x120, rendered once a run."""
+    from visilab.localization.synthetic import SynthConfig, write_dataset
+
+    made = {}
+
+    def make(seed: int, frames: int) -> Path:
+        if (seed, frames) not in made:
+            folder = tmp_path_factory.mktemp(f"library-{seed}-{frames}") / "lib"
+            write_dataset(folder, SynthConfig(seed=seed, frames=frames, size=(160, 120)))
+            made[seed, frames] = folder
+        return made[seed, frames]
+    return make
+
+
+@pytest.fixture(scope="session")
 def shared_data() -> Path:
     """The real image sequences beside the checkout; tests that need them skip when absent."""
     if not SHARED_DATA.is_dir():

@@ -6,14 +6,11 @@ import numpy as np
 import pytest
 
 from visilab.files import read_png
-from visilab.localization.synthetic import SynthConfig, write_dataset
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset(tmp_path_factory, gl_context):
-    folder = tmp_path_factory.mktemp("gui-data") / "lib"
-    write_dataset(folder, SynthConfig(seed=4, frames=30, size=(160, 120)))
-    return folder
+def tiny_dataset(small_library):
+    return small_library(5, 30)
 
 
 def test_both_labs_side_by_side_with_the_localisation_data_loaded(tmp_path, run_visilab, tiny_dataset):

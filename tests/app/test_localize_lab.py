@@ -3,14 +3,11 @@ import numpy as np
 import pytest
 
 from visilab.app.localize_lab import LocalizeLab
-from visilab.localization.synthetic import SynthConfig, write_dataset
 
 
 @pytest.fixture(scope="module")
-def tiny_dataset(tmp_path_factory, gl_context):
-    folder = tmp_path_factory.mktemp("data") / "lib"
-    write_dataset(folder, SynthConfig(seed=3, frames=40, size=(160, 120)))
-    return folder
+def tiny_dataset(small_library):
+    return small_library(3, 40)
 
 
 @pytest.fixture(scope="module")

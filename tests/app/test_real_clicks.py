@@ -13,8 +13,6 @@ import numpy as np
 import pytest
 from PIL import ImageGrab
 
-from visilab.localization.synthetic import SynthConfig, write_dataset
-
 
 @pytest.fixture(autouse=True)
 def xdotool_installed():
@@ -181,10 +179,8 @@ def test_a_teacher_clicks_through_the_rendering_lab(render_app):
 
 
 @pytest.fixture(scope="module")
-def click_dataset(tmp_path_factory, gl_context):
-    folder = tmp_path_factory.mktemp("click-data") / "lib"
-    write_dataset(folder, SynthConfig(seed=6, frames=30, size=(160, 120)))
-    return folder
+def click_dataset(small_library):
+    return small_library(5, 30)
 
 
 def test_a_teacher_clicks_through_the_localisation_lab(display, tmp_path, click_dataset):

@@ -7,16 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from visilab.localization.synthetic import SynthConfig, write_dataset
-
 WALK = Path(__file__).with_name("widget_walk.py")
 
 
 @pytest.fixture(scope="module")
-def small_dataset(tmp_path_factory, gl_context):
-    folder = tmp_path_factory.mktemp("widget-data") / "lib"
-    write_dataset(folder, SynthConfig(seed=5, frames=30, size=(160, 120)))
-    return folder
+def small_dataset(small_library):
+    return small_library(5, 30)
 
 
 @pytest.fixture(scope="module")

@@ -24,14 +24,16 @@ def frames(app, n=3):
         app.frame()
 
 
-def wait_ready(app, timeout=600):
+def wait_ready(app, timeout=600, must_succeed=True):
+    """Frames until the localisation lab's work is done; it must have a study unless told otherwise."""
     lab = app.localize_panel.lab
     deadline = time.monotonic() + timeout
     while lab.busy and time.monotonic() < deadline:
         app.frame()
         time.sleep(0.05)
     frames(app)
-    assert lab.ready and not lab.busy, f"the localisation lab did not get ready: {lab.error}"
+    if must_succeed:
+        assert lab.ready and not lab.busy, f"the localisation lab did not get ready: {lab.error}"
 
 
 def interactive_items(app):
@@ -101,7 +103,7 @@ def main(dataset: str, report_path: str) -> int:
                 fire(item, value)
                 frames(app)
                 if control in ("retrain", "load folder", "dataset folder", "built-in library"):
-                    wait_ready_or_error(app)
+                    wait_ready(app, must_succeed=False)
                 error = ERRORS.latest()
                 expected_error = control in ("built-in library", "dataset folder")
                 if error is not None and not expected_error:
@@ -135,14 +137,6 @@ def main(dataset: str, report_path: str) -> int:
         json.dump(report, handle, indent=2, default=str)
     return 0
 
-
-def wait_ready_or_error(app, timeout=600):
-    lab = app.localize_panel.lab
-    deadline = time.monotonic() + timeout
-    while lab.busy and time.monotonic() < deadline:
-        app.frame()
-        time.sleep(0.05)
-    frames(app)
 
 
 def _technique(label):

@@ -5,14 +5,11 @@ import pytest
 
 from visilab.localization import study as study_module
 from visilab.localization.study import DEFAULT_TRAINING, build_study, ensure_folder_study, folder_study_key
-from visilab.localization.synthetic import SynthConfig, write_dataset
 
 
 @pytest.fixture(scope="module")
-def folder(tmp_path_factory, gl_context):
-    path = tmp_path_factory.mktemp("folder-study") / "lib"
-    write_dataset(path, SynthConfig(seed=7, frames=24, size=(160, 120)))
-    return path
+def folder(small_library):
+    return small_library(7, 24)
 
 
 def test_a_folder_is_trained_once_then_loaded(folder, tmp_path, monkeypatch):

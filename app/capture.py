@@ -10,7 +10,7 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from visilab.files import write_bytes
+from visilab.files import write_image
 
 CLIP_SUFFIXES = (".gif", ".mp4")
 
@@ -38,17 +38,6 @@ def capture_window(path) -> None:
     finally:
         if Path(png).exists():
             os.unlink(png)
-
-
-def write_image(path, rgb: np.ndarray) -> None:
-    """Save an (H, W, 3) uint8 RGB picture as PNG or JPEG, by the suffix of ``path``."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in (".png", ".jpg", ".jpeg"):
-        raise ValueError(f"{path}: a picture is saved as .png, .jpg or .jpeg")
-    ok, encoded = cv2.imencode(suffix, np.ascontiguousarray(rgb[:, :, ::-1]))
-    if not ok:
-        raise OSError(f"{path}: could not encode the picture")
-    write_bytes(path, encoded.tobytes())
 
 
 def write_clip(path, frames: list[np.ndarray], fps: float) -> None:

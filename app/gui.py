@@ -29,11 +29,10 @@ from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
 from visilab.app.render_panel import RenderPanel
 from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded, with_help
-from visilab.files import write_bytes
+from visilab.files import IMAGE_SUFFIXES, write_bytes
 from visilab.renderer.context import create_context, set_shared_context
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
-SCREENSHOT_SUFFIXES = (".png", ".jpg", ".jpeg")
 ERROR_COLOUR = (255, 90, 90)
 LESSON_COLOUR = (255, 220, 120)
 PANEL_GAP = 12
@@ -86,8 +85,8 @@ def run(options: GuiOptions) -> int:
             load_lesson(options.lesson)  # a bad lesson is one line, before any window opens
         except LessonError as exc:
             raise CliError(str(exc)) from None
-    if options.screenshot and Path(options.screenshot).suffix.lower() not in SCREENSHOT_SUFFIXES:
-        raise CliError(f"{options.screenshot}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)")
+    if options.screenshot and Path(options.screenshot).suffix.lower() not in IMAGE_SUFFIXES:
+        raise CliError(f"{options.screenshot}: a screenshot is PNG or JPEG ({', '.join(IMAGE_SUFFIXES)})")
     close_check = check_display()
     if options.screenshot:
         TOOLTIP_DELAY["seconds"] = 1e9

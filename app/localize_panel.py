@@ -9,11 +9,12 @@ import dearpygui.dearpygui as dpg
 import numpy as np
 
 from visilab import colours
-from visilab.app.capture import Recorder, picture_path, write_image
+from visilab.app.capture import Recorder, picture_path
 from visilab.app.help_text import LOCALIZE_HELP
 from visilab.app.localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
 from visilab.app.widgets import on, rgba_float, with_help
 from visilab.colours import rgba
+from visilab.files import write_image
 from visilab.localization.dataset import read_image
 from visilab.localization.pipeline import METHOD_LABELS, METHODS
 

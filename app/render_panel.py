@@ -7,10 +7,11 @@ from pathlib import Path
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from visilab.app.capture import Recorder, picture_path, write_image
+from visilab.app.capture import Recorder, picture_path
 from visilab.app.help_text import RENDER_HELP
 from visilab.app.render_lab import PASS_BUFFERS, RenderLab
 from visilab.app.widgets import TOOLTIP_DELAY, on, rgba_float, with_help
+from visilab.files import write_image
 from visilab.renderer.obj import SHIPPED_MESHES
 from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
 

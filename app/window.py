@@ -13,9 +13,10 @@ import moderngl
 import numpy as np
 
 from visilab import assets
-from visilab.app.capture import Recorder, picture_path, write_image
+from visilab.app.capture import Recorder, picture_path
 from visilab.app.errors import CliError
 from visilab.app.render_lab import RenderLab
+from visilab.files import write_image
 from visilab.renderer.annotate import compose, draw_info, line_height
 from visilab.renderer.context import create_context, set_shared_context
 from visilab.renderer.gl_stencil import read_screen

@@ -21,6 +21,7 @@ import os
 import shutil
 import stat
 import tempfile
+from pathlib import Path
 
 try:
     import fcntl
@@ -29,6 +30,7 @@ except ImportError:  # Windows: no flock, so leftovers are not told from live wr
 
 import numpy as np
 
+IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg")  # what write_image writes, by the name's suffix
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 FILE_MODE = 0o666 & ~_UMASK  # what open() would give; mkstemp's own 0600 would hide results from others
@@ -140,12 +142,25 @@ def write_text(path, text: str) -> None:
 
 
 def write_png(path, rgb: np.ndarray) -> None:
-    """Save an (H, W, 3) uint8 RGB image, top row first."""
+    """Save an (H, W, 3) uint8 RGB image, top row first, as PNG whatever the name."""
+    _write_encoded(path, rgb, ".png")
+
+
+def write_image(path, rgb: np.ndarray) -> None:
+    """Save an (H, W, 3) uint8 RGB image as PNG or JPEG, by the suffix of ``path``."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in IMAGE_SUFFIXES:
+        raise ValueError(f"{path}: a picture is saved as {', '.join(IMAGE_SUFFIXES)}")
+    _write_encoded(path, rgb, suffix)
+
+
+
+def _write_encoded(path, rgb: np.ndarray, suffix: str) -> None:
     import cv2  # here: the writer itself needs no OpenCV
 
-    ok, encoded = cv2.imencode(".png", np.ascontiguousarray(rgb[:, :, ::-1]))
+    ok, encoded = cv2.imencode(suffix, np.ascontiguousarray(rgb[:, :, ::-1]))
     if not ok:
-        raise OSError(f"could not encode {path} as PNG")
+        raise OSError(f"could not encode {path} as {suffix[1:].upper()}")
     write_bytes(path, encoded.tobytes())
 
 

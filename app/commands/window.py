@@ -19,11 +19,12 @@ def register(commands) -> None:
 def run(args) -> int:
     from visilab.app.errors import CliError
     from visilab.app.window import Window
+    from visilab.files import IMAGE_SUFFIXES
 
     if args.screenshot and not args.frames:
         raise CliError("--screenshot needs --frames N")
-    if args.screenshot and not args.screenshot.lower().endswith((".png", ".jpg", ".jpeg")):
-        raise CliError(f"{args.screenshot}: a screenshot is PNG or JPEG (.png, .jpg, .jpeg)")
+    if args.screenshot and not args.screenshot.lower().endswith(IMAGE_SUFFIXES):
+        raise CliError(f"{args.screenshot}: a screenshot is PNG or JPEG ({', '.join(IMAGE_SUFFIXES)})")
     window = Window(args.size)
     try:
         window.run(frames=args.frames, screenshot=args.screenshot, step=1 / 30 if args.screenshot else None)

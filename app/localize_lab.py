@@ -274,34 +274,29 @@ class LocalizeLab:
         """Why the method chose its place for the current query: the words that moved the decision most
         (``visilab explain``), and the picture of both images with their words, as (H, W, 3) uint8."""
         from visilab.localization.dataset import read_image
-        from visilab.localization.explain import explain_observation, image_words
+        from visilab.localization.explain import explain_image, image_words
         from visilab.localization.explain_plot import explanation_figure
+        from visilab.localization.figures import figure_rgb
 
         localizer = self.view.results.localizer
         query_path = self.study.queries.paths[self.index]
         query = read_image(query_path)
-        points, words = image_words(localizer, query)
-        z = np.zeros(localizer.vocabulary_.n_words, bool)
-        z[words] = True
-        explanation = explain_observation(localizer, z, "auto")
+        explanation, query_words = explain_image(localizer, query)
         place = read_image(self.study.map.folder / explanation.best_name)
-        figure = explanation_figure(explanation, query, place, (points, words), image_words(localizer, place),
+        figure = explanation_figure(explanation, query, place, query_words, image_words(localizer, place),
                                     query_name=query_path.name)
-        figure.canvas.draw()
-        picture = np.asarray(figure.canvas.buffer_rgba())[:, :, :3].copy()
-        return explanation, picture
+        return explanation, figure_rgb(figure)
 
     def tree_picture(self, count: int = 12) -> np.ndarray:
         """The chosen method's Chow-Liu tree, its ``count`` strongest edges with a patch of each word
         (``visilab tree``), as (H, W, 3) uint8."""
+        from visilab.localization.figures import figure_rgb
         from visilab.localization.tree_plot import strongest_edges, tree_figure, word_patches
 
         localizer = self.view.results.localizer
         edges = strongest_edges(localizer, count)
         patches = word_patches(localizer, self.study.map.folder, {w for e in edges for w in (e.word, e.parent)})
-        figure = tree_figure(edges, patches, title=f"{METHOD_LABELS[self.method]}: the Chow-Liu tree's strongest edges")
-        figure.canvas.draw()
-        return np.asarray(figure.canvas.buffer_rgba())[:, :, :3].copy()
+        return figure_rgb(tree_figure(edges, patches, title=f"{METHOD_LABELS[self.method]}: the Chow-Liu tree's strongest edges"))
 
     def route(self) -> dict:
         """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""

@@ -59,11 +59,8 @@ class LocalizePanel:
         self.picture: np.ndarray | None = None  # query | chosen place, what "save picture" writes
         self.recorder = Recorder(fps=4.0, max_seconds=30.0, max_width=2 * TEXTURE_WIDTH)
         self._explain_window = None
-        blank = np.zeros(TEXTURE_WIDTH * 240 * 4, np.float32)
-        self.query_texture = dpg.add_raw_texture(TEXTURE_WIDTH, 240, blank, format=dpg.mvFormat_Float_rgba,
-                                                 parent=texture_registry)
-        self.place_texture = dpg.add_raw_texture(TEXTURE_WIDTH, 240, blank, format=dpg.mvFormat_Float_rgba,
-                                                 parent=texture_registry)
+        self.query_texture = self.place_texture = None
+        self._make_textures(self._texture_size)
         width = size[0]
         with dpg.group(parent=parent):
             self._source_row()
@@ -353,7 +350,8 @@ class LocalizePanel:
         dpg.set_axis_limits(self.gist_x, 0, len(distances) + 1)
         dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
         first = load_picture(lab.study.queries.paths[0])
-        self._texture_size = (first.shape[1], first.shape[0])
+        if (first.shape[1], first.shape[0]) != self._texture_size:  # the images' aspect: textures to match
+            self._make_textures((first.shape[1], first.shape[0]))
         self.resize(self.size, force=True)
         self._fill_table()
 
@@ -423,22 +421,23 @@ class LocalizePanel:
         dpg.set_axis_limits(self.route_x, float(centre[0] - half[0]), float(centre[0] + half[0]))
         dpg.set_axis_limits(self.route_y, float(centre[1] - half[1]), float(centre[1] + half[1]))
 
+    def _make_textures(self, size: tuple[int, int]) -> None:
+        """The query's and the place's textures at ``size`` (width, height); the images show them."""
+        width, height = self._texture_size = size
+        blank = np.zeros(width * height * 4, np.float32)
+        for name, image in (("query_texture", "query_image"), ("place_texture", "place_image")):
+            old = getattr(self, name)
+            setattr(self, name, dpg.add_raw_texture(width, height, blank, format=dpg.mvFormat_Float_rgba,
+                                                    parent=self._registry))
+            if old is not None:
+                dpg.configure_item(getattr(self, image), texture_tag=getattr(self, name))
+                dpg.delete_item(old)
+
     def _set_picture(self, texture, path: Path) -> np.ndarray:
+        """Show the image at ``path`` in ``texture``; returns it as shown, (H, W, 3) uint8."""
         picture = load_picture(path)
         if (picture.shape[1], picture.shape[0]) != self._texture_size:  # a frame of another size: fit it
             picture = cv2.resize(picture, self._texture_size, interpolation=cv2.INTER_AREA)
-        width, height = self._texture_size
-        if dpg.get_item_configuration(texture).get("width") != width or dpg.get_item_configuration(texture).get("height") != height:
-            replacement = dpg.add_raw_texture(width, height, rgba_float(picture), format=dpg.mvFormat_Float_rgba,
-                                              parent=self._registry)
-            image = self.query_image if texture == self.query_texture else self.place_image
-            dpg.configure_item(image, texture_tag=replacement)
-            dpg.delete_item(texture)
-            if texture == self.query_texture:
-                self.query_texture = replacement
-            else:
-                self.place_texture = replacement
-            return picture
         dpg.set_value(texture, rgba_float(picture))
         return picture
 

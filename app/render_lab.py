@@ -231,8 +231,7 @@ class RenderLab:
         probe = VolumeProbe(self._scene.at(self.time, self.light), self.camera(), (width, height), caps=options.caps,
                             depth_clamp=options.depth_clamp)
         technique = str(self.technique) if self.technique in ("zpass", "zfail", "auto") else "zfail"
-        methods = getattr(self.last_frame.stats, "methods", None)
-        return describe(probe.at(x, y, technique=technique, methods=methods), technique, options.caps)
+        return describe(probe.at(x, y, technique=technique, methods=self.last_frame.stats.methods), technique, options.caps)
 
     def notes(self) -> list[str]:
         """What the current settings mean on screen: controls that do nothing here, and what breaks."""

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 import traceback
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -27,7 +26,6 @@ TOOLTIP_DELAY = {"seconds": 0.3}  # screenshot runs set it out of reach: no help
 class ShownError:
     control: str  # what the user touched, as labelled on screen
     message: str
-    at: float  # time.monotonic() when it happened
 
 
 class ErrorLog:
@@ -40,7 +38,7 @@ class ErrorLog:
         message = str(exc) or type(exc).__name__
         # The same error every frame (a panel that keeps failing) is one entry, not thousands.
         if not (self.errors and (self.errors[-1].control, self.errors[-1].message) == (control, message)):
-            self.errors.append(ShownError(control, message, time.monotonic()))
+            self.errors.append(ShownError(control, message))
         print(f"visilab gui: {control}: {message}", file=sys.stderr)
         if os.environ.get("VISILAB_DEBUG"):
             traceback.print_exception(exc)

@@ -107,6 +107,17 @@ def explain_observation(localizer: FabMapLocalizer, z: np.ndarray, reference: st
                        math.fsum(contributions.tolist()), words)
 
 
+def explain_image(localizer: FabMapLocalizer, image, reference: str = "auto"):
+    """:func:`explain_observation` of an image's word presences, as ``localize`` computes them.
+
+    Returns the explanation and the image's ``(points, words)`` (:func:`image_words`).
+    """
+    points, words = image_words(localizer, image)
+    z = np.zeros(localizer.vocabulary_.n_words, bool)
+    z[words] = True
+    return explain_observation(localizer, z, reference), (points, words)
+
+
 def image_words(localizer: FabMapLocalizer, image) -> tuple[np.ndarray, np.ndarray]:
     """Keypoints of an image and the word of each, as the localizer sees the image.
 

@@ -1,11 +1,14 @@
-"""Writing matplotlib figures: the format from the file's extension, the file atomically."""
+"""Writing matplotlib figures: the format from the file's extension, the file atomically
+(or the pixels, for a window)."""
 from __future__ import annotations
 
 import os
 
+import numpy as np
+
 from visilab.files import atomic_path
 
-__all__ = ["PLOT_FORMATS", "plot_format", "new_figure", "save_figure"]
+__all__ = ["PLOT_FORMATS", "plot_format", "new_figure", "figure_rgb", "save_figure"]
 
 PLOT_FORMATS = ("png", "pdf", "svg")
 
@@ -27,6 +30,12 @@ def new_figure(width: float, height: float):
     fig = Figure(figsize=(width, height), dpi=100)
     FigureCanvasAgg(fig)
     return fig
+
+
+def figure_rgb(fig) -> np.ndarray:
+    """The figure drawn as pixels, (H, W, 3) uint8 (for a GUI texture)."""
+    fig.canvas.draw()
+    return np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()
 
 
 def save_figure(fig, path) -> None:

@@ -173,9 +173,15 @@ def load_study(folder, dataset) -> Study:
 def default_study_key() -> dict:
     # Every parameter of both models and the automatic vocabulary size's rule, so a changed
     # library default rebuilds the study.
-    training = {method: FabMapLocalizer(method=method, **DEFAULT_TRAINING).params() for method in METHODS}
-    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "training": training,
-            "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD], "dataset": default_dataset_key()}
+    return _models_key(DEFAULT_TRAINING) | {"dataset": default_dataset_key()}
+
+
+def _models_key(training: dict) -> dict:
+    """What a study's models depend on besides the images: the formats, every parameter of both
+    models, and the automatic vocabulary size's rule."""
+    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION,
+            "training": {m: FabMapLocalizer(method=m, **training).params() for m in METHODS},
+            "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD]}
 
 
 def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]:
@@ -209,9 +215,7 @@ def folder_study_key(folder, training: dict = DEFAULT_TRAINING) -> dict:
             with open(path, "rb") as handle:
                 for block in iter(lambda: handle.read(1 << 20), b""):
                     digest.update(block)
-    return {"study": STUDY_VERSION, "model_format": FORMAT_VERSION, "content": digest.hexdigest(),
-            "training": {m: FabMapLocalizer(method=m, **training).params() for m in METHODS},
-            "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD]}
+    return _models_key(training) | {"content": digest.hexdigest()}
 
 
 def ensure_folder_study(folder, progress: Progress | None = None) -> Study:

@@ -39,12 +39,10 @@ def place_image_path(map_dir, image: str, name: str) -> Path:
 
 
 def run(args) -> int:
-    import numpy as np
-
     from visilab.app.commands.localization import _check_outputs
     from visilab.files import write_text
     from visilab.localization import load_model, read_image
-    from visilab.localization.explain import explain_observation, image_words
+    from visilab.localization.explain import explain_image, image_words
     from visilab.localization.explain_plot import plot_explanation
     from visilab.localization.figures import plot_format
 
@@ -53,10 +51,7 @@ def run(args) -> int:
     _check_outputs({"--out": args.out, "--json": args.json}, args.model)
     localizer = load_model(args.model)
     query = read_image(args.image)
-    points, words = image_words(localizer, query)
-    z = np.zeros(localizer.vocabulary_.n_words, bool)
-    z[words] = True  # the word presence localize() computes from the same descriptors
-    explanation = explain_observation(localizer, z, args.reference)
+    explanation, (points, words) = explain_image(localizer, query, args.reference)
     place = read_image(place_image_path(args.map_dir, args.image, explanation.best_name)) if args.out else None
     if args.json:  # after the place image is found: a refused run writes nothing
         write_text(args.json, json.dumps(explanation.as_dict(), indent=1) + "\n")

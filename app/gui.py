@@ -24,6 +24,7 @@ from visilab.app.errors import CliError
 from visilab.app.help_text import LESSON_HELP
 from visilab.app.lesson_state import apply_localize, apply_render, current_lesson
 from visilab.app.lessons import Lesson, LessonError, load_lesson, save_lesson
+from visilab.app.live_scale import LiveScale
 from visilab.app.localize_lab import LocalizeLab
 from visilab.app.localize_panel import LocalizePanel
 from visilab.app.render_lab import RenderLab
@@ -37,6 +38,7 @@ ERROR_COLOUR = (255, 90, 90)
 LESSON_COLOUR = (255, 220, 120)
 PANEL_GAP = 12
 DESCRIBE_AFTER_FRAMES = 3  # items have their places once a frame or two laid them out
+WINDOW_BACKGROUND = (15, 15, 15, 255)  # Dear ImGui's dark window colour
 WAITING_FRAME_S = 0.05  # while the localisation lab trains: no frames flat out
 
 
@@ -56,6 +58,8 @@ class GuiOptions:
     lesson: str | None = None  # a shipped lesson's name or a lesson file: both labs' state to open with
     technique: str = "zfail"  # the rendering lab's first technique
     overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
+    render_scale: float | str | None = None  # the moving picture's resolution: "auto" adapts; None: auto,
+    # but 1 in a screenshot run (its pictures must not depend on the machine's speed)
 
 
 def check_display() -> Callable[[], None]:
@@ -139,6 +143,13 @@ class StudyApp:
         banner = int(34 * self.options.font_scale)
         return size[0] // labs - PANEL_GAP - 8, size[1] - banner - 24
 
+    def _render_scale(self) -> float | None:
+        """The rendering lab's fixed live scale, or None to adapt it (see ``GuiOptions.render_scale``)."""
+        scale = self.options.render_scale
+        if scale is None:
+            return 1.0 if self.options.screenshot else None
+        return None if scale == "auto" else float(scale)
+
     def _build(self) -> None:
         options = self.options
         registry = dpg.add_texture_registry()
@@ -153,7 +164,11 @@ class StudyApp:
         dpg.bind_theme(theme)
         panel = self._panel_size(options.size)
         self.render_panel = self.localize_panel = None
-        with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
+        # The viewport's clear is the main window's background: a drawn one is a blended
+        # full-window rectangle, 10 ms a frame at 1920x1080 in Mesa's software rasteriser.
+        dpg.set_viewport_clear_color(WINDOW_BACKGROUND)
+        with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True,
+                        no_background=True):
             with dpg.group(horizontal=True) as self.banner:
                 with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
                           "save_lesson", LESSON_HELP)
@@ -168,7 +183,8 @@ class StudyApp:
                         dpg.add_text("Rendering lab: stencil shadow volumes")
                     self.areas["render"] = area
                     lab = RenderLab(technique=options.technique, overlays=set(options.overlays))
-                    self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale)
+                    self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
+                                                    LiveScale(self._render_scale()), self.ctx)
                 if "localize" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False) as area:
                         dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
@@ -177,7 +193,8 @@ class StudyApp:
                     lab.playing = options.play
                     if options.play_rate is not None:
                         lab.play_rate = options.play_rate
-                    self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale)
+                    self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
+                                                        self.ctx)
                     self.localize_panel.show_tab(options.localize_tab)
                     if not options.lesson:  # a lesson names its own dataset
                         lab.load(options.data)
@@ -310,7 +327,8 @@ class StudyApp:
                                "overlays": sorted(lab.overlays), "precision": lab.precision, "mesh": lab.mesh,
                                "paused": lab.paused, "light": lab.light.tolist(), "preset": lab.preset}
             if moving:
-                state["render"] |= {"time": lab.time, "eye": list(camera.eye), "target": list(camera.target)}
+                state["render"] |= {"time": lab.time, "eye": list(camera.eye), "target": list(camera.target),
+                                    "rendered": list(lab.size)}
         return state
 
     def close(self) -> None:

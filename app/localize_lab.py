@@ -247,6 +247,12 @@ class LocalizeLab:
     def view(self) -> MethodView:
         return self._views[self.method]
 
+    def image_paths(self, index: int) -> tuple[Path, Path]:
+        """Query ``index``'s image and the image of the map frame the method chose for it."""
+        localizer = self.view.results.localizer
+        place_frame = int(localizer.place_frames_[self.view.localizations[index].best_place])
+        return self.study.queries.path(index), self.study.map.path(place_frame)
+
     def current(self) -> QueryAnswer:
         """The query being studied and the method's answer for it."""
         view, study, i = self.view, self.study, self.index
@@ -255,12 +261,12 @@ class LocalizeLab:
         accepted = answer.probability >= self.theta_fabmap
         correct = bool(view.correct[i])
         right = set(view.correct_places[i].tolist())
-        place_frame = int(localizer.place_frames_[answer.best_place])
+        query_image, place_image = self.image_paths(i)
         distance = None
         if study.queries.positions is not None and localizer.place_positions_ is not None:
             distance = float(np.linalg.norm(localizer.place_positions_[answer.best_place] - study.queries.positions[i]))
         return QueryAnswer(
-            index=i, query_image=study.queries.paths[i], place_image=study.map.paths[place_frame],
+            index=i, query_image=query_image, place_image=place_image,
             best_name=answer.best_name, probability=answer.probability,
             new_place_probability=answer.new_place_probability,
             top=tuple(Candidate(localizer.place_names_[p], prob, p in right) for p, prob in answer.top(5)),
@@ -279,7 +285,7 @@ class LocalizeLab:
         from visilab.localization.figures import figure_rgb
 
         localizer = self.view.results.localizer
-        query_path = self.study.queries.paths[self.index]
+        query_path = self.study.queries.path(self.index)
         query = read_image(query_path)
         explanation, query_words = explain_image(localizer, query)
         place = read_image(self.study.map.folder / explanation.best_name)

@@ -2,6 +2,8 @@
 answer, its probabilities and the route, and the precision/recall at the thresholds."""
 from __future__ import annotations
 
+from collections import OrderedDict
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 import cv2
@@ -12,6 +14,7 @@ from visilab import colours
 from visilab.app.capture import Recorder, picture_path
 from visilab.app.help_text import LOCALIZE_HELP
 from visilab.app.localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
+from visilab.app.shared_texture import SharedTexture
 from visilab.app.widgets import on, rgba_float, with_help
 from visilab.colours import rgba
 from visilab.files import write_image
@@ -42,6 +45,27 @@ def load_picture(path: Path, width: int = TEXTURE_WIDTH) -> np.ndarray:
     return cv2.resize(image, (width, height), interpolation=cv2.INTER_AREA)
 
 
+class PictureLoader:
+    """:func:`load_picture`, with the frames a playing run shows next read ahead on a thread
+    (a PNG takes 3 ms to decode here, and OpenCV lets go of the GIL meanwhile)."""
+
+    def __init__(self, capacity: int = 16):
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="visilab-pictures")
+        self._ahead: OrderedDict[Path, Future] = OrderedDict()
+        self._capacity = capacity
+
+    def load(self, path: Path) -> np.ndarray:
+        ahead = self._ahead.pop(path, None)
+        return ahead.result() if ahead is not None else load_picture(path)
+
+    def read_ahead(self, paths) -> None:
+        for path in paths:
+            if path not in self._ahead:
+                self._ahead[path] = self._pool.submit(load_picture, path)
+        while len(self._ahead) > self._capacity:
+            self._ahead.popitem(last=False)
+
+
 class LocalizePanel:
     """The localisation lab in the study app: the step-through tab and the evaluation tab.
 
@@ -49,17 +73,20 @@ class LocalizePanel:
     :func:`visilab.app.widgets.on` and :meth:`update` redraws what changed.
     """
 
-    def __init__(self, lab: LocalizeLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0):
+    def __init__(self, lab: LocalizeLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0,
+                 ctx=None):
         self.lab = lab
         self._registry = texture_registry
+        self._ctx = ctx  # Dear PyGui's GL context, attached: the images are handed over in it
         self._scale = font_scale
         self._shown = None  # (study id, method, index, theta) last drawn
         self._texture_size = (TEXTURE_WIDTH, 240)
         self.size = size
         self.picture: np.ndarray | None = None  # query | chosen place, what "save picture" writes
         self.recorder = Recorder(fps=4.0, max_seconds=30.0, max_width=2 * TEXTURE_WIDTH)
-        self._explain_window = None
+        self._explain_window = self._explain_texture = None
         self.query_texture = self.place_texture = None
+        self._pictures = PictureLoader()
         self._make_textures(self._texture_size)
         width = size[0]
         with dpg.group(parent=parent):
@@ -126,8 +153,8 @@ class LocalizePanel:
                                                        max_value=1, callback=on("query", lambda v: setattr(self.lab, "index", int(v)))),
                                     "step", LOCALIZE_HELP)
         with dpg.group(horizontal=True) as images:
-            self.query_image = dpg.add_image(self.query_texture)
-            self.place_image = dpg.add_image(self.place_texture)
+            self.query_image = dpg.add_image(self.query_texture.tag)
+            self.place_image = dpg.add_image(self.place_texture.tag)
         with_help(images, "images", LOCALIZE_HELP)
         with dpg.group() as answer_group:
             self.saved_text = dpg.add_text("")
@@ -281,6 +308,8 @@ class LocalizePanel:
     def update(self, seconds: float) -> None:
         """One GUI frame, ``seconds`` after the last (what "play" advances by)."""
         lab = self.lab
+        self.query_texture.flush()  # a picture given before its texture existed
+        self.place_texture.flush()
         lab.advance(seconds)
         if lab.error:
             dpg.set_value(self.status, f"error: {lab.error}")
@@ -310,6 +339,9 @@ class LocalizePanel:
         query, place = self._set_picture(self.query_texture, answer.query_image), self._set_picture(self.place_texture,
                                                                                                      answer.place_image)
         self.picture = np.hstack([query, place])
+        if lab.playing:  # the next queries' images, decoded while this one is shown
+            ahead = range(lab.index + 1, min(lab.index + 4, len(lab.study.queries)))
+            self._pictures.read_ahead(path for i in ahead for path in lab.image_paths(i))
         self.recorder.add(self.picture, 1 / self.recorder.fps)  # one clip frame a query shown
         method = METHOD_LABELS[lab.method]
         dpg.set_value(self.answer, f"query {answer.query_image.name} -> {method} chooses map frame {answer.best_name}   "
@@ -349,7 +381,7 @@ class LocalizePanel:
             self._fit_route(xy)
         dpg.set_axis_limits(self.gist_x, 0, len(distances) + 1)
         dpg.set_axis_limits(self.gist_y, 0.0, 1.05 * float(distances.max()))
-        first = load_picture(lab.study.queries.paths[0])
+        first = load_picture(lab.study.queries.path(0))
         if (first.shape[1], first.shape[0]) != self._texture_size:  # the images' aspect: textures to match
             self._make_textures((first.shape[1], first.shape[0]))
         self.resize(self.size, force=True)
@@ -378,8 +410,10 @@ class LocalizePanel:
         height, width = picture.shape[:2]
         if self._explain_window is not None and dpg.does_item_exist(self._explain_window):
             dpg.delete_item(self._explain_window)
-        texture = dpg.add_raw_texture(width, height, rgba_float(picture), format=dpg.mvFormat_Float_rgba,
-                                      parent=self._registry)
+        if self._explain_texture is not None:
+            dpg.delete_item(self._explain_texture)
+        # Static: uploaded once (a raw texture would be uploaded again every frame, shown or not).
+        texture = self._explain_texture = dpg.add_static_texture(width, height, rgba_float(picture), parent=self._registry)
         scale = min(1.0, (self.size[0] * 2 - 60) / width, (self.size[1] - 80) / height)
         with dpg.window(label=title, pos=(20, 40), no_collapse=True) as self._explain_window:
             dpg.add_image(texture, width=int(width * scale), height=int(height * scale))
@@ -423,22 +457,20 @@ class LocalizePanel:
 
     def _make_textures(self, size: tuple[int, int]) -> None:
         """The query's and the place's textures at ``size`` (width, height); the images show them."""
-        width, height = self._texture_size = size
-        blank = np.zeros(width * height * 4, np.float32)
+        self._texture_size = size
         for name, image in (("query_texture", "query_image"), ("place_texture", "place_image")):
             old = getattr(self, name)
-            setattr(self, name, dpg.add_raw_texture(width, height, blank, format=dpg.mvFormat_Float_rgba,
-                                                    parent=self._registry))
+            setattr(self, name, SharedTexture(self._registry, size, self._ctx))
             if old is not None:
-                dpg.configure_item(getattr(self, image), texture_tag=getattr(self, name))
-                dpg.delete_item(old)
+                dpg.configure_item(getattr(self, image), texture_tag=getattr(self, name).tag)
+                old.release()
 
     def _set_picture(self, texture, path: Path) -> np.ndarray:
         """Show the image at ``path`` in ``texture``; returns it as shown, (H, W, 3) uint8."""
-        picture = load_picture(path)
+        picture = self._pictures.load(path)
         if (picture.shape[1], picture.shape[0]) != self._texture_size:  # a frame of another size: fit it
             picture = cv2.resize(picture, self._texture_size, interpolation=cv2.INTER_AREA)
-        dpg.set_value(texture, rgba_float(picture))
+        texture.show(picture)
         return picture
 
     def _show_bars(self, answer) -> None:

@@ -156,7 +156,7 @@ class RenderLab:
         if self.compare:
             return self._render_comparison(ctx)
         self.disagreement = None
-        frame = self.render_frame(ctx, read="all" if "stencil" in self.overlays else "color")
+        frame = self.render_frame(ctx, read="stencil" if "stencil" in self.overlays else "color")
         return compose(frame, self.overlays, info=False)
 
     def _render_pass(self, ctx) -> np.ndarray:

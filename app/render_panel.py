@@ -4,13 +4,16 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
 from visilab.app.capture import Recorder, picture_path
 from visilab.app.help_text import RENDER_HELP
+from visilab.app.live_scale import LiveScale, scaled
 from visilab.app.render_lab import PASS_BUFFERS, RenderLab
-from visilab.app.widgets import TOOLTIP_DELAY, on, rgba_float, with_help
+from visilab.app.shared_texture import SharedTexture
+from visilab.app.widgets import TOOLTIP_DELAY, on, with_help
 from visilab.files import write_image
 from visilab.renderer.obj import SHIPPED_MESHES
 from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
@@ -61,8 +64,11 @@ class RenderPanel:
     through :func:`visilab.app.widgets.on`, and :meth:`update` shows the lab each frame.
     """
 
-    def __init__(self, lab: RenderLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0):
+    def __init__(self, lab: RenderLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0,
+                 live_scale: LiveScale | None = None, ctx=None):
         self.lab = lab
+        self.live_scale = live_scale or LiveScale(fixed=1.0)
+        self._ctx = ctx  # Dear PyGui's GL context, attached: the lab renders in it and hands it the picture
         self._registry = texture_registry
         self._font_scale = font_scale
         self._passes_shown = None
@@ -72,10 +78,8 @@ class RenderPanel:
         self.recorder = Recorder()
         self.saved: str = ""  # what the last save wrote, shown under the buttons
         self.layout = render_layout(size, font_scale)
-        lab.size = self.layout.picture
-        width, height = lab.size
-        self.texture = dpg.add_raw_texture(width, height, np.zeros(width * height * 4, np.float32),
-                                           format=dpg.mvFormat_Float_rgba, parent=texture_registry)
+        lab.size = self.layout.picture  # the pixels rendered; the picture is shown at layout.picture
+        self.texture = self._new_texture(lab.size)
         self.controls: dict[str, int] = {}  # name -> item, for enabling what applies
         controls_width = int(CONTROLS_WIDTH * font_scale)
         with dpg.group(parent=parent) as self.root:
@@ -97,10 +101,12 @@ class RenderPanel:
 
     # -- layout ----------------------------------------------------------------------
     def _picture(self, parent) -> None:
-        self.image = with_help(dpg.add_image(self.texture, parent=parent), "image", RENDER_HELP)
-        self.counts = dpg.add_text("", parent=parent, wrap=self.lab.size[0])
-        self.notes = dpg.add_text("", parent=parent, wrap=self.lab.size[0], color=(255, 200, 90))
-        self.probe_text = dpg.add_text("", parent=parent, wrap=self.lab.size[0], color=(170, 210, 255))
+        width, height = self.layout.picture
+        self.image = with_help(dpg.add_image(self.texture.tag, width=width, height=height, parent=parent), "image",
+                               RENDER_HELP)
+        self.counts = dpg.add_text("", parent=parent, wrap=width)
+        self.notes = dpg.add_text("", parent=parent, wrap=width, color=(255, 200, 90))
+        self.probe_text = dpg.add_text("", parent=parent, wrap=width, color=(170, 210, 255))
 
     def _passes_table(self, parent) -> None:
         with dpg.group(parent=parent) as table_group:
@@ -225,22 +231,38 @@ class RenderPanel:
         dpg.configure_item(self.controls_window, height=layout.controls_height)
         dpg.configure_item(self.table_window, height=layout.table_height)
         width, height = layout.picture
-        self.lab.size = layout.picture
-        old = self.texture
-        self.texture = dpg.add_raw_texture(width, height, np.zeros(width * height * 4, np.float32),
-                                           format=dpg.mvFormat_Float_rgba, parent=self._registry)
-        dpg.configure_item(self.image, texture_tag=self.texture, width=width, height=height)
+        self._render_at(layout.picture)
+        dpg.configure_item(self.image, width=width, height=height)
         dpg.configure_item(self.counts, wrap=width)
         dpg.configure_item(self.notes, wrap=width)
         dpg.configure_item(self.probe_text, wrap=width)
-        dpg.delete_item(old)
+
+    def _new_texture(self, size: tuple[int, int]) -> SharedTexture:
+        return SharedTexture(self._registry, size, self._ctx)
+
+    def _render_at(self, size: tuple[int, int]) -> None:
+        """Render ``size`` pixels from now on (the image keeps its size on screen and scales them)."""
+        if tuple(self.lab.size) == tuple(size):
+            return
+        self.lab.size = size
+        old, self.texture = self.texture, self._new_texture(size)
+        dpg.configure_item(self.image, texture_tag=self.texture.tag)
+        old.release()
 
     def save_picture(self, path=None) -> Path:
         """The lab's picture alone (no controls), as PNG; in the working folder unless ``path`` says."""
         if self.picture is None:
             raise ValueError("no picture yet")
+        picture = self.picture
+        if tuple(self.lab.size) != self.layout.picture:  # drawn at a live scale: draw it again, whole
+            live = self.lab.size
+            self.lab.size = self.layout.picture
+            try:
+                picture = self.lab.render(self._ctx)
+            finally:
+                self.lab.size = live
         path = Path(path) if path else picture_path("render", ".png")
-        write_image(path, self.picture)
+        write_image(path, picture)
         self.saved = f"saved {path}"
         dpg.set_value(self.saved_text, self.saved)
         return path
@@ -271,7 +293,8 @@ class RenderPanel:
         mouse = dpg.get_mouse_pos(local=False)
         dragging = dpg.is_mouse_button_down(dpg.mvMouseButton_Left)
         if dragging and self._last_mouse is not None:
-            self.lab.drag(mouse[0] - self._last_mouse[0], mouse[1] - self._last_mouse[1])
+            sx, sy = self._to_rendered()
+            self.lab.drag((mouse[0] - self._last_mouse[0]) * sx, (mouse[1] - self._last_mouse[1]) * sy)
             self._moved += abs(mouse[0] - self._last_mouse[0]) + abs(mouse[1] - self._last_mouse[1])
         elif dragging and dpg.is_item_hovered(self.image):
             self._pressed_at, self._moved = mouse, 0.0
@@ -284,7 +307,8 @@ class RenderPanel:
     def probe_at(self, screen_point) -> None:
         """Probe the picture's pixel under ``screen_point`` (window coordinates) and show what the ray crosses."""
         x, y = dpg.get_item_rect_min(self.image)
-        pixel = int(screen_point[0] - x), int(screen_point[1] - y)
+        sx, sy = self._to_rendered()
+        pixel = int((screen_point[0] - x) * sx), int((screen_point[1] - y) * sy)
         text = ""
         try:
             text = self.lab.probe(*pixel)
@@ -294,11 +318,16 @@ class RenderPanel:
     # -- every frame -------------------------------------------------------------------
     def update(self, ctx, dt: float) -> None:
         """Advance, render, and show the new frame and its numbers."""
+        self._ctx = ctx
         self._poll_drag()
         self.lab.advance(dt)
-        self.picture = self.lab.render(ctx)  # (H, W, 3) uint8: what "save picture" writes
-        dpg.set_value(self.texture, rgba_float(self.picture))
-        self.recorder.add(self.picture, dt)
+        moving = not self.lab.paused or self._pressed_at is not None
+        scale = self.live_scale.tick(moving)
+        self._render_at(scaled(self.layout.picture, scale) if scale < 1 else self.layout.picture)
+        self.picture = self.lab.render(ctx)  # (H, W, 3) uint8, at the live scale
+        self.texture.show(self.picture)
+        if self.recorder.recording:  # a clip's frames are all the picture's size on screen
+            self.recorder.add(self._as_shown(self.picture), dt)
         frame = self.lab.last_frame
         stats = frame.stats
         lines = [f"t {self.lab.time:.2f} s   {stats.triangles} triangles   {stats.silhouette_edges} silhouette edges   "
@@ -343,7 +372,17 @@ class RenderPanel:
     def image_rect(self) -> list[int]:
         """Where the lab's picture is in the viewport: x, y, width, height."""
         x, y = dpg.get_item_rect_min(self.image)
-        return [int(x), int(y), *self.lab.size]
+        return [int(x), int(y), *self.layout.picture]
+
+    def _as_shown(self, picture: np.ndarray) -> np.ndarray:
+        width, height = self.layout.picture
+        if picture.shape[:2] == (height, width):
+            return picture
+        return cv2.resize(picture, (width, height), interpolation=cv2.INTER_LINEAR)
+
+    def _to_rendered(self) -> tuple[float, float]:
+        """Rendered pixels per pixel on screen, across and down (1 at full resolution)."""
+        return self.lab.size[0] / self.layout.picture[0], self.lab.size[1] / self.layout.picture[1]
 
 
 def _technique_from_label(label: str) -> str:

@@ -155,7 +155,7 @@ class Window:
         screen = self.ctx.screen
         # The heat map is drawn from the stencil, read back; a picture to save or record is read back too.
         if Overlay.STENCIL in self.lab.overlays or self.recorder.recording or self._save_next:
-            read = "all" if Overlay.STENCIL in self.lab.overlays else "color"
+            read = "stencil" if Overlay.STENCIL in self.lab.overlays else "color"
             image = compose(self.lab.render_frame(self.ctx, read=read), self.lab.overlays, info=False)
             self.recorder.add(image, dt)
             if self._save_next:

@@ -26,7 +26,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize
 from scipy.special import logsumexp
 
 MIN_EXAMPLES = 10  # held-out places with a right answer among the rest, needed to fit anything
@@ -128,6 +127,8 @@ def fit_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: fl
     (a map of a few far-apart frames), there is nothing to learn a temperature from: the
     identity is returned.
     """
+    from scipy.optimize import minimize  # here, not at the top: importing it adds 0.3 s to the app's start
+
     if np.count_nonzero(examples.correct.any(axis=1)) < MIN_EXAMPLES:
         return Calibration()
     finite = np.where(np.isfinite(examples.log_lik), examples.log_lik, np.nan)

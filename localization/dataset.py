@@ -69,6 +69,10 @@ class Traversal:
     def paths(self) -> list[Path]:
         return [self.folder / n for n in self.names]
 
+    def path(self, index: int) -> Path:
+        """Frame ``index``'s file (``paths[index]`` without building them all)."""
+        return self.folder / self.names[index]
+
     @property
     def has_truth(self) -> bool:
         return self.positions is not None or self.matches is not None

@@ -134,8 +134,9 @@ class ShadowRenderer:
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
                read: str = "all", after_pass: Callable[[Pass], None] | None = None) -> Frame:
-        """Render one frame and read back ``all`` buffers, the ``color`` only, or ``none``
-        (the benchmark: the GPU work is finished but nothing is copied back).
+        """Render one frame and read back ``all`` buffers, the ``color`` only, the colour and
+        ``stencil`` (the heat map's), or ``none`` (the benchmark: the GPU work is finished but
+        nothing is copied back).
 
         ``after_pass(pass)`` is called after each pass is drawn, the frame's buffers as that
         pass left them (``visilab.renderer.steps`` reads them there)."""
@@ -180,6 +181,8 @@ class ShadowRenderer:
             color, light_share = technique.read_color(self.target)
         if read == "all":
             depth, stencil = self.read_depth_stencil()
+        elif read == "stencil":
+            stencil = np.flipud(self.target.read_stencil())
         shadow_map = technique.shadow_map_image(work)
         caller_framebuffer.use()
         frame_ms = (time.perf_counter() - started) * 1e3

@@ -20,9 +20,15 @@ def look_at(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
 
 
 def rotation(axis, angle: float) -> np.ndarray:
-    """Rotation by ``angle`` radians, counter-clockwise about ``axis`` (right-handed)."""
-    axis = np.asarray(axis, dtype=np.float64)
-    return np.asarray(pyrr.matrix44.create_from_axis_rotation(axis / np.linalg.norm(axis), angle), np.float64).T
+    """Rotation by ``angle`` radians, counter-clockwise about ``axis`` (right-handed).
+
+    Rodrigues' formula by hand: pyrr's argument checking inspects the signature at every
+    call, 0.2 ms each, and the scene turns every torus every frame."""
+    x, y, z = np.asarray(axis, dtype=np.float64) / np.linalg.norm(axis)
+    cross = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    matrix = np.eye(4)
+    matrix[:3, :3] += np.sin(angle) * cross + (1 - np.cos(angle)) * (cross @ cross)
+    return matrix
 
 
 def translation(offset) -> np.ndarray:

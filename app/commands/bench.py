@@ -46,10 +46,13 @@ def run_render(args) -> int:
 # The study app's scenarios: (name, window size, arguments). Every overlay on and the query run
 # playing a new query every frame (1/30 s) are the heaviest case of each.
 GUI_SCENARIOS = (
-    ("both labs, every overlay", None, ("--overlay", "silhouettes,volumes,stencil", "--play", "--play-rate", "30")),
-    ("rendering lab alone", (1920, 1080), ("--lab", "render")),
+    ("both labs, every overlay", None, ("--overlay", "silhouettes,volumes,stencil", "--play", "--play-rate", "30",
+                                        "--render-scale", "auto")),
+    ("rendering lab alone", (1920, 1080), ("--lab", "render", "--render-scale", "auto")),
+    ("rendering lab alone, full resolution", (1920, 1080), ("--lab", "render", "--render-scale", "1")),
 )
 GUI_TARGETS = {"fps": 20.0, "launch_to_first_frame_s": 2.0}
+GUI_REFERENCES = {"rendering lab alone, full resolution"}  # what the live scale saves, not a target
 
 
 def run_gui(args) -> int:
@@ -68,10 +71,14 @@ def run_gui(args) -> int:
             size = size or tuple(args.size)
             measured = _time_gui(name, size, args.frames, extra)
             results["scenarios"].append({"scenario": title, "size": list(size), **measured})
-            print(f"{title} at {size[0]}x{size[1]}: {measured['fps']:.1f} frames/s over {args.frames} frames "
+            shown, rendered = measured["picture"], measured["rendered_at_end"]
+            live = f", picture {shown[0]}x{shown[1]} drawn at {rendered[0]}x{rendered[1]}" if rendered else ""
+            print(f"{title} at {size[0]}x{size[1]}{live}: {measured['fps']:.1f} frames/s over {args.frames} frames "
                   f"(target >= {GUI_TARGETS['fps']:g}), launch to first frame {measured['launch_to_first_frame_s']:.2f} s "
                   f"(target <= {GUI_TARGETS['launch_to_first_frame_s']:g}; process start to the first frame drawn)")
     for i, scenario in enumerate(results["scenarios"]):
+        if scenario["scenario"] in GUI_REFERENCES:
+            continue
         results["targets"][f"fps {scenario['scenario']}"] = _target(scenario["fps"], GUI_TARGETS["fps"], at_least=True)
         if i == 0:
             results["targets"]["launch to first frame"] = _target(scenario["launch_to_first_frame_s"],
@@ -103,5 +110,8 @@ def _time_gui(display: str, size, frames: int, extra) -> dict:
             last = result.stderr.strip().splitlines()[-1] if result.stderr.strip() else result.returncode
             raise OSError(f"the app failed: {last}")
         state = json.loads(shot.with_suffix(".json").read_text())
+    render = state["labs"].get("render", {})
+    rendered = render.get("rendered")
     return {"fps": state["fps"], "launch_to_first_frame_s": state["first_frame_at"] - launched,
-            "labs": sorted(state["labs"])}
+            "labs": sorted(state["labs"]), "picture": render.get("rect", [0, 0])[2:],
+            "rendered_at_end": rendered}

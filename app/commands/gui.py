@@ -1,6 +1,8 @@
 """``visilab gui``: the study app (``visilab`` with no arguments opens it too)."""
 from __future__ import annotations
 
+import argparse
+
 from visilab.app.commands import arguments
 from visilab.app.commands.render import overlay_list
 from visilab.renderer.options import OVERLAYS, TECHNIQUES
@@ -27,10 +29,23 @@ def add_gui_arguments(parser) -> None:
     parser.add_argument("--technique", choices=TECHNIQUES, default="zfail", help="the rendering lab's first technique")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"overlays shown from the start, comma-separated: {', '.join(OVERLAYS)}")
+    parser.add_argument("--render-scale", type=render_scale, default=None, metavar="auto|S",
+                        help="the moving picture's resolution, a share of its size in (0, 1]; default auto: "
+                             "lowered while the frame rate is under 20 frames/s (1 with --screenshot)")
     parser.add_argument("--lesson", metavar="NAME|FILE",
                         help="open both labs as a lesson left them: a shipped lesson (visilab lessons) or a lesson file")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
                                                       "default: the built-in synthetic library")
+
+
+def render_scale(text: str) -> float | str:
+    """``auto`` or a share of the picture's size in (0, 1]."""
+    if text == "auto":
+        return text
+    scale = arguments.positive_float(text)
+    if scale > 1:
+        raise argparse.ArgumentTypeError(f"a render scale is at most 1, not {text}")
+    return scale
 
 
 def register(commands) -> None:
@@ -48,4 +63,5 @@ def run(args) -> int:
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
                               localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
-                              overlays=tuple(sorted(args.overlay)), lesson=args.lesson))
+                              overlays=tuple(sorted(args.overlay)), lesson=args.lesson,
+                              render_scale=args.render_scale))

@@ -1,6 +1,7 @@
 """The real GUI under Xvfb: what the window shows is what the lab renders."""
 import json
 
+import cv2
 import numpy as np
 from render_helpers import assert_image_close
 
@@ -37,6 +38,21 @@ def test_render_lab_screenshot_shows_the_offscreen_frame(tmp_path, run_visilab, 
     outside = np.ones(picture.shape[:2], bool)
     outside[y:y + height, x:x + width] = False
     assert picture[outside].std() > 10
+
+
+def test_a_live_scale_draws_fewer_pixels_shown_at_the_same_size(tmp_path, run_visilab, gl_context):
+    shot = tmp_path / "gui.png"
+    result = run_visilab("gui", "--lab", "render", "--size", "1024x720", "--frames", "8", "--screenshot", str(shot),
+                         "--render-scale", "0.5")
+    assert result.returncode == 0, result.stderr
+    state = json.loads(shot.with_suffix(".json").read_text())["labs"]["render"]
+    x, y, width, height = state["rect"]
+    assert state["rendered"] == [width // 2 // 4 * 4, round(height / 2 / 4) * 4]  # half, in multiples of 4
+    half = offscreen_twin(state | {"rect": [x, y, *state["rendered"]]}, gl_context)
+    shown = read_png(shot)[y:y + height, x:x + width]
+    # Dear PyGui scales the half-size picture up; scaled back down it is that picture.
+    down = cv2.resize(shown, tuple(state["rendered"]), interpolation=cv2.INTER_AREA)
+    assert_image_close(down, half, "half-size GUI frame", max_mean=3.0, max_changed=0.02)
 
 
 def test_gui_without_a_display_is_one_clear_line(tmp_path):

@@ -84,14 +84,15 @@ def test_lab_renders_what_it_says(gl_context, renderers):
         lab.release()
     frame = lab.last_frame
     assert image.shape == (48, 64, 3)
-    geometry = frame.depth < 1
-    assert geometry.mean() > 0.9 and 0.05 < frame.shadow[geometry].mean() < 0.5
-    assert frame.color[geometry & ~frame.shadow].mean() > 2 * frame.color[frame.shadow].mean()
-    np.testing.assert_array_equal(image, overlay_stencil(frame.color, frame.stencil))
-    assert np.any(image[frame.stencil != 0] != frame.color[frame.stencil != 0])  # the heat map is drawn
     state = lab._scene.at(lab.time, lab.light)
     twin = renderers((64, 48)).render(state, preset_camera("overview", lab._scene, state), frame.options)
     np.testing.assert_array_equal(frame.color, twin.color)
+    np.testing.assert_array_equal(frame.stencil, twin.stencil)  # the heat map's counts, read without the depth
+    geometry = twin.depth < 1
+    assert geometry.mean() > 0.9 and 0.05 < twin.shadow[geometry].mean() < 0.5
+    assert frame.color[geometry & ~twin.shadow].mean() > 2 * frame.color[twin.shadow].mean()
+    np.testing.assert_array_equal(image, overlay_stencil(frame.color, frame.stencil))
+    assert np.any(image[frame.stencil != 0] != frame.color[frame.stencil != 0])  # the heat map is drawn
     assert lab.passes_table()[0][0] == "ambient"
 
 

@@ -38,7 +38,7 @@ ERROR_COLOUR = (255, 90, 90)
 LESSON_COLOUR = (255, 220, 120)
 PANEL_GAP = 12
 DESCRIBE_AFTER_FRAMES = 3  # items have their places once a frame or two laid them out
-WINDOW_BACKGROUND = (15, 15, 15, 255)  # Dear ImGui's dark window colour
+WINDOW_BACKGROUND = (37, 37, 38, 255)  # Dear PyGui's own window colour
 WAITING_FRAME_S = 0.05  # while the localisation lab trains: no frames flat out
 
 
@@ -154,6 +154,10 @@ class StudyApp:
         options = self.options
         registry = dpg.add_texture_registry()
         with dpg.theme() as theme:
+            # Child windows draw no background of their own (borders still mark them): each one
+            # drawn is a blended rectangle, 14 ms a frame for a lab's area at 1920x1080 in llvmpipe.
+            with dpg.theme_component(dpg.mvAll):
+                dpg.add_theme_color(dpg.mvThemeCol_ChildBg, (0, 0, 0, 0))
             # Dear PyGui draws a disabled control like an enabled one unless told: grey it out.
             for kind in (dpg.mvCheckbox, dpg.mvSliderFloat, dpg.mvSliderInt, dpg.mvCombo, dpg.mvRadioButton, dpg.mvButton):
                 with dpg.theme_component(kind, enabled_state=False):
@@ -164,11 +168,7 @@ class StudyApp:
         dpg.bind_theme(theme)
         panel = self._panel_size(options.size)
         self.render_panel = self.localize_panel = None
-        # The viewport's clear is the main window's background: a drawn one is a blended
-        # full-window rectangle, 10 ms a frame at 1920x1080 in Mesa's software rasteriser.
-        dpg.set_viewport_clear_color(WINDOW_BACKGROUND)
-        with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True,
-                        no_background=True):
+        with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
             with dpg.group(horizontal=True) as self.banner:
                 with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
                           "save_lesson", LESSON_HELP)
@@ -199,6 +199,11 @@ class StudyApp:
                     if not options.lesson:  # a lesson names its own dataset
                         lab.load(options.data)
         dpg.set_primary_window("main", True)
+        # The viewport's clear is the main window's background: a drawn one is a blended
+        # full-window rectangle, 10 ms a frame at 1920x1080 in Mesa's software rasteriser.
+        # (After set_primary_window, which resets the window's flags.)
+        dpg.set_viewport_clear_color(WINDOW_BACKGROUND)
+        dpg.configure_item("main", no_background=True)
         if options.lesson:
             self.open_lesson(load_lesson(options.lesson))
         dpg.set_viewport_resize_callback(on("window resize", lambda _: setattr(self, "_resize_pending", True)))

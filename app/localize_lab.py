@@ -11,15 +11,17 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from visilab.localization.distinct import consecutive_distances, select_distinct
 from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
 from visilab.localization.match_plot import MatchPanel, match_panel
-from visilab.localization.pipeline import METHOD_LABELS, METHODS
-from visilab.localization.study import DEFAULT_TRAINING, Study, build_study, ensure_default_study, ensure_folder_study
-from visilab.localization.synthetic.cache import default_dataset_key, default_dataset_path, ensure_default_dataset, is_complete
+from visilab.localization.methods import METHOD_LABELS, METHODS
+
+if TYPE_CHECKING:
+    from visilab.localization.study import Study
 
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
 MAX_PLAY_RATE = 30.0
@@ -135,15 +137,28 @@ class LocalizeLab:
         if self.busy:
             return
         source, self.error = (Path(folder) if folder else None), None
-        if folder is None and not is_complete(default_dataset_path(), default_dataset_key()):
-            self._main_thread_work = self._render_default_library  # GL: the GUI's thread
+        self._start_worker(lambda: self._load_study(source), source)
+
+    def _load_study(self, folder: Path | None) -> Study | None:
+        """The worker's part of :meth:`load`; None when the built-in library must be rendered first
+        (GL work: it is handed to the GUI's thread). The localisation stack is imported here, in
+        the background, so that the window's first frame does not wait for it."""
+        from visilab.localization.study import ensure_default_study, ensure_folder_study
+        from visilab.localization.synthetic.cache import default_dataset_key, default_dataset_path, is_complete
+
+        if folder is not None:
+            return ensure_folder_study(folder, self._report)
+        if not is_complete(default_dataset_path(), default_dataset_key()):
             self.progress = Progress("rendering the built-in library", 0.0)
-            return
-        self._start_worker(lambda: ensure_default_study(self._report)[0] if folder is None
-                           else ensure_folder_study(folder, self._report), source)
+            self._main_thread_work = self._render_default_library
+            return None
+        return ensure_default_study(self._report)[0]
 
     def retrain(self) -> None:
         """Train FAB-MAP* again with the slider's theta_GIST (FAB-MAP does not use it: it is kept)."""
+        from visilab.localization.study import DEFAULT_TRAINING, build_study
+        from visilab.localization.synthetic.cache import default_dataset_path
+
         if self.busy or not self.ready:
             return
         folder = self.source or default_dataset_path()
@@ -159,6 +174,9 @@ class LocalizeLab:
             work(pump)
 
     def _render_default_library(self, pump) -> None:
+        from visilab.localization.study import ensure_default_study
+        from visilab.localization.synthetic.cache import ensure_default_dataset
+
         def progress(done, total):
             self._report("rendering the built-in library", done, total)
             if done % 4 == 0:  # a frame of the window every few library frames: it stays alive
@@ -178,8 +196,9 @@ class LocalizeLab:
             except Exception as exc:  # a folder without images, a failed training: shown, never a crash
                 self.error = str(exc)
             else:
-                self.source = source
-                self._set_study(study)
+                if study is not None:  # None: handed on (see _load_study)
+                    self.source = source
+                    self._set_study(study)
             finally:
                 self._worker = None
         self._worker = threading.Thread(target=run, name="localization-training", daemon=True)

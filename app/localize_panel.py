@@ -19,7 +19,7 @@ from visilab.app.widgets import on, rgba_float, with_help
 from visilab.colours import rgba
 from visilab.files import write_image
 from visilab.localization.dataset import read_image
-from visilab.localization.pipeline import METHOD_LABELS, METHODS
+from visilab.localization.methods import METHOD_LABELS, METHODS
 
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
 # The match plot's series: (marker, size, fill, outline)

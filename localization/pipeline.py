@@ -25,13 +25,12 @@ from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
 from .features import DEFAULT_MAX_FEATURES, FeatureExtractor
 from .gist import IMAGE_SIZE, gist_descriptors, grey_of
+from .methods import METHOD_LABELS, METHODS  # noqa: F401 (named here too)
 from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["METHODS", "METHOD_LABELS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning", "auto_words"]
 
-METHODS = ("fabmap", "fabmap-star")
 CALIBRATIONS = ("map", "none")
-METHOD_LABELS = {"fabmap": "FAB-MAP", "fabmap-star": "FAB-MAP*"}  # as the paper writes them
 # The vocabulary size when none is given. Top-1 with 1,000 against 2,600-3,000 words: built-in
 # library 0.77 -> 0.82, Gardens Point 0.58 -> 0.80 (RTAB-Map: 0.89 at 500, 0.93-0.98 at
 # 1,000-3,000). A small map gets one word per DESCRIPTORS_PER_WORD descriptors instead.

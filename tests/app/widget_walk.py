@@ -13,7 +13,8 @@ import time
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from visilab.app import gui, localize_lab
+from visilab.app import gui
+from visilab.app.localize_lab import LocalizeLab
 from visilab.app.widgets import ERRORS, fire, on
 
 BUILT_IN_SKIPPED = "the built-in library is not rendered in the widget test"
@@ -73,10 +74,13 @@ def picture(app):
 
 
 def main(dataset: str, report_path: str) -> int:
-    def refuse_built_in(progress=None):
-        raise RuntimeError(BUILT_IN_SKIPPED)
-    localize_lab.ensure_default_study = refuse_built_in
-    localize_lab.is_complete = lambda *a: True  # go straight to the (refused) study
+    load_study = LocalizeLab._load_study
+
+    def refuse_built_in(lab, folder):
+        if folder is None:
+            raise RuntimeError(BUILT_IN_SKIPPED)
+        return load_study(lab, folder)
+    LocalizeLab._load_study = refuse_built_in
 
     dpg.create_context()
     options = gui.GuiOptions(size=(1280, 800), data=dataset, screenshot="unused.png")

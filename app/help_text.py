@@ -29,6 +29,10 @@ RENDER_HELP = {
     "mesh": "The shadow casters: the four tori, or a shipped mesh (a closed house, a knot, an open box)\n"
             "following their motion. Open meshes show why z-fail needs closed volumes.",
     "shadowmap": "The shadow map itself, as an unfolded cube of distances from the light.",
+    "scissor_volumes": "Draw each volume only inside its scissor rectangle: the screen bound of the part of the\n"
+                       "volume inside the room, the only place it can shadow something (Doom 3 did this). The counts\n"
+                       "are the same; the fill is less. Here, on a CPU rasteriser, it saves about as much as it costs.",
+    "scissor": "Each volume's scissor rectangle, dashed: outside it the volume cannot change a count.",
     "caps": (
         "Close each volume: the light-facing triangles as the near cap, the others pushed to infinity as the far cap.\n"
         "z-fail counts from infinity, so an open volume miscounts; z-pass never needs caps."

@@ -64,6 +64,7 @@ class RenderLab:
     slope_bias: float = RenderOptions.slope_bias
     pcf: int = RenderOptions.pcf
     volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
+    scissor: bool = RenderOptions.scissor  # each volume drawn in its scissor rectangle only
     mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
     map_room: bool = RenderOptions.map_room  # the shadow map holds the room too, not only the casters
     compare: str | None = None  # a second technique rendered beside the first (None: one picture)
@@ -146,7 +147,7 @@ class RenderLab:
 
     def options(self) -> RenderOptions:
         return RenderOptions(self.technique, self.caps, frozenset(self.overlays), shadowmap_size=self.shadowmap_size,
-                             bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes,
+                             bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes, scissor=self.scissor,
                              map_room=self.map_room)
 
     def render(self, ctx) -> np.ndarray:

@@ -20,7 +20,8 @@ from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
 OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes", Overlay.STENCIL: "stencil counts",
-                  Overlay.SHADOWMAP: "the shadow map"}
+                  Overlay.SHADOWMAP: "the shadow map",
+                  Overlay.SCISSOR: "scissor rectangles"}
 CONTROLS_WIDTH = 250  # at font scale 1; the column scrolls instead of widening
 SLIDER_WIDTH = 120
 BELOW_PICTURE = 300  # room under the picture, side by side: counts, controls, passes (px at font scale 1)
@@ -133,6 +134,9 @@ class RenderPanel:
         self.controls["volumes"] = with_help(dpg.add_checkbox(
             label="volumes on the GPU", default_value=lab.volumes == "gpu",
             callback=on("volumes on the GPU", lambda v: setattr(lab, "volumes", "gpu" if v else "cpu"))), "gpu_volumes", RENDER_HELP)
+        self.controls["scissor"] = with_help(dpg.add_checkbox(
+            label="scissor the volumes", default_value=lab.scissor,
+            callback=on("scissor the volumes", lambda v: setattr(lab, "scissor", bool(v)))), "scissor_volumes", RENDER_HELP)
         self.controls["compare"] = with_help(dpg.add_combo(
             [COMPARE_NOTHING, *(TECHNIQUE_LABELS[t] for t in TECHNIQUES)], label="beside", width=slider,
             default_value=COMPARE_NOTHING if not lab.compare else TECHNIQUE_LABELS[lab.compare],
@@ -362,7 +366,8 @@ class RenderPanel:
         technique, volumes = self.lab.technique, self.lab.technique in VOLUME_TECHNIQUES
         shadow_map = technique == "shadowmap" or self.lab.compare == "shadowmap"
         compared = bool(self.lab.compare)
-        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or compared,
+        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or compared, "scissor": volumes,
+                  "show scissor": volumes,
                   "texels": shadow_map, "bias": shadow_map, "slope": shadow_map, "pcf": shadow_map,
                   "show silhouettes": technique != "none", "show volumes": volumes or compared,
                   "show stencil": volumes or compared, "show shadowmap": shadow_map}

@@ -86,6 +86,9 @@ def _stage(desc: str, enabled: bool):
         bar.close()
 
 
+GIST_CHUNK = 16  # images a batched GIST computation takes
+
+
 def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
                    progress: bool = False, n_jobs: int | None = None, names=None) -> Frames:
     """Read images, compute their local descriptors and (optionally) their GIST.
@@ -119,7 +122,10 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
         small = cv2.resize(grey_f, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA) if with_gist else None
         return extractor(grey), small
 
-    kept_names, descs, smalls, skipped = [], [], [], []
+    kept_names, descs, skipped = [], [], []
+    # GIST a chunk at a time as the images come: the 256x256 float images it starts
+    # from (256 KB a frame) are released at once instead of held for the whole traversal.
+    smalls, gists = [], []
     with ThreadPoolExecutor(max_workers=n_jobs) as pool:
         # The bar first: zip asks it for one more item, so it counts the last image too.
         for result, name in zip(_progress(pool.map(work, paths), "features", len(paths), progress), names):
@@ -129,16 +135,30 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
                 continue
             kept_names.append(name)
             descs.append(result[0])
-            smalls.append(result[1])
+            if with_gist:
+                smalls.append(result[1])
+                if len(smalls) == GIST_CHUNK:
+                    gists.append(gist_descriptors(smalls))
+                    smalls = []
     gist = None
     if with_gist:
-        gist = np.empty((len(smalls), 512), dtype=np.float32)
-        step = 16
-        with _progress(None, "GIST", len(smalls), progress) as bar:
-            for start in range(0, len(smalls), step):
-                gist[start:start + step] = gist_descriptors(smalls[start:start + step])
-                bar.update(len(smalls[start:start + step]))
+        if smalls:
+            gists.append(gist_descriptors(smalls))
+        gist = np.concatenate(gists).astype(np.float32) if gists else np.empty((0, 512), np.float32)
     return Frames(kept_names, descs, gist, skipped)
+
+
+def frames_of(items, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
+              progress: bool = False) -> Frames:
+    """:func:`extract_frames` of image files through the cache (``frame_cache``): a folder
+    trained or localised again, with any other parameters, reads its descriptors back.
+    Images given in memory are computed as they are."""
+    if any(isinstance(item, np.ndarray) for item in items):
+        return extract_frames(items, extractor, with_gist, skip_bad=skip_bad, progress=progress)
+    from .frame_cache import cached_frames
+
+    return cached_frames(items, extractor, with_gist, skip_bad=skip_bad, extract=lambda paths: extract_frames(
+        paths, extractor, with_gist, skip_bad=skip_bad, progress=progress))
 
 
 @dataclass
@@ -311,8 +331,8 @@ class FabMapLocalizer:
             paths = traversal.paths if isinstance(traversal, Traversal) else list(traversal)
             if not paths:
                 raise ValueError("the map traversal has no images")
-            frames = extract_frames(paths, self.extractor, self.method == "fabmap-star",
-                                    skip_bad=skip_bad, progress=progress)
+            frames = frames_of(paths, self.extractor, self.method == "fabmap-star", skip_bad=skip_bad,
+                               progress=progress)
         if len(frames.names) < 2:
             raise ValueError(f"need at least 2 readable map images, got {len(frames.names)}")
         all_names = list(traversal.names) if isinstance(traversal, Traversal) else list(frames.names)
@@ -423,7 +443,7 @@ class FabMapLocalizer:
         """
         self._check_fitted()
         if frames is None:
-            frames = extract_frames(list(images), self.extractor, False, skip_bad=skip_bad, progress=progress)
+            frames = frames_of(list(images), self.extractor, False, skip_bad=skip_bad, progress=progress)
         z = presence_matrix(self.vocabulary_, frames.descriptors)
         results = [self.localize_observation(z[i], frames.names[i])
                    for i in _progress(range(len(z)), "localise", len(z), progress)]

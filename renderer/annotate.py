@@ -128,6 +128,19 @@ def shadow_map_image(cross: np.ndarray) -> np.ndarray:
     return image
 
 
+def draw_scissors(image: np.ndarray, rects, color=(255, 255, 255)) -> np.ndarray:
+    """Each volume's scissor rectangle (x, y, width, height from the bottom left) outlined, dashed."""
+    out = image.copy()
+    height = out.shape[0]
+    for x, y, w, h in rects:
+        top, bottom = height - (y + h), height - 1 - y
+        for start in range(x, x + w, 12):  # dashes: the rectangles cross the picture's own edges
+            out[[max(top, 0), bottom], start:min(start + 6, x + w)] = color
+        for start in range(max(top, 0), bottom + 1, 12):
+            out[start:min(start + 6, bottom + 1), [x, max(x, x + w - 1)]] = color
+    return out
+
+
 def inset_shadow_map(image: np.ndarray, cross: np.ndarray, share: float = 0.34) -> np.ndarray:
     """Put the unfolded shadow map in the bottom-left corner, ``share`` of the width."""
     out = image.copy()
@@ -180,6 +193,8 @@ def compose(frame, overlays, info: bool = True) -> np.ndarray:
         image = overlay_stencil(image, frame.stencil)
     if "shadowmap" in overlays and getattr(frame, "shadow_map", None) is not None:
         image = inset_shadow_map(image, frame.shadow_map)
+    if "scissor" in overlays and getattr(frame, "scissors", None):
+        image = draw_scissors(image, frame.scissors)
     if info:
         image = draw_info(image, info_lines(frame))
     return image

@@ -21,7 +21,7 @@ from visilab.renderer.passes import Cull, DepthFunc, Draws, Pass
 from visilab.renderer.scene import Scene, SceneState
 from visilab.renderer.shadow_renderer import BACKGROUND, ShadowRenderer
 from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET
-from visilab.renderer.techniques import UNSEEN, FrameWork, build_volumes, choose_methods
+from visilab.renderer.techniques import UNSEEN, FrameWork, build_volumes, choose_methods, volume_scissors
 
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0
@@ -44,10 +44,10 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
     # when the size changes, and that must not be timed as part of a frame.
     sweep_renderers = {sweep: ShadowRenderer(ctx, size) for sweep in SHADOWMAP_SWEEP}
     runs = [(t, "cpu") for t in TECHNIQUES] + [(t, "gpu") for t in VOLUME_TECHNIQUES] + \
-        [("shadowmap", sweep) for sweep in SHADOWMAP_SWEEP]
+        [(t, "scissor") for t in VOLUME_TECHNIQUES] + [("shadowmap", sweep) for sweep in SHADOWMAP_SWEEP]
     frame_ms = {run: [] for run in runs}
     build_ms = {t: [] for t in VOLUME_TECHNIQUES}
-    gpu_build_ms, fill = [], {t: [] for t in VOLUME_TECHNIQUES}
+    gpu_build_ms, fill = [], {(t, s): [] for t in VOLUME_TECHNIQUES for s in (False, True)}
     try:
         for index in tqdm(range(warmup + frames), desc=f"frames at {size[0]}x{size[1]}", unit="frame", leave=False):
             state = scene.at(index / 30)
@@ -56,6 +56,8 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
                 if isinstance(volumes, tuple):  # a shadow-map setting of the sweep
                     options = RenderOptions(technique, shadowmap_size=volumes[0], pcf=volumes[1])
                     frame = sweep_renderers[volumes].render(state, camera, options, read="none")
+                elif volumes == "scissor":  # CPU volumes, each drawn in its scissor rectangle
+                    frame = renderer.render(state, camera, RenderOptions(technique, scissor=True), read="none")
                 else:
                     frame = renderer.render(state, camera, RenderOptions(technique, volumes=volumes), read="none")
                 if index >= warmup:
@@ -65,8 +67,9 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
             if index >= warmup:
                 gpu_build_ms.append(gpu_volume_build_ms(renderer, state))
                 if (index - warmup) % 10 == 0:  # the fill changes slowly; every tenth frame is plenty
-                    for technique in VOLUME_TECHNIQUES:
-                        fill[technique].append(volume_fill(renderer, state, camera, RenderOptions(technique)))
+                    for technique, scissor in fill:
+                        fill[technique, scissor].append(volume_fill(renderer, state, camera,
+                                                                    RenderOptions(technique, scissor=scissor)))
     finally:
         renderer.release()
         for other in sweep_renderers.values():
@@ -79,7 +82,9 @@ def frame_times(ctx, size=(800, 600), frames: int = 120, warmup: int = 10, preci
                                for size, pcf in SHADOWMAP_SWEEP},
         "build_ms": {t: median(v) for t, v in build_ms.items()},
         "volume_build_ms": {"cpu": median(build_ms["zfail"]), "gpu": median(gpu_build_ms)},
-        "fill_pixels": {t: int(median(v)) for t, v in fill.items()},
+        "frame_ms_scissor": {t: median(frame_ms[t, "scissor"]) for t in VOLUME_TECHNIQUES},
+        "fill_pixels": {t: int(median(v)) for (t, scissor), v in fill.items() if not scissor},
+        "fill_pixels_scissor": {t: int(median(v)) for (t, scissor), v in fill.items() if scissor},
         "shadowmap": {"size": RenderOptions().shadowmap_size, "pcf": RenderOptions().pcf},
     }
 
@@ -96,7 +101,10 @@ def volume_fill(renderer: ShadowRenderer, state: SceneState, camera: Camera, opt
     if not methods:
         return 0
     view_proj = (camera.projection(aspect, options.depth_clamp) @ camera.view()).astype(np.float32)
-    work = FrameWork(state, camera, options, view_proj, methods, volumes=build_volumes(state, methods, options.caps))
+    work = FrameWork(state, camera, options, view_proj, methods, volumes=build_volumes(state, methods, options.caps),
+                     size=renderer.size)
+    if options.scissor:
+        work.scissors = volume_scissors(state, camera, view_proj, renderer.size, options.depth_clamp)
     volumes = renderer.volume_technique.builders[VolumeBuilder.CPU]
     volumes.upload(work.volumes)
     renderer.target.clear(BACKGROUND)
@@ -107,7 +115,8 @@ def volume_fill(renderer: ShadowRenderer, state: SceneState, camera: Camera, opt
     renderer.flat_program["u_view_proj"].write(view_proj.T.copy())
     query = ctx.query(samples=True)
     with query:
-        volumes.overlay(work)
+        for method in set(methods.values()):  # as the count pass draws them: each in its scissor
+            volumes.count(work, method)
     gl_stencil.reset(ctx)
     return int(query.samples)
 
@@ -170,6 +179,7 @@ def run(ctx, size=(800, 600), frames: int = 120) -> dict:
     none = results["frame_ms"]["none"]
     results["ratios"] = {t: results["frame_ms"][t] / none for t in TECHNIQUES}
     results["ratios_gpu_volumes"] = {t: ms / none for t, ms in results["frame_ms_gpu_volumes"].items()}
+    results["ratios_scissor"] = {t: ms / none for t, ms in results["frame_ms_scissor"].items()}
     results["ratios_shadowmap"] = {key: ms / none for key, ms in results["frame_ms_shadowmap"].items()}
     results["renderer"] = ctx.info["GL_RENDERER"]
     return results
@@ -194,6 +204,12 @@ def table(results: dict) -> str:
         if fill is not None:
             row += f"{fill:>11,}{fill / pixels:>10.2f}"
         lines.append(row)
+    for technique, ms in results.get("frame_ms_scissor", {}).items():
+        fill = results["fill_pixels_scissor"][technique]
+        lines.append(f"{technique + ' sc.':<10}{ms:>10.2f}{results['ratios_scissor'][technique]:>8.2f}{'':>12}{'':>13}"
+                     f"{'':>8}{fill:>11,}{fill / pixels:>10.2f}")
+    if "frame_ms_scissor" in results:
+        lines += ["", "sc.: each volume drawn in its scissor rectangle only (--scissor); the counts are the same"]
     if "volume_build_ms" in results:
         built = results["volume_build_ms"]
         lines += ["", f"volume building per frame (every caster, z-fail with caps): CPU numpy {built['cpu']:.2f} ms, "
@@ -216,6 +232,9 @@ def table(results: dict) -> str:
               f"  zfail <= 4x none: {ratios['zfail']:.2f}x {'ok' if ratios['zfail'] <= 4 else 'MISSED'}",
               f"  auto <= zfail: {ratios['auto']:.2f}x vs {ratios['zfail']:.2f}x "
               f"{'ok' if ratios['auto'] <= ratios['zfail'] else 'MISSED'}"]
+    if "ratios_scissor" in results:
+        best = min(ratios["zfail"], results["ratios_scissor"]["zfail"])
+        lines.append(f"  zfail <= 2x none (with or without the scissor): {best:.2f}x {'ok' if best <= 2 else 'MISSED'}")
     if "shadowmap" in ratios:
         line = f"  shadowmap <= 2x none: {ratios['shadowmap']:.2f}x {'ok' if ratios['shadowmap'] <= 2 else 'MISSED'}"
         meeting = [key for key, ratio in results.get("ratios_shadowmap", {}).items() if ratio <= 2]

@@ -143,3 +143,12 @@ def reset(ctx: moderngl.Context) -> None:
     GL.glStencilMask(0xFF)
     ctx.enable_only(moderngl.NOTHING)
     ctx.depth_func = "<"
+
+
+def scissor(rect: tuple[int, int, int, int] | None) -> None:
+    """Draw only inside ``rect`` (x, y, width, height from the bottom left), or everywhere (None)."""
+    if rect is None:
+        GL.glDisable(GL.GL_SCISSOR_TEST)
+        return
+    GL.glEnable(GL.GL_SCISSOR_TEST)
+    GL.glScissor(*(int(v) for v in rect))

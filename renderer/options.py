@@ -51,6 +51,7 @@ class Overlay(Choice):
     VOLUMES = "volumes"
     STENCIL = "stencil"
     SHADOWMAP = "shadowmap"
+    SCISSOR = "scissor"  # each volume's scissor rectangle (renderer.scissor)
 
 
 TECHNIQUES = tuple(Technique)
@@ -82,6 +83,10 @@ class RenderOptions:
     map_room : draw the room into the shadow map too (only the casters otherwise: the
         room, convex around the light, cannot shadow itself; with it, its walls show acne)
     volumes : who builds the shadow volumes, a :class:`VolumeBuilder` name
+    scissor : clip each volume's fill to the screen rectangle where it can shadow
+        something (``visilab.renderer.scissor``); the counts are the same either way.
+        Off by default: on this CPU rasteriser the rectangles' 2.7 ms cost what the
+        20% less fill saves (``visilab bench render``)
     """
 
     technique: Technique = Technique.ZFAIL
@@ -94,6 +99,7 @@ class RenderOptions:
     pcf: int = 1
     map_room: bool = False
     volumes: VolumeBuilder = VolumeBuilder.CPU
+    scissor: bool = False
 
     def __post_init__(self):
         # Frozen: the checked names replace the given strings through object.__setattr__.

@@ -21,12 +21,12 @@ from visilab.renderer import gl_stencil, shaders
 from visilab.renderer.buffers import BufferPool
 from visilab.renderer.camera import Camera
 from visilab.renderer.mesh import uv_sphere
-from visilab.renderer.options import RenderOptions, Technique, gets_caps
+from visilab.renderer.options import Overlay, RenderOptions, Technique, gets_caps
 from visilab.renderer.passes import Draws, Pass, Target
 from visilab.renderer.scene import SceneState
 from visilab.renderer.shadow_map import ShadowMap
 from visilab.renderer.shadow_volume import ShadowVolume, build_shadow_volume
-from visilab.renderer.techniques import FrameWork, ShadowMapTechnique, VolumeTechnique, choose_methods, set_flat
+from visilab.renderer.techniques import FrameWork, ShadowMapTechnique, VolumeTechnique, choose_methods, set_flat, volume_scissors
 
 __all__ = ["Frame", "FrameStats", "RenderOptions", "ShadowRenderer"]
 
@@ -76,6 +76,7 @@ class Frame:
     options: RenderOptions | None = None
     light_share: np.ndarray | None = field(repr=False, default=None)  # (H, W) uint8, shadowmap: 255 lit, 0 shadowed
     mesh_health: str = ""  # the casters' mesh, as SceneState reports it
+    scissors: list | None = None  # per occluder, its volume's scissor rectangle (x, y, w, h from the bottom left)
 
     @property
     def shadow(self) -> np.ndarray:
@@ -151,13 +152,16 @@ class ShadowRenderer:
         view, proj = camera.view(), camera.projection(aspect, options.depth_clamp)
         view_proj = (proj @ view).astype(np.float32)
         technique = self.technique_for(options)
-        work = FrameWork(state, camera, options, view_proj, choose_methods(options.technique, state, camera, aspect))
+        work = FrameWork(state, camera, options, view_proj, choose_methods(options.technique, state, camera, aspect),
+                         size=self.size)
         technique.build(work)
         build_ms = (time.perf_counter() - started) * 1e3
 
         passes = technique.passes(work)
         work.scene, work.scene_count = self.upload_scene(state)
         technique.prepare(work)
+        if Overlay.SCISSOR in options.overlays and work.methods and work.scissors is None:
+            work.scissors = volume_scissors(state, camera, view_proj, self.size, options.depth_clamp)
         self.target.clear(BACKGROUND)
         self.scene_program["u_view_proj"].write(view_proj.T.copy())
         self.scene_program["u_light"].value = tuple(state.light)
@@ -194,7 +198,7 @@ class ShadowRenderer:
                      occluders=state.occluder_triangles(), technique=options.technique,
                      caps=any(gets_caps(method, options.caps) for method in work.methods.values()),
                      passes=passes, stats=stats, volumes=work.volumes, shadow_map=shadow_map, options=options,
-                     light_share=light_share, mesh_health=state.mesh_health)
+                     light_share=light_share, mesh_health=state.mesh_health, scissors=work.scissors)
 
     def read_depth_stencil(self) -> tuple[np.ndarray, np.ndarray]:
         """The depth (float32 window depth) and stencil (uint8) buffers as they stand, top row first."""

@@ -21,6 +21,7 @@ from visilab.renderer.culling import near_clip_volume_planes, near_plane_corners
 from visilab.renderer.options import Overlay, RenderOptions, Technique, VolumeBuilder, gets_caps
 from visilab.renderer.passes import Draws, Pass, Shading, frame_passes
 from visilab.renderer.scene import SceneState
+from visilab.renderer.scissor import scissor_rect, swept_region_points
 from visilab.renderer.shadow_map import ShadowMap
 from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
 
@@ -42,6 +43,8 @@ class FrameWork:
     scene_count: int = 0  # indices of the scene
     volumes: list[ShadowVolume] = field(default_factory=list)  # built on the CPU, one an occluder
     volume_primitives: int = 0  # triangles the geometry shader made this frame
+    size: tuple[int, int] = (0, 0)  # the frame's pixels
+    scissors: list | None = None  # per occluder, the rectangle its volume is counted in (None: everywhere)
 
 
 class VolumeCounts(NamedTuple):
@@ -89,6 +92,15 @@ def set_flat(program: moderngl.Program, depth_bias: float, front, back=None) -> 
     program["u_back_color"].value = back or front
 
 
+def volume_scissors(state: SceneState, camera: Camera, view_proj: np.ndarray, size: tuple[int, int],
+                    depth_clamp: bool = False) -> list[tuple[int, int, int, int]]:
+    """Per occluder, the window rectangle where its volume can change a count (``renderer.scissor``)."""
+    lower, upper = state.room.positions.min(axis=0), state.room.positions.max(axis=0)  # the casters are inside
+    near = 1e-4 if depth_clamp else camera.near  # depth clamp rasterises what lies before the near plane too
+    return [scissor_rect(swept_region_points(state.light, o.mesh.positions.min(axis=0), o.mesh.positions.max(axis=0),
+                                             lower, upper), view_proj, size, near) for o in state.occluders]
+
+
 def build_volumes(state: SceneState, methods: dict, caps: bool) -> list[ShadowVolume]:
     """Every occluder's volume in numpy, capped where its method needs caps."""
     return [build_shadow_volume(o.mesh.positions, o.mesh.triangles, o.connectivity, state.light,
@@ -126,9 +138,11 @@ class CpuVolumes:
     def count(self, work: FrameWork, method: Technique) -> None:
         """Draw the volumes of the occluders counted by ``method`` (each as it was built, caps or not)."""
         set_flat(self.program, 0.0, UNSEEN)
-        for (first, count), occluder in zip(self._ranges, work.state.occluders):
+        for i, ((first, count), occluder) in enumerate(zip(self._ranges, work.state.occluders)):
             if work.methods[occluder.name] == method:
+                gl_stencil.scissor(work.scissors[i] if work.scissors else None)
                 self._array.render(moderngl.TRIANGLES, vertices=count, first=first)
+        gl_stencil.scissor(None)
 
     def overlay(self, work: FrameWork) -> None:
         set_flat(self.program, 0.0, VOLUME_FRONT, VOLUME_BACK)
@@ -189,19 +203,23 @@ class GpuVolumes:
             self._adjacency = AdjacencyIndex(key, [o.mesh.triangles for o in state.occluders], buffer, ranges)
         self._array = self.pool.view("scene", self.program, "3f 28x", ("in_position",), index=self._adjacency.buffer)
 
-    def draw(self, state: SceneState, methods: dict, caps: bool, front, back=None, wanted: Technique | None = None) -> None:
-        """Build and draw the volumes of the occluders counted by ``wanted`` (all if None)."""
+    def draw(self, state: SceneState, methods: dict, caps: bool, front, back=None, wanted: Technique | None = None,
+             scissors: list | None = None) -> None:
+        """Build and draw the volumes of the occluders counted by ``wanted`` (all if None),
+        each in its scissor rectangle if given."""
         self.program["u_front_color"].value = front
         self.program["u_back_color"].value = back or front
-        for (first, count), occluder in zip(self._adjacency.ranges, state.occluders):
+        for i, ((first, count), occluder) in enumerate(zip(self._adjacency.ranges, state.occluders)):
             method = methods[occluder.name]
             if wanted is None or method == wanted:
                 self.program["u_caps"].value = int(gets_caps(method, caps))
+                gl_stencil.scissor(scissors[i] if scissors else None)
                 self._array.render(moderngl.TRIANGLES_ADJACENCY, vertices=count, first=first)
+        gl_stencil.scissor(None)
 
     def count(self, work: FrameWork, method: Technique) -> None:
         with self._primitives:
-            self.draw(work.state, work.methods, work.options.caps, UNSEEN, wanted=method)
+            self.draw(work.state, work.methods, work.options.caps, UNSEEN, wanted=method, scissors=work.scissors)
         work.volume_primitives += self._primitives.primitives
 
     def overlay(self, work: FrameWork) -> None:
@@ -257,6 +275,8 @@ class VolumeTechnique:
 
     def prepare(self, work: FrameWork) -> None:
         self._builder(work).prepare(work)
+        if work.methods and work.options.scissor:
+            work.scissors = volume_scissors(work.state, work.camera, work.view_proj, work.size, work.options.depth_clamp)
 
     def _draw_scene(self, state_pass: Pass, work: FrameWork) -> None:
         self.scene_program["u_ambient_only"].value = int(state_pass.shading == Shading.AMBIENT)

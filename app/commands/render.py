@@ -49,6 +49,9 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
                         help="keep an open mesh as it is: its volumes are then open and z-fail miscounts")
     parser.add_argument("--overlay", type=overlay_list, default=frozenset(), metavar="LIST",
                         help=f"comma-separated: {', '.join(OVERLAYS)}")
+    parser.add_argument("--scissor", action="store_true",
+                        help="draw each shadow volume only in the screen rectangle where it can shadow something "
+                             "(the counts are the same; --overlay scissor shows the rectangles)")
     parser.add_argument("--volumes", choices=VOLUME_BUILDERS, default=VolumeBuilder.CPU,
                         help="who builds the shadow volumes: numpy on the CPU, or a geometry shader (default cpu)")
     shadow_map = parser.add_argument_group("shadow map (--technique shadowmap, --compare)")
@@ -72,7 +75,7 @@ def render_options(args):
     """The ``RenderOptions`` the shared scene options describe."""
     return RenderOptions(args.technique, args.caps, args.overlay, args.depth_clamp,
                          shadowmap_size=args.shadowmap_size, bias=args.bias, slope_bias=args.slope_bias, pcf=args.pcf,
-                         map_room=args.map_room, volumes=args.volumes)
+                         map_room=args.map_room, volumes=args.volumes, scissor=args.scissor)
 
 
 def register(commands) -> None:

@@ -15,6 +15,8 @@ def test_frame_times_cover_every_technique(gl_context):
     assert set(results["fill_pixels"]) == set(VOLUME_TECHNIQUES)
     assert set(results["frame_ms_shadowmap"]) == {f"{size}/pcf{pcf}" for size, pcf in bench.SHADOWMAP_SWEEP}
     assert results["fill_pixels"]["zfail"] >= results["fill_pixels"]["zpass"] > 0  # caps add fill
+    assert set(results["frame_ms_scissor"]) == set(VOLUME_TECHNIQUES)
+    assert all(0 < results["fill_pixels_scissor"][t] <= results["fill_pixels"][t] for t in VOLUME_TECHNIQUES)
 
 
 def test_pairwise_connectivity_stops_at_its_limit_and_is_estimated():
@@ -36,10 +38,15 @@ def test_table_reports_the_targets():
                    ratios_gpu_volumes={"zpass": 2.0, "zfail": 2.5, "auto": 3.0},
                    volume_build_ms={"cpu": 1.5, "gpu": 0.5}, fill_pixels={"zpass": 480000, "zfail": 960000, "auto": 480000},
                    shadowmap={"size": 1024, "pcf": 3}, frame_ms_shadowmap={"256/pcf3": 2.5},
-                   ratios_shadowmap={"256/pcf3": 1.25})
+                   ratios_shadowmap={"256/pcf3": 1.25},
+                   frame_ms_scissor={"zpass": 4.5, "zfail": 3.8, "auto": 6.5}, ratios_scissor={"zpass": 2.25, "zfail": 1.9,
+                                                                                          "auto": 3.25},
+                   fill_pixels_scissor={"zpass": 240000, "zfail": 480000, "auto": 240000})
     text = bench.table(results)
     frames = parse_table(text, ["technique", "frame ms", "x none", "volumes ms", "gpu vol. ms", "x none", "fill px", "x screen"])
-    assert list(frames) == ["none", "zpass", "zfail", "auto", "shadowmap"]
+    assert list(frames) == ["none", "zpass", "zfail", "auto", "shadowmap", "zpass sc.", "zfail sc.", "auto sc."]
+    assert frames["zfail sc."] == ["3.80", "1.90", "", "", "", "480,000", "1.00"]
+    assert "zfail <= 2x none (with or without the scissor): 1.90x ok" in text
     assert frames["zfail"] == ["6.00", "3.00", "1.00", "5.00", "2.50", "960,000", "2.00"]
     assert frames["auto"] == ["7.00", "3.50", "1.00", "6.00", "3.00", "480,000", "1.00"]
     assert frames["shadowmap"] == ["3.00", "1.50", "", "", "", "", ""]

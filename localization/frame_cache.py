@@ -1,0 +1,72 @@
+"""Per-frame descriptors kept in the cache, so that training a folder again with other
+parameters (words, theta_GIST, calibration, seed) reads them instead of computing them.
+
+An entry is keyed by every image's bytes, the extractor's settings and whether GIST was
+asked for; anything else changes nothing that is stored. It holds what
+:func:`visilab.localization.pipeline.extract_frames` returns.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import os
+from pathlib import Path
+
+import numpy as np
+
+from .features import FeatureExtractor
+from .gist import IMAGE_SIZE
+from .synthetic.cache import ensure_cached
+
+FORMAT = 2  # 2: descriptors that are whole numbers in 0..255 stored as bytes
+FILE = "frames.npz"
+
+
+def frames_key(paths, extractor: FeatureExtractor, with_gist: bool) -> dict:
+    """What the cached frames of ``paths`` depend on."""
+    digest = hashlib.blake2b(digest_size=16)
+    for path in paths:
+        digest.update(os.path.basename(os.fspath(path)).encode() + b"\0")
+        try:
+            with open(path, "rb") as handle:
+                for block in iter(lambda: handle.read(1 << 20), b""):
+                    digest.update(block)
+        except OSError:  # reading it is the extraction's to refuse (or skip), with its own message
+            digest.update(b"\0unreadable\0")
+    return {"format": FORMAT, "images": digest.hexdigest(), "count": len(paths),
+            "extractor": dataclasses.asdict(extractor), "gist": bool(with_gist), "gist_size": IMAGE_SIZE}
+
+
+def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, *, skip_bad: bool = False):
+    """The frames of image files ``paths``: from the cache, or ``extract(paths)`` once and kept.
+
+    ``skip_bad`` is part of what is computed (the skipped files' messages are kept too)."""
+    from .pipeline import Frames
+
+    paths = [Path(p) for p in paths]
+    key = frames_key(paths, extractor, with_gist) | {"skip_bad": bool(skip_bad)}
+    made = {}
+
+    def build(into: Path) -> None:
+        made["frames"] = frames = extract(paths)
+        counts = np.array([len(d) for d in frames.descriptors], np.int64)
+        stacked = np.concatenate(frames.descriptors) if frames.descriptors else np.empty((0, extractor.dimension))
+        # SIFT's and ORB's values are whole numbers in 0..255: kept as bytes, a quarter of
+        # the float32 (SURF's are not, and stay float32). Either way they read back exactly.
+        whole = stacked.size == 0 or (stacked.min() >= 0 and stacked.max() <= 255 and np.all(stacked == np.round(stacked)))
+        np.savez(into / FILE, names=np.array(frames.names, dtype=str), counts=counts,
+                 descriptors=stacked.astype(np.uint8 if whole else np.float32), skipped=np.array(frames.skipped, dtype=str),
+                 gist=frames.gist if frames.gist is not None else np.empty((0, 512), np.float32))
+
+    entry = ensure_cached(f"frames-{hashlib.blake2b(repr(sorted(key.items())).encode(), digest_size=12).hexdigest()}",
+                          build, key)
+    if "frames" in made:
+        return made["frames"]
+    with np.load(entry / FILE) as stored:
+        names, counts = [str(n) for n in stored["names"]], stored["counts"]
+        if len(names) != len(counts) or int(counts.sum()) != len(stored["descriptors"]):
+            raise ValueError(f"{entry / FILE}: the cached frames do not add up; delete the folder to recompute them")
+        stacked = stored["descriptors"].astype(np.float32)
+        descriptors = np.split(stacked, np.cumsum(counts)[:-1]) if len(counts) else []
+        gist = stored["gist"] if with_gist else None
+        return Frames(names, list(descriptors), gist, [str(s) for s in stored["skipped"]])

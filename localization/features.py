@@ -129,4 +129,13 @@ class FeatureExtractor:
         return points, np.ascontiguousarray(desc, dtype=np.float32)
 
 
+def compact_descriptors(descriptors: np.ndarray) -> np.ndarray:
+    """As uint8 where that is exact (SIFT's and ORB's values are whole numbers in 0..255):
+    a quarter of float32's memory, 77 KB a frame instead of 307. Otherwise as given."""
+    d = descriptors
+    if d.size and d.dtype != np.uint8 and d.min() >= 0 and d.max() <= 255 and np.array_equal(d, np.rint(d)):
+        return d.astype(np.uint8)
+    return d
+
+
 _THREAD_LOCAL = threading.local()

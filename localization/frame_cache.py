@@ -50,12 +50,11 @@ def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, 
     def build(into: Path) -> None:
         made["frames"] = frames = extract(paths)
         counts = np.array([len(d) for d in frames.descriptors], np.int64)
-        stacked = np.concatenate(frames.descriptors) if frames.descriptors else np.empty((0, extractor.dimension))
-        # SIFT's and ORB's values are whole numbers in 0..255: kept as bytes, a quarter of
-        # the float32 (SURF's are not, and stay float32). Either way they read back exactly.
-        whole = stacked.size == 0 or (stacked.min() >= 0 and stacked.max() <= 255 and np.all(stacked == np.round(stacked)))
+        # As extracted: bytes for SIFT and ORB (compact_descriptors), float32 for SURF.
+        kept = [d for d in frames.descriptors if len(d)]
+        stacked = np.concatenate(kept) if kept else np.empty((0, extractor.dimension), np.uint8)
         np.savez(into / FILE, names=np.array(frames.names, dtype=str), counts=counts,
-                 descriptors=stacked.astype(np.uint8 if whole else np.float32), skipped=np.array(frames.skipped, dtype=str),
+                 descriptors=stacked, skipped=np.array(frames.skipped, dtype=str),
                  gist=frames.gist if frames.gist is not None else np.empty((0, 512), np.float32))
 
     entry = ensure_cached(f"frames-{hashlib.blake2b(repr(sorted(key.items())).encode(), digest_size=12).hexdigest()}",
@@ -66,7 +65,6 @@ def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, 
         names, counts = [str(n) for n in stored["names"]], stored["counts"]
         if len(names) != len(counts) or int(counts.sum()) != len(stored["descriptors"]):
             raise ValueError(f"{entry / FILE}: the cached frames do not add up; delete the folder to recompute them")
-        stacked = stored["descriptors"].astype(np.float32)
-        descriptors = np.split(stacked, np.cumsum(counts)[:-1]) if len(counts) else []
+        descriptors = np.split(stored["descriptors"], np.cumsum(counts)[:-1]) if len(counts) else []
         gist = stored["gist"] if with_gist else None
         return Frames(names, list(descriptors), gist, [str(s) for s in stored["skipped"]])

@@ -23,7 +23,7 @@ from .chow_liu import learn_chow_liu
 from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
-from .features import DEFAULT_MAX_FEATURES, FeatureExtractor
+from .features import DEFAULT_MAX_FEATURES, FeatureExtractor, compact_descriptors
 from .gist import IMAGE_SIZE, gist_descriptors, grey_of
 from .methods import METHOD_LABELS, METHODS  # noqa: F401 (named here too)
 from .vocabulary import learn_vocabulary, presence_matrix
@@ -87,6 +87,7 @@ def _stage(desc: str, enabled: bool):
 
 
 GIST_CHUNK = 16  # images a batched GIST computation takes
+READ_AHEAD = 64  # images read and described ahead of the one consumed
 
 
 def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
@@ -120,15 +121,19 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
         grey_f = grey_of(image)
         grey = np.clip(np.rint(grey_f), 0, 255).astype(np.uint8)
         small = cv2.resize(grey_f, (IMAGE_SIZE, IMAGE_SIZE), interpolation=cv2.INTER_AREA) if with_gist else None
-        return extractor(grey), small
+        return compact_descriptors(extractor(grey)), small  # held for the whole map: kept small
 
     kept_names, descs, skipped = [], [], []
     # GIST a chunk at a time as the images come: the 256x256 float images it starts
     # from (256 KB a frame) are released at once instead of held for the whole traversal.
     smalls, gists = [], []
     with ThreadPoolExecutor(max_workers=n_jobs) as pool:
+        # A window of images at a time: pool.map alone would start them all, and finished
+        # ones (a 256 KB GIST image each) would pile up while this thread computes GIST.
+        windows = (pool.map(work, paths[start:start + READ_AHEAD]) for start in range(0, len(paths), READ_AHEAD))
+        results = (result for window in windows for result in window)
         # The bar first: zip asks it for one more item, so it counts the last image too.
-        for result, name in zip(_progress(pool.map(work, paths), "features", len(paths), progress), names):
+        for result, name in zip(_progress(results, "features", len(paths), progress), names):
             if isinstance(result, Exception):
                 warnings.warn(f"skipped {result}", BadImageWarning, stacklevel=2)
                 skipped.append(str(result))
@@ -357,8 +362,7 @@ class FabMapLocalizer:
         descriptors = [d for d in selected.descriptors if len(d)]
         if not descriptors:
             raise ValueError("no local features found in the map images (blank images?)")
-        descriptors = np.concatenate(descriptors)
-        n_words = self.n_words or auto_words(len(descriptors))
+        n_words = self.n_words or auto_words(sum(len(d) for d in descriptors))
         with _stage(f"vocabulary ({n_words} words)", progress):
             self.vocabulary_ = learn_vocabulary(descriptors, n_words, seed=self.seed)
         with _stage("word presence", progress):

@@ -77,8 +77,9 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
 
     Parameters
     ----------
-    descriptors : ndarray of shape (M, D)
-        Stacked descriptors of the training frames.
+    descriptors : ndarray of shape (M, D), or a list of (M_i, D) arrays
+        The training frames' descriptors, stacked or one array a frame (then only the
+        subsample is ever stacked: a 10,000-frame map's descriptors are 3 GB as float32).
     n_words : int
         K, the number of words; needs M >= K.
     seed : int
@@ -92,20 +93,21 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
     """
     from sklearn.cluster import MiniBatchKMeans
 
-    x = np.asarray(descriptors, dtype=np.float32)
-    if x.ndim != 2:
-        raise ValueError(f"descriptors must have shape (M, D), got {x.shape}")
+    parts = [np.asarray(descriptors)] if isinstance(descriptors, np.ndarray) else [np.asarray(d) for d in descriptors]
+    if any(part.ndim != 2 for part in parts):
+        raise ValueError(f"descriptors must have shape (M, D), got {[part.shape for part in parts if part.ndim != 2][0]}")
+    total = sum(len(part) for part in parts)
     n_words = int(n_words)
     if n_words < 2:
         raise ValueError(f"the vocabulary needs at least 2 words, got {n_words}")
-    if len(x) < n_words:
+    if total < n_words:
         raise ValueError(
-            f"only {len(x)} descriptors for a vocabulary of {n_words} words; use fewer words "
+            f"only {total} descriptors for a vocabulary of {n_words} words; use fewer words "
             "(--words) or more/larger training images"
         )
     rng = np.random.default_rng(seed)
-    if len(x) > max_samples:
-        x = x[np.sort(rng.choice(len(x), max_samples, replace=False))]
+    rows = np.sort(rng.choice(total, max_samples, replace=False)) if total > max_samples else np.arange(total)
+    x = _rows(parts, rows)
     kmeans = MiniBatchKMeans(
         n_clusters=n_words, init="k-means++", n_init=1, max_iter=max_iter,
         # k-means++ on a sample of 2 K descriptors: initialisation on sklearn's default
@@ -117,6 +119,19 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
         warnings.simplefilter("ignore")  # e.g. convergence chatter; the result is checked below
         kmeans.fit(x)
     return Vocabulary(kmeans.cluster_centers_)
+
+
+def _rows(parts: list[np.ndarray], rows: np.ndarray) -> np.ndarray:
+    """Rows ``rows`` (sorted) of the parts stacked, as float32, without stacking the rest."""
+    lengths = np.array([len(part) for part in parts])
+    starts = np.cumsum(lengths) - lengths
+    which = np.searchsorted(np.cumsum(lengths), rows, side="right")  # the part each row is in
+    out = np.empty((len(rows), parts[0].shape[1]), np.float32)
+    for chunk in np.split(np.arange(len(rows)), np.flatnonzero(np.diff(which)) + 1):  # a part at a time
+        if len(chunk):
+            part = which[chunk[0]]
+            out[chunk] = parts[part][rows[chunk] - starts[part]]
+    return out
 
 
 def presence_matrix(vocabulary: Vocabulary, descriptor_sets) -> np.ndarray:

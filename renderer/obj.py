@@ -12,6 +12,7 @@ coordinates so large that centring and scaling them overflows.
 """
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -54,6 +55,53 @@ def load_obj(path) -> Mesh:
 
 
 def parse_obj(text: str, name: str = "<obj>") -> Mesh:
+    simple = _parse_simple(text)
+    positions, triangles = simple if simple is not None else _parse_lines(text, name)
+    if not len(triangles):
+        raise ValueError(f"{name}: no faces (is it an OBJ mesh?)")
+    with np.errstate(over="ignore"):  # an overflow is inf, refused just below
+        extent = float((positions.max(axis=0) - positions.min(axis=0)).max())
+    if not extent <= MAX_EXTENT:
+        raise ValueError(f"{name}: coordinates too large to centre and scale (the mesh spans {extent:.3g}, "
+                         f"the limit is {MAX_EXTENT:g}); scale it down before exporting it")
+    return mesh_from_triangles(positions, triangles, name)
+
+
+def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The common file at numpy's speed: ``v`` lines of three numbers, ``f`` lines of three
+    positive indices (any index form), comments, blank lines and ignored statements.
+
+    None for anything else, or anything wrong: the line-by-line reader then reads it, and
+    names the line of a mistake. (A million triangles: 3.2 s here against 13.5 s.)"""
+    vertices, faces, defined = [], [], []  # defined: vertices before each face (an index may not look ahead)
+    for line in text.splitlines():
+        if line.startswith("v "):
+            vertices.append(line[2:])
+        elif line.startswith("f "):
+            faces.append(line[2:])
+            defined.append(len(vertices))
+        elif line.strip() and not line.lstrip().startswith("#") and line.split(None, 1)[0] not in IGNORED:
+            return None
+    if len(faces) > MAX_TRIANGLES:
+        return None
+    joined = " ".join(faces)
+    if "/" in joined:
+        joined = re.sub(r"/\S*", "", joined)  # v/vt/vn -> v
+    try:
+        positions = np.array(" ".join(vertices).split(), np.float64)
+        indices = np.array(joined.split(), np.int64)
+    except ValueError:
+        return None
+    if positions.size != 3 * len(vertices) or indices.size != 3 * len(faces) or not np.isfinite(positions).all():
+        return None
+    triangles = indices.reshape(-1, 3) - 1
+    if len(triangles) and (triangles.min() < 0 or np.any(triangles.max(axis=1) >= np.array(defined))):
+        return None
+    return positions.reshape(-1, 3), triangles
+
+
+def _parse_lines(text: str, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Every statement, line by line, each checked; a mistake is refused naming its line."""
     positions: list[tuple[float, float, float]] = []
     faces: list[list[int]] = []
     n_triangles = 0  # counted as read, so a huge file is refused before it fills memory
@@ -82,16 +130,9 @@ def parse_obj(text: str, name: str = "<obj>") -> Mesh:
                 raise ValueError(f"{where}: more than the limit of {MAX_TRIANGLES} triangles")
         elif keyword not in IGNORED:
             raise ValueError(f"{where}: unknown OBJ statement {keyword!r}")
-    if not faces:
-        raise ValueError(f"{name}: no faces (is it an OBJ mesh?)")
-    positions = np.array(positions, np.float64)
-    with np.errstate(over="ignore"):  # an overflow is inf, refused just below
-        extent = float((positions.max(axis=0) - positions.min(axis=0)).max())
-    if not extent <= MAX_EXTENT:
-        raise ValueError(f"{name}: coordinates too large to centre and scale (the mesh spans {extent:.3g}, "
-                         f"the limit is {MAX_EXTENT:g}); scale it down before exporting it")
-    triangles = np.array([[face[0], face[i], face[i + 1]] for face in faces for i in range(1, len(face) - 1)], np.int64)
-    return mesh_from_triangles(positions, triangles, name)
+    triangles = np.array([[face[0], face[i], face[i + 1]] for face in faces for i in range(1, len(face) - 1)],
+                         np.int64).reshape(-1, 3)
+    return np.array(positions, np.float64).reshape(-1, 3), triangles
 
 
 def _vertex_index(field: str, count: int, where: str) -> int:

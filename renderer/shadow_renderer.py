@@ -10,6 +10,7 @@ kinds of pass; this module runs the list and reads the frame back.
 """
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -66,7 +67,7 @@ class Frame:
     view: np.ndarray  # (4, 4)
     proj: np.ndarray  # (4, 4)
     light: np.ndarray  # (3,)
-    occluders: np.ndarray  # (M, 3, 3) world-space caster triangles
+    state: SceneState = field(repr=False)  # what was drawn (the casters' triangles are read from it when asked)
     technique: Technique
     caps: bool  # some volume was capped
     passes: list[Pass]
@@ -77,6 +78,11 @@ class Frame:
     light_share: np.ndarray | None = field(repr=False, default=None)  # (H, W) uint8, shadowmap: 255 lit, 0 shadowed
     mesh_health: str = ""  # the casters' mesh, as SceneState reports it
     scissors: list | None = None  # per occluder, its volume's scissor rectangle (x, y, w, h from the bottom left)
+
+    @functools.cached_property
+    def occluders(self) -> np.ndarray:
+        """(M, 3, 3) world-space caster triangles (made when asked: 1.5 s for four 1M-triangle meshes)."""
+        return self.state.occluder_triangles()
 
     @property
     def shadow(self) -> np.ndarray:
@@ -195,7 +201,7 @@ class ShadowRenderer:
                            volume_triangles=counts.volume_triangles, methods=work.methods, build_ms=build_ms,
                            frame_ms=frame_ms)
         return Frame(color=color, depth=depth, stencil=stencil, view=view, proj=proj, light=state.light.copy(),
-                     occluders=state.occluder_triangles(), technique=options.technique,
+                     state=state, technique=options.technique,
                      caps=any(gets_caps(method, options.caps) for method in work.methods.values()),
                      passes=passes, stats=stats, volumes=work.volumes, shadow_map=shadow_map, options=options,
                      light_share=light_share, mesh_health=state.mesh_health, scissors=work.scissors)

@@ -5,6 +5,7 @@ import json
 
 from visilab.app.commands import arguments
 from visilab.app.commands.bench_localize import register_bench as register_localize_bench
+from visilab.app.commands.bench_scale import register_bench as register_scale_bench
 
 
 def register(commands) -> None:
@@ -24,6 +25,7 @@ def register(commands) -> None:
     gui.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH")
     gui.set_defaults(run=run_gui)
     register_localize_bench(benches)
+    register_scale_bench(benches)
 
 
 def write_json(path, results: dict) -> None:

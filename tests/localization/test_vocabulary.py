@@ -40,3 +40,12 @@ def test_errors():
         learn_vocabulary(np.zeros((5, 3)), 10)
     with pytest.raises(ValueError, match="shape"):
         Vocabulary(np.zeros((4, 3))).quantize(np.zeros((2, 2)))
+
+
+def test_a_vocabulary_of_one_array_a_frame_is_the_one_of_the_stacked_descriptors():
+    rng = np.random.default_rng(5)
+    frames = [rng.normal(size=(n, 16)).astype(np.float32) for n in (30, 0, 55, 12, 80)]
+    for max_samples in (1000, 60):  # all rows, and a subsample across the frames
+        stacked = learn_vocabulary(np.concatenate(frames), 6, seed=2, max_samples=max_samples)
+        listed = learn_vocabulary(frames, 6, seed=2, max_samples=max_samples)
+        np.testing.assert_array_equal(listed.centers_, stacked.centers_)

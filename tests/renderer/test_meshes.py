@@ -8,7 +8,7 @@ from visilab.app.cli import main
 from visilab.renderer.camera import Camera, preset_camera
 from visilab.renderer.connectivity import build_connectivity, close_two_sided, half_edges
 from visilab.renderer.mesh import open_box
-from visilab.renderer.obj import load_obj, parse_obj, write_obj
+from visilab.renderer.obj import _parse_lines, _parse_simple, load_obj, parse_obj, write_obj
 from visilab.renderer.raycast import shadowed
 from visilab.renderer.scene import Scene
 from visilab.renderer.shadow_renderer import RenderOptions
@@ -33,6 +33,28 @@ f -4 -3 -2
     square_fan = {((0, 0, 0), (1, 0, 0), (1, 1, 0)), ((0, 0, 0), (1, 1, 0), (0, 1, 0))}
     assert mesh.triangle_count == 3 and corners == square_fan  # the negative-index face repeats the first
     np.testing.assert_allclose(mesh.normals, [[0, 0, 1]] * 4)
+
+
+@pytest.mark.parametrize("name", sorted(MESHES))
+def test_the_fast_reader_reads_what_the_line_reader_reads(name):
+    text = MESHES[name].read_text()
+    fast = _parse_simple(text)
+    assert fast is not None  # the shipped meshes are plain files: read at numpy's speed
+    slow = _parse_lines(text, name)
+    np.testing.assert_array_equal(fast[0], slow[0])
+    np.testing.assert_array_equal(fast[1], slow[1])
+    with_forms = "\n".join(f"f {a}/{a}/{a} {b}//{b} {c}/{c}" for a, b, c in slow[1] + 1)
+    vertices = "\n".join(line for line in text.splitlines() if line.startswith("v "))
+    np.testing.assert_array_equal(_parse_simple(f"vt 0 0\n{vertices}\n{with_forms}\n")[1], slow[1])
+
+
+@pytest.mark.parametrize("text", ["v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n",  # a face looking ahead
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n",  # a negative index
+                                  "v 0 0 0 # a comment\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n",  # a quad
+                                  "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "bogus 1\n"])
+def test_anything_else_goes_to_the_line_reader(text):
+    assert _parse_simple(text) is None
 
 
 def test_duplicate_positions_are_welded_and_collapsed_faces_dropped():

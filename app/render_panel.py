@@ -70,6 +70,7 @@ class RenderPanel:
         self.lab = lab
         self.live_scale = live_scale or LiveScale(fixed=1.0)
         self._ctx = ctx  # Dear PyGui's GL context, attached: the lab renders in it and hands it the picture
+        self._save_pending: Path | None = None  # "save picture" while drawn at a live scale: saved next frame
         self._registry = texture_registry
         self._font_scale = font_scale
         self._passes_shown = None
@@ -257,19 +258,17 @@ class RenderPanel:
         """The lab's picture alone (no controls), as PNG; in the working folder unless ``path`` says."""
         if self.picture is None:
             raise ValueError("no picture yet")
-        picture = self.picture
-        if tuple(self.lab.size) != self.layout.picture:  # drawn at a live scale: draw it again, whole
-            live = self.lab.size
-            self.lab.size = self.layout.picture
-            try:
-                picture = self.lab.render(self._ctx)
-            finally:
-                self.lab.size = live
         path = Path(path) if path else picture_path("render", ".png")
+        if tuple(self.lab.size) == self.layout.picture:
+            self._write_picture(path, self.picture)
+        else:  # drawn at a live scale: the next frame is drawn whole and saved (GL work: the GUI's thread)
+            self._save_pending = path
+        return path
+
+    def _write_picture(self, path: Path, picture: np.ndarray) -> None:
         write_image(path, picture)
         self.saved = f"saved {path}"
         dpg.set_value(self.saved_text, self.saved)
-        return path
 
     def toggle_record(self, path=None) -> Path | None:
         """Start recording the picture, or stop and write the clip (a GIF in the working folder)."""
@@ -322,14 +321,16 @@ class RenderPanel:
     # -- every frame -------------------------------------------------------------------
     def update(self, ctx, dt: float) -> None:
         """Advance, render, and show the new frame and its numbers."""
-        self._ctx = ctx
         self._poll_drag()
         self.lab.advance(dt)
         moving = not self.lab.paused or self._pressed_at is not None
-        scale = self.live_scale.tick(moving)
+        scale = 1.0 if self._save_pending is not None else self.live_scale.tick(moving)
         self._render_at(scaled(self.layout.picture, scale) if scale < 1 else self.layout.picture)
         self.picture = self.lab.render(ctx)  # (H, W, 3) uint8, at the live scale
         self.texture.show(self.picture)
+        if self._save_pending is not None:
+            path, self._save_pending = self._save_pending, None
+            self._write_picture(path, self.picture)
         if self.recorder.recording:  # a clip's frames are all the picture's size on screen
             self.recorder.add(self._as_shown(self.picture), dt)
         frame = self.lab.last_frame

@@ -1,4 +1,10 @@
 """The moving picture's resolution follows the frame rate; a still one is whole."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import pytest
 
 from visilab.app.live_scale import LEVELS, TARGET_FRAME_S, LiveScale, scaled
@@ -57,3 +63,15 @@ def test_scaled_sizes_are_multiples_of_four():
     assert scaled((604, 416), 0.64) == (388, 268)
     assert all(v % 4 == 0 for level in LEVELS for v in scaled((603, 415), level))
     assert scaled((40, 30), 0.1) == (16, 16)
+
+
+def test_save_picture_at_a_live_scale_saves_the_next_frame_whole(display, tmp_path):
+    script = Path(__file__).with_name("live_save.py")
+    result = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                            env=dict(os.environ, DISPLAY=display))
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = json.loads(result.stdout.strip().splitlines()[-1])
+    assert report["drawn"] == list(scaled(tuple(report["shown"]), 0.5))  # it was drawn at half
+    assert not report["written_at_once"]  # GL work waits for the GUI's thread: the next frame
+    assert report["saved"] == report["shown"]  # and that frame is drawn whole
+    assert report["after"] == report["drawn"]  # then the live scale goes on

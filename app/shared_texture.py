@@ -5,8 +5,7 @@ shown or not: 16 bytes a pixel, 17 MB a frame for a 1464x732 picture, converted 
 uint8 first. Its static textures are uploaded once. ModernGL is attached to Dear
 PyGui's GL context (the one-context rule), so the GL texture behind a static texture
 can be found, by its size and a marker pixel, and written as uint8 RGB when the picture
-changes. Where it cannot be found (no ModernGL context, another Dear PyGui backend) the
-picture goes through a raw texture as before.
+changes. Without a ModernGL context the picture goes through a raw texture as before.
 """
 from __future__ import annotations
 
@@ -27,13 +26,13 @@ class SharedTexture:
     ``tag`` is the Dear PyGui item for ``add_image``. Call :meth:`release` when done.
     """
 
-    def __init__(self, registry, size: tuple[int, int], ctx: moderngl.Context | None = None,
-                 picture: np.ndarray | None = None):
+    def __init__(self, registry, size: tuple[int, int], ctx: moderngl.Context | None = None):
         self.size = tuple(size)
         self._ctx = ctx
         self._gl: moderngl.Texture | None = None  # the static texture's GL texture, once found
+        self._pending: np.ndarray | None = None  # shown once the GL texture exists (Dear PyGui makes it in its next frame)
         width, height = self.size
-        first = np.zeros((height, width, 3), np.uint8) if picture is None else picture
+        first = np.zeros((height, width, 3), np.uint8)
         if ctx is None:
             self.tag = dpg.add_raw_texture(width, height, rgba_float(first), format=dpg.mvFormat_Float_rgba,
                                            parent=registry)
@@ -42,10 +41,8 @@ class SharedTexture:
         # bytes are k/255 exactly, so Dear PyGui's float upload keeps them.
         serial = next(_markers)
         self._marker = np.array([serial % 251 + 1, serial // 251 % 251 + 1, 200], np.uint8)
-        marked = first.copy()
-        marked[0, 0] = self._marker
-        self.tag = dpg.add_static_texture(width, height, rgba_float(marked), parent=registry)
-        self._pending: np.ndarray | None = None  # shown once the GL texture exists (Dear PyGui makes it in its next frame)
+        first[0, 0] = self._marker
+        self.tag = dpg.add_static_texture(width, height, rgba_float(first), parent=registry)
 
     def show(self, picture: np.ndarray) -> None:
         """Show ``picture`` from the next frame on."""
@@ -63,7 +60,7 @@ class SharedTexture:
 
     def flush(self) -> None:
         """Write a picture held back while the GL texture did not exist yet (call after a frame)."""
-        if self._pending is not None and self._ctx is not None:
+        if self._pending is not None:
             picture, self._pending = self._pending, None
             self.show(picture)
 

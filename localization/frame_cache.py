@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from visilab.files import digest_file
+
 from .features import FeatureExtractor
 from .gist import IMAGE_SIZE
 from .synthetic.cache import ensure_cached
@@ -28,9 +30,7 @@ def frames_key(paths, extractor: FeatureExtractor, with_gist: bool) -> dict:
     for path in paths:
         digest.update(os.path.basename(os.fspath(path)).encode() + b"\0")
         try:
-            with open(path, "rb") as handle:
-                for block in iter(lambda: handle.read(1 << 20), b""):
-                    digest.update(block)
+            digest_file(digest, path)
         except OSError:  # reading it is the extraction's to refuse (or skip), with its own message
             digest.update(b"\0unreadable\0")
     return {"format": FORMAT, "images": digest.hexdigest(), "count": len(paths),

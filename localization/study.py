@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from visilab.files import atomic_path
+from visilab.files import atomic_path, digest_file
 
 from . import pipeline
 from .dataset import Traversal, load_traversal
@@ -212,9 +212,7 @@ def folder_study_key(folder, training: dict = DEFAULT_TRAINING) -> dict:
     for part in ("map", "query"):
         for path in sorted(p for p in (folder / part).rglob("*") if p.is_file()):
             digest.update(str(path.relative_to(folder)).encode() + b"\0")
-            with open(path, "rb") as handle:
-                for block in iter(lambda: handle.read(1 << 20), b""):
-                    digest.update(block)
+            digest_file(digest, path)
     return _models_key(training) | {"content": digest.hexdigest()}
 
 

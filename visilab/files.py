@@ -129,6 +129,13 @@ def _naming(shown: str, exc: OSError) -> OSError:
     return OSError(f"cannot write {shown}: {exc.strerror or exc}")
 
 
+def digest_file(digest, path) -> None:
+    """Feed the bytes of the file ``path`` to ``digest`` (a hashlib object), a megabyte at a time."""
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+
+
 def write_bytes(path, data: bytes) -> None:
     """Write ``data`` to ``path`` atomically."""
     with atomic_path(path) as tmp, open(tmp, "wb") as handle:

@@ -166,7 +166,8 @@ def targets(results: dict) -> dict:
     """Each target as ``{"value", "bound", "met"}``; ``value`` None where its size was not run."""
     by_frames = {r["frames"]: r for r in results["localisation"]}
     by_triangles = {r["triangles"]: r for r in results["meshes"]}
-    big = by_triangles.get(max(by_triangles, default=0)) if by_triangles and max(by_triangles) >= 900_000 else None
+    largest = max(by_triangles, default=0)
+    big = by_triangles[largest] if largest >= 900_000 else None  # the 1M size, if it was run
     values = {
         "train_s_at_10000": by_frames.get(10000, {}).get("train_s"),
         "train_rss_gb_at_10000": by_frames.get(10000, {}).get("train_rss_gb"),

@@ -5,6 +5,10 @@ import numpy as np
 
 __all__ = ["consecutive_distances", "auto_threshold", "select_distinct"]
 
+# Identical images differ in GIST only by float rounding (about 1e-7 of the largest step).
+SAME_IMAGE = 1e-4
+DISTANCE_BLOCK = 4096
+
 
 def consecutive_distances(descriptors: np.ndarray) -> np.ndarray:
     """Euclidean distances between consecutive rows.
@@ -19,11 +23,16 @@ def consecutive_distances(descriptors: np.ndarray) -> np.ndarray:
         ``distances[i - 1] = ||descriptors[i] - descriptors[i - 1]||``.
     """
     d = _check(descriptors)
-    return np.linalg.norm(np.diff(d.astype(np.float64), axis=0), axis=1)
+    out = np.empty(max(len(d) - 1, 0))
+    for start in range(0, len(out), DISTANCE_BLOCK):  # float64 a block at a time, not a copy of all
+        block = d[start:start + DISTANCE_BLOCK + 1].astype(np.float64)
+        out[start:start + DISTANCE_BLOCK] = np.linalg.norm(np.diff(block, axis=0), axis=1)
+    return out
 
 
 def auto_threshold(descriptors: np.ndarray, factor: float = 0.5) -> float:
-    """The automatic theta_GIST: half the median distance between consecutive frames.
+    """The automatic theta_GIST: half the median distance between consecutive frames
+    that are not the same image.
 
     The paper picks theta_GIST "by experiment" to drop repeated observations (a robot
     standing still or creeping gives runs of near-identical frames). Without an
@@ -45,7 +54,11 @@ def auto_threshold(descriptors: np.ndarray, factor: float = 0.5) -> float:
         raise ValueError("an automatic GIST threshold needs at least 2 frames")
     if not factor > 0:
         raise ValueError(f"factor must be > 0, got {factor}")
-    return float(factor * np.median(consecutive_distances(d)))
+    dist = consecutive_distances(d)
+    # The typical step is the robot's while it moves: a robot standing still for a third
+    # of the run would otherwise pull the median to zero and keep every creeping frame.
+    moving = dist[dist > SAME_IMAGE * dist.max()]
+    return float(factor * np.median(moving)) if len(moving) else 0.0
 
 
 def select_distinct(descriptors: np.ndarray, threshold: float, reference: str = "previous") -> np.ndarray:
@@ -68,7 +81,7 @@ def select_distinct(descriptors: np.ndarray, threshold: float, reference: str = 
     kept : ndarray of shape (M,), int64
         Increasing frame indices, ``kept[0] == 0`` when N > 0.
     """
-    d = _check(descriptors).astype(np.float64)
+    d = _check(descriptors)
     if not (np.isfinite(threshold) and threshold >= 0):
         raise ValueError(f"GIST threshold must be a finite number >= 0, got {threshold}")
     if len(d) == 0:
@@ -79,7 +92,7 @@ def select_distinct(descriptors: np.ndarray, threshold: float, reference: str = 
     if reference == "last-kept":
         kept = [0]
         for i in range(1, len(d)):
-            if np.linalg.norm(d[i] - d[kept[-1]]) > threshold:
+            if np.linalg.norm(d[i].astype(np.float64) - d[kept[-1]]) > threshold:
                 kept.append(i)
         return np.asarray(kept, dtype=np.int64)
     raise ValueError(f"reference must be 'previous' or 'last-kept', got {reference!r}")

@@ -11,9 +11,10 @@ import numpy as np
 
 from .layout import LibraryParams, _check, _known
 from .lighting import DAY, EVENING, Lighting
+from .motion import MotionParams
 from .route import CameraParams
 
-GENERATOR_VERSION = 1  # bump whenever the same config would render different images
+GENERATOR_VERSION = 2  # bump whenever the same config would render different images
 TRAVERSALS = ("map", "query")
 
 
@@ -66,6 +67,7 @@ class SynthConfig:
     library: LibraryParams = field(default_factory=LibraryParams)
     camera: CameraParams = field(default_factory=CameraParams)
     query: QueryParams = field(default_factory=QueryParams)
+    motion: MotionParams = field(default_factory=MotionParams)
     map_lighting: Lighting = DAY
     query_lighting: Lighting = EVENING
 
@@ -87,6 +89,7 @@ class SynthConfig:
             "library": self.library.to_dict(),
             "camera": self.camera.to_dict(),
             "query": self.query.to_dict(),
+            "motion": self.motion.to_dict(),
             "map_lighting": self.map_lighting.to_dict(),
             "query_lighting": self.query_lighting.to_dict(),
         }
@@ -101,6 +104,7 @@ class SynthConfig:
             library=LibraryParams.from_dict(data.get("library", {})),
             camera=CameraParams.from_dict(data.get("camera", {})),
             query=QueryParams.from_dict(data.get("query", {})),
+            motion=MotionParams.from_dict(data.get("motion", {})),
             map_lighting=Lighting.from_dict(data["map_lighting"]) if "map_lighting" in data else DAY,
             query_lighting=Lighting.from_dict(data["query_lighting"]) if "query_lighting" in data else EVENING,
         )
@@ -108,7 +112,7 @@ class SynthConfig:
     def streams(self) -> dict[str, np.random.Generator]:
         """Independent random streams, one per part, so that a knob of one part does not
         reshuffle the others."""
-        names = ("layout", "textures", "moves", "map_lights", "query_lights")
+        names = ("layout", "textures", "moves", "map_lights", "query_lights", "map_motion", "query_motion")
         children = np.random.SeedSequence(self.seed).spawn(len(names))
         return {name: np.random.default_rng(child) for name, child in zip(names, children)}
 

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .layout import Layout, _check, _known
+from .motion import EVEN, MotionParams, timed_route
 
 POSE_DECIMALS = (4, 4, 4, 3)  # what poses.csv stores; poses are rounded to it before rendering
 
@@ -36,7 +37,8 @@ class CameraParams:
 
 
 def route_polyline(layout: Layout, corner_radius: float = 0.6) -> np.ndarray:
-    """The route's centre line as a dense polyline of shape (M, 2), corners rounded.
+    """The route's centre line as a polyline of shape (M, 2), corners rounded to
+    ``corner_radius`` (0: sharp corners, where a robot turns on the spot).
 
     The route keeps ``corridor_width / 3`` away from the shelf ends in the corridors.
     """
@@ -57,7 +59,7 @@ def route_polyline(layout: Layout, corner_radius: float = 0.6) -> np.ndarray:
     points.append((xs[0], south_y if at_north else north_y))
     points = np.array(points, dtype=float)
     keep = np.concatenate([[True], np.hypot(*np.diff(points, axis=0).T) > 1e-9])
-    return _round_corners(points[keep], corner_radius)
+    return _round_corners(points[keep], corner_radius) if corner_radius > 0 else points[keep]
 
 
 def sample_route(polyline: np.ndarray, frames: int, phase: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
@@ -69,41 +71,53 @@ def sample_route(polyline: np.ndarray, frames: int, phase: float = 0.0) -> tuple
     """
     if frames < 2:
         raise ValueError(f"a traversal needs at least 2 frames, got {frames}")
+    total = float(np.hypot(*np.diff(polyline, axis=0).T).sum())
+    step = total / (frames - 1 + phase)
+    points, tangents = points_along(polyline, np.minimum((np.arange(frames) + phase) * step, total))
+    return points, tangents, float(step)
+
+
+def points_along(polyline: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) and unit tangents (N, 2) of ``polyline`` at arc lengths ``s`` (N,)."""
     seg = np.diff(polyline, axis=0)
     seg_len = np.hypot(seg[:, 0], seg[:, 1])
     keep = seg_len > 1e-9
     seg, seg_len = seg[keep], seg_len[keep]
     start = polyline[:-1][keep]
     cum = np.concatenate([[0.0], np.cumsum(seg_len)])
-    total = cum[-1]
-    step = total / (frames - 1 + phase) if phase else total / (frames - 1)
-    s = (np.arange(frames) + phase) * step
-    s = np.clip(s, 0.0, total)
+    s = np.clip(np.asarray(s, float), 0.0, cum[-1])
     k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(seg) - 1)
     t = ((s - cum[k]) / seg_len[k])[:, None]
-    points = start[k] + t * seg[k]
-    tangents = seg[k] / seg_len[k][:, None]
-    return points, tangents, float(step)
+    return start[k] + t * seg[k], seg[k] / seg_len[k][:, None]
 
 
-def traversal_poses(layout: Layout, frames: int, camera: CameraParams, *, lateral_offset: float = 0.0,
-                    heading_offset_deg: float = 0.0, heading_period_m: float = 6.0, phase: float = 0.0) -> np.ndarray:
-    """Poses of one traversal, shape (frames, 4): ``x, y, z, heading`` rounded to what poses.csv stores.
+def traversal_poses(layout: Layout, frames: int, camera: CameraParams, motion: MotionParams = EVEN,
+                    rng: np.random.Generator | None = None, *, lateral_offset: float = 0.0,
+                    heading_offset_deg: float = 0.0, heading_period_m: float = 6.0,
+                    phase: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Poses of one traversal, shape (frames, 4): ``x, y, z, heading`` rounded to what
+    poses.csv stores, and what the robot does at each frame (indices into ``KINDS``).
 
+    ``motion`` times the robot along the route, with ``rng`` choosing its stops. The
+    heading is the route's tangent (or the turn on the spot) plus
+    ``heading_offset_deg * sin(2 pi s / heading_period_m)`` at arc length ``s``, and
     ``lateral_offset`` moves the camera that far to the left of the route (negative:
-    right); the heading is the route's tangent plus
-    ``heading_offset_deg * sin(2 pi s / heading_period_m)`` at arc length ``s``, so the
-    query camera looks a few degrees to either side of the map camera in turn.
+    right), so the query camera looks a few degrees to either side of the map camera.
     """
-    points, tangents, step = sample_route(route_polyline(layout), frames, phase)
+    line = route_polyline(layout, 0.0 if motion.turns_on_the_spot else 0.6)
+    timed = timed_route(line, frames, motion, rng if rng is not None else np.random.default_rng(0), phase)
+    points, tangents = points_along(line, timed.s)
     normals = np.stack([-tangents[:, 1], tangents[:, 0]], axis=1)
+    heading = np.where(np.isnan(timed.heading), np.degrees(np.arctan2(tangents[:, 1], tangents[:, 0])), timed.heading)
+    if motion.turns_on_the_spot:
+        # The sideways offset follows the heading, so the camera does not jump at a corner.
+        rad = np.radians(heading)
+        normals = np.stack([-np.sin(rad), np.cos(rad)], axis=1)
     xy = points + lateral_offset * normals
-    s = (np.arange(frames) + phase) * step
-    heading = np.degrees(np.arctan2(tangents[:, 1], tangents[:, 0]))
-    heading = heading + heading_offset_deg * np.sin(2 * np.pi * s / heading_period_m)
+    heading = heading + heading_offset_deg * np.sin(2 * np.pi * timed.s / heading_period_m)
     heading = (heading + 180.0) % 360.0 - 180.0
     poses = np.column_stack([xy, np.full(frames, camera.height), heading])
-    return quantise_poses(poses)
+    return quantise_poses(poses), timed.kind
 
 
 def quantise_poses(poses: np.ndarray) -> np.ndarray:

@@ -20,6 +20,7 @@ class Scene:
     vertices : ndarray of shape (V, 9) float32: position (3), uv (2), layer (1), colour (3)
     layers : ndarray of shape (L, H, W, 3) uint8, top row first
     poses : ndarray of shape (N, 4): x, y, z (metres), heading (degrees)
+    motion : ndarray of shape (N,) int8: what the robot does at each frame (``motion.KINDS``)
     """
 
     traversal: str
@@ -27,6 +28,7 @@ class Scene:
     vertices: np.ndarray
     layers: np.ndarray
     poses: np.ndarray
+    motion: np.ndarray
     hfov_deg: float
     lights_off: list[int]
     moved: list[str]
@@ -48,10 +50,12 @@ def build_scenes(config: SynthConfig, traversals=("map", "query")) -> dict[str, 
         colour = bake(mesh, layout, lighting, off)
         vertices = np.column_stack([mesh.positions, mesh.uv, mesh.layer, colour]).astype(np.float32)
         q = config.query
-        poses = traversal_poses(base, config.frames, config.camera) if name == "map" else traversal_poses(
-            base, config.frames, config.camera, lateral_offset=q.lateral_offset,
-            heading_offset_deg=q.heading_offset_deg, heading_period_m=q.heading_period_m, phase=q.phase)
-        scenes[name] = Scene(name, layout, vertices, layers, poses, config.camera.hfov_deg, off,
+        timing = streams[f"{name}_motion"]
+        poses, motion = traversal_poses(base, config.frames, config.camera, config.motion, timing) if name == "map" \
+            else traversal_poses(base, config.frames, config.camera, config.motion, timing,
+                                 lateral_offset=q.lateral_offset, heading_offset_deg=q.heading_offset_deg,
+                                 heading_period_m=q.heading_period_m, phase=q.phase)
+        scenes[name] = Scene(name, layout, vertices, layers, poses, motion, config.camera.hfov_deg, off,
                              moved if name == "query" else [])
     return scenes
 

@@ -26,6 +26,7 @@ import numpy as np
 from visilab.files import write_bytes, write_text
 
 from .config import GENERATOR_VERSION, TRAVERSALS, SynthConfig, _traversal
+from .motion import KINDS
 from .render import LibraryRenderer
 from .route import POSE_DECIMALS, route_length
 from .scene import Scene, build_scenes
@@ -158,8 +159,25 @@ def traversal_metadata(scene: Scene, config: SynthConfig) -> dict:
             "phase": q.phase if is_query else 0.0,
         },
         "moved_objects": list(scene.moved),
+        "motion": motion_runs(scene.motion),
         "config": config.to_dict(),
     }
+
+
+def motion_runs(kinds: np.ndarray) -> list[dict]:
+    """What the robot does, as runs of frames: ``[{"kind": "stop", "first": 40, "last": 52}, ...]``."""
+    kinds = np.asarray(kinds)
+    starts = np.flatnonzero(np.concatenate([[True], kinds[1:] != kinds[:-1]]))
+    ends = np.concatenate([starts[1:], [len(kinds)]]) - 1
+    return [{"kind": KINDS[kinds[a]], "first": int(a), "last": int(b)} for a, b in zip(starts, ends)]
+
+
+def motion_of(meta: dict) -> np.ndarray:
+    """Per-frame motion kinds (strings) of a traversal's metadata (see :func:`motion_runs`)."""
+    kinds = np.empty(int(meta["frames"]), dtype=object)
+    for run in meta.get("motion", []):
+        kinds[run["first"]:run["last"] + 1] = run["kind"]
+    return kinds
 
 
 def poses_csv(poses: np.ndarray) -> str:

@@ -36,6 +36,18 @@ def test_auto_threshold_is_half_the_median_distance():
     assert select_distinct(SEQUENCE, auto_threshold(SEQUENCE, factor=1.0)).tolist() == [0, 3, 8]
 
 
+def test_auto_threshold_ignores_a_robot_standing_still():
+    # Six identical frames (GIST off only by float rounding), then steps of 1 and creeping of 0.25.
+    still = np.zeros((6, 1)) + np.array([0, 1e-7, 0, 2e-7, 1e-7, 0])[:, None]
+    moving = np.array([[1.0], [2.0], [2.25], [3.25], [4.25]])
+    sequence = np.concatenate([still, moving])
+    # The median of all steps (mostly zeros) would be 1e-7 and keep every frame.
+    theta = auto_threshold(sequence)
+    assert theta == 0.5
+    assert select_distinct(sequence, theta).tolist() == [0, 6, 7, 9, 10]
+    assert auto_threshold(np.zeros((5, 3))) == 0.0
+
+
 def test_edge_cases_and_errors():
     assert select_distinct(np.zeros((0, 4)), 1.0).tolist() == []
     assert select_distinct(np.zeros((1, 4)), 1.0).tolist() == [0]

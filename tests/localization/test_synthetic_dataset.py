@@ -92,9 +92,13 @@ def test_same_seed_same_images_other_seed_other_images(ctx):
 def test_consecutive_frames_are_alike_and_map_and_query_differ(ctx):
     config = SynthConfig(frames=400, size=(80, 60))
     scene_map, scene_query = build_scene(config, "map"), build_scene(config, "query")
+    # The query frame nearest map frame 20, which the robot drives past (not a stop).
+    moving = np.flatnonzero(np.hypot(*np.diff(scene_map.poses[:, :2], axis=0).T) > 0.02)
+    i = int(moving[moving >= 20][0])
+    nearest = int(np.hypot(*(scene_query.poses[:, :2] - scene_map.poses[i, :2]).T).argmin())
     with LibraryRenderer(scene_map, config.size) as rm, LibraryRenderer(scene_query, config.size) as rq:
-        a, b = rm.render(scene_map.poses[20]), rm.render(scene_map.poses[21])
-        q = rq.render(scene_query.poses[20])
+        a, b = rm.render(scene_map.poses[i]), rm.render(scene_map.poses[i + 1])
+        q = rq.render(scene_query.poses[nearest])
         far = rm.render(scene_map.poses[200])
     step = np.abs(a.astype(int) - b.astype(int)).mean()
     across = np.abs(a.astype(int) - q.astype(int)).mean()

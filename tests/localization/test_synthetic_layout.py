@@ -4,6 +4,7 @@ import pytest
 
 from visilab.localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
 from visilab.localization.synthetic.layout import FIXED_PROPS, MOVABLE_MARKS, move_props
+from visilab.localization.synthetic.motion import EVEN, KINDS, MotionParams
 from visilab.localization.synthetic.route import CameraParams, sample_route, traversal_poses
 
 
@@ -90,9 +91,10 @@ def test_route_visits_every_aisle_and_loops_back_to_aisle_0():
     assert 0.02 < step < 0.1  # frames a few centimetres apart
 
 
-def test_map_frames_are_a_few_centimetres_apart_and_headings_turn_smoothly():
+def test_evenly_timed_frames_are_a_few_centimetres_apart_and_headings_turn_smoothly():
     layout = layout_for(0)
-    poses = traversal_poses(layout, 500, CameraParams())
+    poses, kinds = traversal_poses(layout, 500, CameraParams(), EVEN)
+    assert set(kinds.tolist()) == {KINDS.index("drive")}
     steps = np.hypot(*np.diff(poses[:, :2], axis=0).T)
     assert steps.max() < 0.12 and steps.min() > 0.04
     turn = np.abs((np.diff(poses[:, 3]) + 180) % 360 - 180)
@@ -100,7 +102,7 @@ def test_map_frames_are_a_few_centimetres_apart_and_headings_turn_smoothly():
 
 
 def test_query_run_is_offset_sideways_and_in_heading():
-    config = SynthConfig(frames=300)
+    config = SynthConfig(frames=300, motion=EVEN)
     scenes = build_scenes(config)
     m, q = scenes["map"].poses, scenes["query"].poses
     d = np.hypot(*(q[:, None, :2] - m[None, :, :2]).transpose(2, 0, 1)).min(axis=1)
@@ -109,6 +111,47 @@ def test_query_run_is_offset_sideways_and_in_heading():
     assert dh.max() > config.query.heading_offset_deg * 0.8
     # Outside the corners (where half a step already turns the heading) it stays within the amplitude.
     assert np.percentile(dh, 90) < config.query.heading_offset_deg + 0.5
+
+
+def kinds_of(kinds):
+    return np.array(KINDS)[kinds]
+
+
+@pytest.mark.parametrize("frames", [500, 1000])
+def test_robot_stops_creeps_and_turns_on_the_spot(frames):
+    motion = MotionParams()
+    poses, kinds = traversal_poses(layout_for(0), frames, CameraParams(), motion, np.random.default_rng(1))
+    kind = kinds_of(kinds)
+    assert len(poses) == frames
+    assert (kind == "stop").sum() == round(motion.stop_share * frames)
+    steps = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+    turn = np.abs((np.diff(poses[:, 3]) + 180) % 360 - 180)
+    # Standing still: the very same pose as the frame before (the first of a stop may differ).
+    still = (kind[1:] == "stop") & (kind[:-1] == "stop")
+    assert still.sum() > 0.8 * (kind == "stop").sum()
+    assert np.all(steps[still] == 0) and np.all(turn[still] == 0)
+    # Turning on the spot: the position stays, the heading turns at most the turning speed.
+    turning = (kind[1:] == "turn") & (kind[:-1] != "drive")
+    assert np.all(steps[turning] == 0) and np.all(turn[turning] <= motion.turn_deg_per_frame + 1e-3)
+    assert 45 < (kind == "turn").sum() < 60  # 8 corners of 90 degrees, 6 frames each
+    # Creeping is several times slower than driving.
+    assert np.median(steps[kind[1:] == "slow"]) * 4 < np.median(steps[kind[1:] == "drive"])
+    # The whole route is still driven, to its end.
+    even, _ = traversal_poses(layout_for(0), frames, CameraParams(), EVEN)
+    assert np.allclose(poses[0, :2], even[0, :2]) and np.hypot(*(poses[-1, :2] - even[-1, :2])) < 0.3
+
+
+def test_robot_timing_follows_the_seed_and_shrinks_for_few_frames():
+    layout = layout_for(0)
+    a, ka = traversal_poses(layout, 500, CameraParams(), MotionParams(), np.random.default_rng(1))
+    b, kb = traversal_poses(layout, 500, CameraParams(), MotionParams(), np.random.default_rng(1))
+    c, _ = traversal_poses(layout, 500, CameraParams(), MotionParams(), np.random.default_rng(2))
+    assert np.array_equal(a, b) and np.array_equal(ka, kb) and not np.array_equal(a, c)
+    # 30 frames cannot hold 8 turns of 6 frames: stops and turns shrink to half of them.
+    poses, kinds = traversal_poses(layout, 30, CameraParams(), MotionParams(), np.random.default_rng(1))
+    assert len(poses) == 30 and np.isin(kinds_of(kinds), ["stop", "turn"]).sum() <= 15
+    with pytest.raises(ValueError, match="stop share"):
+        MotionParams(stop_share=0.9)
 
 
 @pytest.mark.parametrize("seed", range(4))

@@ -8,6 +8,7 @@ query is then localised against that whole fixed map.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
 import sys
 import warnings
@@ -31,6 +32,7 @@ from .vocabulary import learn_vocabulary, presence_matrix
 __all__ = ["METHODS", "METHOD_LABELS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning", "auto_words"]
 
 CALIBRATIONS = ("map", "none")
+CALIBRATION_PLACES = 1000
 # The vocabulary size when none is given. Top-1 with 1,000 against 2,600-3,000 words: built-in
 # library 0.77 -> 0.82, Gardens Point 0.58 -> 0.80 (RTAB-Map: 0.89 at 500, 0.93-0.98 at
 # 1,000-3,000). A small map gets one word per DESCRIPTORS_PER_WORD descriptors instead.
@@ -87,11 +89,12 @@ def _stage(desc: str, enabled: bool):
 
 
 GIST_CHUNK = 16  # images a batched GIST computation takes
+NO_DESCRIPTORS = np.empty((0, 128), np.uint8)  # a map frame FAB-MAP* does not keep
 READ_AHEAD = 64  # images read and described ahead of the one consumed
 
 
 def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
-                   progress: bool = False, n_jobs: int | None = None, names=None) -> Frames:
+                   progress: bool = False, n_jobs: int | None = None, names=None, tick=None) -> Frames:
     """Read images, compute their local descriptors and (optionally) their GIST.
 
     Parameters
@@ -104,6 +107,8 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
         Skip unreadable files with a :class:`BadImageWarning` instead of raising.
     n_jobs : int, optional
         Threads (OpenCV and the FFTs release the GIL); default: the CPU count, at most 4.
+    tick : callable, optional
+        Called once per image done (a caller's own progress bar).
     """
     paths = list(paths)
     if names is None:
@@ -134,6 +139,8 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
         results = (result for window in windows for result in window)
         # The bar first: zip asks it for one more item, so it counts the last image too.
         for result, name in zip(_progress(results, "features", len(paths), progress), names):
+            if tick is not None:
+                tick()
             if isinstance(result, Exception):
                 warnings.warn(f"skipped {result}", BadImageWarning, stacklevel=2)
                 skipped.append(str(result))
@@ -153,6 +160,9 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
     return Frames(kept_names, descs, gist, skipped)
 
 
+FRAME_CHUNK = 256  # images described, cached and handed on together
+
+
 def frames_of(items, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
               progress: bool = False) -> Frames:
     """:func:`extract_frames` of image files through the cache (``frame_cache``): a folder
@@ -160,10 +170,40 @@ def frames_of(items, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: 
     Images given in memory are computed as they are."""
     if any(isinstance(item, np.ndarray) for item in items):
         return extract_frames(items, extractor, with_gist, skip_bad=skip_bad, progress=progress)
+    return join_frames(list(frame_chunks(items, extractor, with_gist, skip_bad=skip_bad, progress=progress)), with_gist)
+
+
+def frame_chunks(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
+                 progress: bool = False):
+    """The frames of image files ``paths``, FRAME_CHUNK at a time, each chunk through the
+    cache: a caller that uses a chunk and lets it go holds one chunk's descriptors at most."""
     from .frame_cache import cached_frames
 
-    return cached_frames(items, extractor, with_gist, skip_bad=skip_bad, extract=lambda paths: extract_frames(
-        paths, extractor, with_gist, skip_bad=skip_bad, progress=progress))
+    paths = list(paths)
+    bar = _progress(None, "features", len(paths), progress)
+    computed = [0]
+
+    def tick():
+        bar.update(1)
+        computed[0] += 1
+
+    try:
+        for start in range(0, len(paths), FRAME_CHUNK):
+            chunk = paths[start:start + FRAME_CHUNK]
+            computed[0] = 0
+            frames = cached_frames(chunk, extractor, with_gist, skip_bad=skip_bad, extract=lambda p: extract_frames(
+                p, extractor, with_gist, skip_bad=skip_bad, tick=tick))
+            bar.update(len(chunk) - computed[0])  # a chunk read back from the cache counts at once
+            yield frames
+    finally:
+        bar.close()
+
+
+def join_frames(chunks: list[Frames], with_gist: bool) -> Frames:
+    gists = [c.gist for c in chunks if c.gist is not None]
+    return Frames([n for c in chunks for n in c.names], [d for c in chunks for d in c.descriptors],
+                  (np.concatenate(gists) if gists else np.empty((0, 512), np.float32)) if with_gist else None,
+                  [s for c in chunks for s in c.skipped])
 
 
 @dataclass
@@ -181,8 +221,8 @@ class Localization:
         ``p(L_best | Z)``.
     new_place_probability : float
         ``p(L_new | Z)``.
-    posterior : ndarray of shape (N + 1,)
-        All places, then the new place.
+    posterior : ndarray of shape (N + 1,), or None
+        All places, then the new place; None in an answer trimmed to its ``top_places``.
     featureless : bool
         The image had no local feature (black, flat, tiny): it is reported as a new place
         with probability 1 (``best_place`` is then only the first place, with p = 0).
@@ -193,16 +233,25 @@ class Localization:
     best_name: str
     probability: float
     new_place_probability: float
-    posterior: np.ndarray
+    posterior: np.ndarray | None
     featureless: bool = False
 
+    top_places: list[tuple[int, float]] | None = None  # what a trimmed answer keeps instead of the posterior
+
     def top(self, k: int = 5) -> list[tuple[int, float]]:
-        """The k most probable places as (index, probability), best first."""
+        """The k most probable places as (index, probability), best first (a trimmed
+        answer has no more than it kept)."""
+        if self.posterior is None:
+            return self.top_places[:k]
         places = self.posterior[:-1]
         k = min(k, len(places))
         idx = np.argpartition(-places, k - 1)[:k]
         idx = idx[np.argsort(-places[idx], kind="stable")]
         return [(int(i), float(places[i])) for i in idx]
+
+    def trimmed(self, k: int) -> Localization:
+        """This answer with its k best places instead of the whole posterior."""
+        return dataclasses.replace(self, posterior=None, top_places=self.top(k))
 
 
 def auto_words(n_descriptors: int) -> int:
@@ -332,12 +381,15 @@ class FabMapLocalizer:
         self
         """
         positions = traversal.positions if isinstance(traversal, Traversal) else None
+        kept = None
         if frames is None:
             paths = traversal.paths if isinstance(traversal, Traversal) else list(traversal)
             if not paths:
                 raise ValueError("the map traversal has no images")
-            frames = frames_of(paths, self.extractor, self.method == "fabmap-star", skip_bad=skip_bad,
-                               progress=progress)
+            if self.method == "fabmap-star":
+                frames, kept = self._distinct_frames(paths, skip_bad, progress)
+            else:
+                frames = frames_of(paths, self.extractor, False, skip_bad=skip_bad, progress=progress)
         if len(frames.names) < 2:
             raise ValueError(f"need at least 2 readable map images, got {len(frames.names)}")
         all_names = list(traversal.names) if isinstance(traversal, Traversal) else list(frames.names)
@@ -345,16 +397,10 @@ class FabMapLocalizer:
         frame_index = np.array([index_of.get(n, i) for i, n in enumerate(frames.names)], dtype=np.int64)
 
         if self.method == "fabmap-star":
-            if frames.gist is None:
-                raise ValueError("FAB-MAP* needs the GIST of the map frames")
-            theta = auto_threshold(frames.gist) if self.gist_threshold == "auto" else float(self.gist_threshold)
-            kept = select_distinct(frames.gist, theta, self.gist_reference)
-            if len(kept) < 2:
-                # At theta 0 only frames with the same GIST are dropped: a lower threshold cannot help.
-                hint = ("the GIST of every map frame is the same (flat or identical images); use --method fabmap"
-                        if theta == 0 else "use a lower --gist-threshold")
-                raise ValueError(f"theta_GIST = {theta:.4g} keeps only {len(kept)} frame(s): {hint}")
-            self.gist_threshold_ = theta
+            if kept is None:
+                if frames.gist is None:
+                    raise ValueError("FAB-MAP* needs the GIST of the map frames")
+                kept = self._select(frames.gist)
         else:
             kept = np.arange(len(frames.names))
             self.gist_threshold_ = None
@@ -387,9 +433,49 @@ class FabMapLocalizer:
             self._build()
         return self
 
+    def _select(self, gist: np.ndarray) -> np.ndarray:
+        """The distinct frames' indices (sets ``gist_threshold_``)."""
+        theta = auto_threshold(gist) if self.gist_threshold == "auto" else float(self.gist_threshold)
+        kept = select_distinct(gist, theta, self.gist_reference)
+        if len(kept) < 2:
+            # At theta 0 only frames with the same GIST are dropped: a lower threshold cannot help.
+            hint = ("the GIST of every map frame is the same (flat or identical images); use --method fabmap"
+                    if theta == 0 else "use a lower --gist-threshold")
+            raise ValueError(f"theta_GIST = {theta:.4g} keeps only {len(kept)} frame(s): {hint}")
+        self.gist_threshold_ = theta
+        return kept
+
+    def _distinct_frames(self, paths, skip_bad: bool, progress: bool) -> tuple[Frames, np.ndarray | None]:
+        """FAB-MAP*'s map frames, streamed in two passes over the frame cache: every frame
+        described and only its GIST kept, then, once theta_GIST has picked the distinct
+        frames, the chunks read back and only those frames' descriptors kept. Memory grows
+        with the places, not with the frames. Returns every readable frame (the others with
+        no descriptors) and the kept indices."""
+        names, gists, skipped = [], [], []
+        for chunk in frame_chunks(paths, self.extractor, True, skip_bad=skip_bad, progress=progress):
+            names += chunk.names
+            gists.append(chunk.gist)
+            skipped += chunk.skipped
+        if len(names) < 2:
+            return Frames(names, [NO_DESCRIPTORS] * len(names), None, skipped), None  # fit() refuses it
+        gist = np.concatenate(gists)
+        del gists
+        kept = self._select(gist)
+        keep = np.zeros(len(names), bool)
+        keep[kept] = True
+        descriptors = []
+        for chunk in frame_chunks(paths, self.extractor, True, skip_bad=skip_bad):
+            for d in chunk.descriptors:
+                # A copy: the cached chunk's descriptors are views of one array, freed with it.
+                descriptors.append(d.copy() if keep[len(descriptors)] else NO_DESCRIPTORS)
+        return Frames(names, descriptors, gist, skipped), kept
+
     def _fit_calibration(self) -> Calibration:
         fm = self._fabmap
-        examples = held_out_examples(fm, self.place_frames_, self.place_positions_)
+        # At most CALIBRATION_PLACES held out: the examples are (held out) x (places), so
+        # holding out every place of a 10,000-place map would take 0.8 GB.
+        every = -(-len(self.place_frames_) // CALIBRATION_PLACES)
+        examples = held_out_examples(fm, self.place_frames_, self.place_positions_, every=every)
         return fit_calibration(examples, fm._log_place_prior, fm._log_new_prior)
 
     def _build(self):
@@ -435,8 +521,16 @@ class FabMapLocalizer:
         return self.localize_observation(self.observe(frames.descriptors[0]), frames.names[0])
 
     def localize_batch(self, images, *, progress: bool = False, skip_bad: bool = False,
-                       frames: Frames | None = None) -> tuple[list[Localization], list[str]]:
-        """Localise query images in order.
+                       frames: Frames | None = None, keep_top: int | None = None) -> tuple[list[Localization], list[str]]:
+        """Localise query images in order, a chunk of images at a time (their descriptors
+        are released once localised).
+
+        Parameters
+        ----------
+        keep_top : int, optional
+            Keep only each answer's ``keep_top`` best places instead of its whole posterior
+            (``Localization.posterior`` is then None): 10,000 answers against 10,000 places
+            would otherwise hold 0.8 GB.
 
         Returns
         -------
@@ -446,12 +540,21 @@ class FabMapLocalizer:
             Unreadable files (``skip_bad=True``).
         """
         self._check_fitted()
-        if frames is None:
-            frames = frames_of(list(images), self.extractor, False, skip_bad=skip_bad, progress=progress)
-        z = presence_matrix(self.vocabulary_, frames.descriptors)
-        results = [self.localize_observation(z[i], frames.names[i])
-                   for i in _progress(range(len(z)), "localise", len(z), progress)]
-        return results, frames.skipped
+        if frames is not None:
+            chunks = [frames]
+        else:
+            images = list(images)
+            chunks = ([extract_frames(images, self.extractor, False, skip_bad=skip_bad, progress=progress)]
+                      if any(isinstance(i, np.ndarray) for i in images)
+                      else frame_chunks(images, self.extractor, False, skip_bad=skip_bad, progress=progress))
+        results, skipped = [], []
+        for chunk in chunks:
+            z = presence_matrix(self.vocabulary_, chunk.descriptors)
+            for i in range(len(z)):
+                answer = self.localize_observation(z[i], chunk.names[i])
+                results.append(answer if keep_top is None else answer.trimmed(keep_top))
+            skipped.extend(chunk.skipped)
+        return results, skipped
 
     def params(self) -> dict:
         """The constructor parameters, as plain values."""

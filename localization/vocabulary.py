@@ -7,6 +7,8 @@ import numpy as np
 
 __all__ = ["Vocabulary", "learn_vocabulary", "presence_matrix"]
 
+PRESENCE_GROUP = 65536  # descriptors quantised together by presence_matrix
+
 
 class Vocabulary:
     """K cluster centres in descriptor space; a descriptor's word is its nearest centre.
@@ -44,12 +46,12 @@ class Vocabulary:
         -------
         words : ndarray of shape (M,), int64
         """
-        x = np.asarray(descriptors, dtype=np.float32)
+        x = np.asarray(descriptors)
         if x.ndim != 2 or x.shape[1] != self.dimension:
             raise ValueError(f"descriptors must have shape (M, {self.dimension}), got {x.shape}")
         words = np.empty(len(x), dtype=np.int64)
         for start in range(0, len(x), chunk):
-            block = x[start:start + chunk]
+            block = x[start:start + chunk].astype(np.float32)  # a block at a time: bytes stay bytes
             # ||x - c||^2 = ||x||^2 - 2 x.c + ||c||^2; ||x||^2 does not change the argmin.
             words[start:start + chunk] = np.argmin(self._sq_norms - 2.0 * block @ self.centers_.T, axis=1)
         return words
@@ -147,11 +149,17 @@ def presence_matrix(vocabulary: Vocabulary, descriptor_sets) -> np.ndarray:
     """
     sets = list(descriptor_sets)
     z = np.zeros((len(sets), vocabulary.n_words), dtype=bool)
-    if not sets:
-        return z
-    sizes = [len(s) for s in sets]
-    if sum(sizes):
-        words = vocabulary.quantize(np.concatenate([s for s in sets if len(s)]))
-        rows = np.repeat(np.arange(len(sets)), sizes)
-        z[rows, words] = True
+    start = 0
+    while start < len(sets):
+        # Images a group at a time: stacking a 10,000-frame map's descriptors would copy all of them.
+        stop, count = start, 0
+        while stop < len(sets) and (count == 0 or count + len(sets[stop]) <= PRESENCE_GROUP):
+            count += len(sets[stop])
+            stop += 1
+        group = [s for s in sets[start:stop] if len(s)]
+        if group:
+            words = vocabulary.quantize(np.concatenate(group))
+            rows = np.repeat(np.arange(start, stop), [len(s) for s in sets[start:stop]])
+            z[rows, words] = True
+        start = stop
     return z

@@ -230,8 +230,10 @@ def _localize(args):
 
 def _run_queries(args, localizer, queries):
     with _quiet_bad_images():
+        # Five best places an answer (what localize writes), not whole posteriors: memory
+        # that grows with queries x places.
         results, skipped = localizer.localize_batch(queries.paths, progress=not args.no_progress,
-                                                    skip_bad=args.skip_bad)
+                                                    skip_bad=args.skip_bad, keep_top=5)
     if not results:
         raise ValueError(f"{queries.folder}: none of the query images could be read")
     return results, skipped

@@ -108,19 +108,34 @@ def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 0, tol
     return HeldOut(log_lik, new_log_lik, correct)
 
 
-LOG_T_RANGE = (-20.0, 20.0)  # the simplex may wander far where the likelihood is flat
+# The fit's likelihood is a mixture (robust to outliers): with probability OUTLIERS a
+# held-out problem's answer is any of its candidates. Some problems have no good answer
+# left once their place is held out: a robot turning on the spot sees each heading once,
+# so without it the nearest heading is 15 degrees away, and FAB-MAP picks the same heading
+# at another corner by hundreds of nats. Unbounded, those few set the temperature (19 to
+# 24 on some library seeds: then almost nothing reaches p = 0.9); in the mixture each
+# costs at most log(candidates / OUTLIERS), 8.5 nats for 500 places.
+OUTLIERS = 0.1
+# T >= 1: FAB-MAP multiplies the evidence of correlated words, so it can only overstate
+# it. A flat floor on each problem's probability was tried instead: it let T fall to 0
+# (every answer certain) where most held-out problems are easy (Gardens Point FAB-MAP*).
+LOG_T_RANGE = (0.0, 20.0)
 
 
 def _negative_log_likelihood(params, examples: HeldOut, log_place_prior, log_new_prior) -> float:
     cal = Calibration(float(np.exp(np.clip(params[0], *LOG_T_RANGE))), float(params[1]))
     logp = log_posterior(examples.log_lik, examples.new_log_lik, log_place_prior, log_new_prior, cal)
     target = np.concatenate([examples.correct, ~examples.correct.any(axis=1, keepdims=True)], axis=1)
-    return -float(np.sum(logsumexp(np.where(target, logp, -np.inf), axis=1)))
+    right = logsumexp(np.where(target, logp, -np.inf), axis=1)
+    candidates = np.isfinite(examples.log_lik).sum(axis=1) + 1
+    return -float(np.sum(np.logaddexp(np.log1p(-OUTLIERS) + right, np.log(OUTLIERS / candidates))))
 
 
 def fit_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: float) -> Calibration:
     """The temperature and new-place offset that maximise the probability the posterior
-    gives the right answers of ``examples`` (any correct place, or the new place).
+    gives the right answers of ``examples`` (any correct place, or the new place), in a
+    mixture with OUTLIERS of answers drawn at random (a robust likelihood: a few problems
+    without a good answer do not set it), with T >= 1.
 
     ``log_place_prior`` (one place) and ``log_new_prior`` are the priors the posterior uses.
     With fewer than MIN_EXAMPLES held-out places that have a right answer among the rest
@@ -134,7 +149,7 @@ def fit_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: fl
     finite = np.where(np.isfinite(examples.log_lik), examples.log_lik, np.nan)
     # Start where the likelihoods spread over a few nats: their spread per problem.
     spread = float(np.nanmedian(np.nanstd(finite, axis=1))) if np.isfinite(finite).any() else 1.0
-    start = np.array([np.log(max(spread, 1e-3)), 0.0])
+    start = np.array([np.log(max(spread, 1.0)), 0.0])
     result = minimize(_negative_log_likelihood, start, args=(examples, log_place_prior, log_new_prior),
                       method="Nelder-Mead", options={"xatol": 1e-4, "fatol": 1e-6, "maxiter": 2000})
     log_t, offset = result.x

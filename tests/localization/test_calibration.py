@@ -25,11 +25,29 @@ def sampled_problems(temperature, offset, n_problems=3000, n_places=20, seed=0) 
     return HeldOut(log_lik, new_log_lik, correct)
 
 
+def with_outliers(problems: HeldOut, count: int, seed=1) -> HeldOut:
+    """``problems`` and ``count`` more whose right answer is 400 nats below the rest: a
+    held-out place whose only look-alike was itself."""
+    rng = np.random.default_rng(seed)
+    log_lik = rng.normal(0, 30, (count, problems.log_lik.shape[1]))
+    log_lik[:, 0] -= 400
+    correct = np.zeros(log_lik.shape, dtype=bool)
+    correct[:, 0] = True
+    return HeldOut(np.concatenate([problems.log_lik, log_lik]),
+                   np.concatenate([problems.new_log_lik, rng.normal(0, 30, count)]),
+                   np.concatenate([problems.correct, correct]))
+
+
 @pytest.mark.parametrize("temperature, offset", [(12.0, -2.0), (3.0, 1.5)])
-def test_fit_recovers_a_known_temperature_and_offset(temperature, offset):
-    fitted = fit_calibration(sampled_problems(temperature, offset), LOG_PLACE, LOG_NEW)
-    assert fitted.temperature == pytest.approx(temperature, rel=0.1)
-    assert fitted.new_place_offset == pytest.approx(offset, abs=0.4)
+def test_fit_recovers_a_known_temperature_and_offset_despite_outliers(temperature, offset):
+    clean = sampled_problems(temperature, offset)
+    fitted = fit_calibration(clean, LOG_PLACE, LOG_NEW)
+    # The robust likelihood takes some hard clean problems for outliers: 10.6 for 12, 2.7 for 3...
+    assert fitted.temperature == pytest.approx(temperature, rel=0.15)
+    assert fitted.new_place_offset == pytest.approx(offset, abs=0.7)
+    # ...and 3% of problems without a good answer do not move it (unbounded, T went to 15-22).
+    robust = fit_calibration(with_outliers(clean, 90), LOG_PLACE, LOG_NEW)
+    assert robust.temperature == pytest.approx(fitted.temperature, rel=0.02)
 
 
 def test_posterior_is_tempered_and_sums_to_one():

@@ -275,7 +275,7 @@ class FabMapLocalizer:
         Images are shrunk to this longer side before feature detection.
     gist_threshold : float or "auto"
         theta_GIST for FAB-MAP* (ignored by FAB-MAP); "auto" is half the median
-        consecutive distance (:func:`visilab.localization.distinct.auto_threshold`).
+        consecutive distance of frames that are not the same image (:func:`visilab.localization.distinct.auto_threshold`).
     gist_reference : {"previous", "last-kept"}
         Compare frame i with frame i - 1 (the paper) or with the last kept frame.
     detector : DetectorModel

@@ -66,7 +66,7 @@ def register(subparsers) -> None:
     train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
                        help="fabmap: all frames; fabmap-star: distinct frames only (default)")
     train.add_argument("--gist-threshold", type=_gist_threshold, default=None, metavar="X|auto",
-                       help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance)")
+                       help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance of frames that differ)")
     train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
                        help="compare each frame with the previous frame (paper) or the last kept one")
     train.add_argument("--words", type=_words, default=None, metavar="K",

@@ -16,7 +16,9 @@ from visilab.localization.synthetic import (
     render_poses,
     write_dataset,
 )
+from visilab.localization.synthetic.motion import KINDS
 from visilab.localization.synthetic.render import LibraryRenderer
+from visilab.localization.synthetic.traversal import motion_of
 
 TINY = SynthConfig(seed=3, frames=6, size=(80, 60))
 
@@ -46,6 +48,10 @@ def test_dataset_has_the_traversal_format(dataset, ctx):
         meta = read_metadata(folder)
         assert meta["traversal"] == name and meta["seed"] == 3 and meta["frames"] == 6
         assert meta["size"] == [80, 60] and meta["generator_version"] == GENERATOR_VERSION
+        # What the robot did at each frame, as runs that cover the traversal once.
+        kinds = motion_of(meta)
+        assert list(kinds) == [KINDS[k] for k in build_scene(TINY, name).motion]
+        assert [r["first"] for r in meta["motion"]][0] == 0 and meta["motion"][-1]["last"] == TINY.frames - 1
     query = read_metadata(dataset / "query")
     assert query["offsets"]["lateral_m"] == TINY.query.lateral_offset
     assert query["lighting"]["name"] == "evening" and read_metadata(dataset / "map")["lighting"]["name"] == "day"

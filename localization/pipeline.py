@@ -168,18 +168,20 @@ def frames_of(items, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: 
     """:func:`extract_frames` of image files through the cache (``frame_cache``): a folder
     trained or localised again, with any other parameters, reads its descriptors back.
     Images given in memory are computed as they are."""
-    if any(isinstance(item, np.ndarray) for item in items):
-        return extract_frames(items, extractor, with_gist, skip_bad=skip_bad, progress=progress)
     return join_frames(list(frame_chunks(items, extractor, with_gist, skip_bad=skip_bad, progress=progress)), with_gist)
 
 
 def frame_chunks(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_bad: bool = False,
                  progress: bool = False):
     """The frames of image files ``paths``, FRAME_CHUNK at a time, each chunk through the
-    cache: a caller that uses a chunk and lets it go holds one chunk's descriptors at most."""
+    cache: a caller that uses a chunk and lets it go holds one chunk's descriptors at most.
+    Images given in memory are one chunk, computed as they are."""
     from .frame_cache import cached_frames
 
     paths = list(paths)
+    if any(isinstance(item, np.ndarray) for item in paths):
+        yield extract_frames(paths, extractor, with_gist, skip_bad=skip_bad, progress=progress)
+        return
     bar = _progress(None, "features", len(paths), progress)
     computed = [0]
 
@@ -540,13 +542,8 @@ class FabMapLocalizer:
             Unreadable files (``skip_bad=True``).
         """
         self._check_fitted()
-        if frames is not None:
-            chunks = [frames]
-        else:
-            images = list(images)
-            chunks = ([extract_frames(images, self.extractor, False, skip_bad=skip_bad, progress=progress)]
-                      if any(isinstance(i, np.ndarray) for i in images)
-                      else frame_chunks(images, self.extractor, False, skip_bad=skip_bad, progress=progress))
+        chunks = [frames] if frames is not None else frame_chunks(images, self.extractor, False, skip_bad=skip_bad,
+                                                                   progress=progress)
         results, skipped = [], []
         for chunk in chunks:
             z = presence_matrix(self.vocabulary_, chunk.descriptors)

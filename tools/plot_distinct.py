@@ -30,11 +30,11 @@ def main(out: str) -> int:
     fig = new_figure(9, 5.2)
     ax = fig.add_subplot(1, 1, 1)
     ax.plot(poses[:, 0], poses[:, 1], color="0.8", lw=1, zorder=0)
+    # Stopped and turning frames share one position: spread them a little so they show.
+    still = np.isin(kinds, ["stop", "turn"])[:, None]
+    xy = poses[:, :2] + still * np.random.default_rng(0).normal(0, 0.04, (len(kinds), 2))
     for kind in KINDS:
         here = kinds == kind
-        # Stopped and turning frames share one position: spread them a little so they show.
-        jitter = np.where(np.isin(kinds, ["stop", "turn"]), 1, 0)[:, None] * np.random.default_rng(0).normal(0, 0.04, (len(kinds), 2))
-        xy = poses[:, :2] + jitter
         ax.scatter(*xy[here & kept].T, s=14, color=COLOURS[kind], label=f"{kind}: kept {totals[kind] - removed[kind]}")
         ax.scatter(*xy[here & ~kept].T, s=14, marker="x", color=COLOURS[kind], alpha=0.5,
                    label=f"{kind}: removed {removed[kind]} of {totals[kind]}")

@@ -22,7 +22,8 @@ KINDS = ("drive", "slow", "stop", "turn")  # what the robot does at a frame; ind
 
 @dataclass(frozen=True)
 class MotionParams:
-    """How the robot drives the route. All zero: frames evenly spaced along rounded corners.
+    """How the robot drives the route. :data:`EVEN` (no stops, creeping, speed-up or turns):
+    frames evenly spaced along rounded corners.
 
     Parameters
     ----------
@@ -79,7 +80,7 @@ class TimedRoute:
     route's tangent) and ``kind`` (index into :data:`KINDS`)."""
 
     s: np.ndarray
-    heading: np.ndarray  # NaN where the heading is the route's tangent
+    heading: np.ndarray
     kind: np.ndarray
 
 

@@ -50,11 +50,10 @@ def build_scenes(config: SynthConfig, traversals=("map", "query")) -> dict[str, 
         colour = bake(mesh, layout, lighting, off)
         vertices = np.column_stack([mesh.positions, mesh.uv, mesh.layer, colour]).astype(np.float32)
         q = config.query
-        timing = streams[f"{name}_motion"]
-        poses, motion = traversal_poses(base, config.frames, config.camera, config.motion, timing) if name == "map" \
-            else traversal_poses(base, config.frames, config.camera, config.motion, timing,
-                                 lateral_offset=q.lateral_offset, heading_offset_deg=q.heading_offset_deg,
-                                 heading_period_m=q.heading_period_m, phase=q.phase)
+        offsets = {} if name == "map" else dict(lateral_offset=q.lateral_offset, heading_offset_deg=q.heading_offset_deg,
+                                                heading_period_m=q.heading_period_m, phase=q.phase)
+        poses, motion = traversal_poses(base, config.frames, config.camera, config.motion,
+                                        streams[f"{name}_motion"], **offsets)
         scenes[name] = Scene(name, layout, vertices, layers, poses, motion, config.camera.hfov_deg, off,
                              moved if name == "query" else [])
     return scenes

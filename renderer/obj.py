@@ -12,7 +12,7 @@ coordinates so large that centring and scaling them overflows.
 """
 from __future__ import annotations
 
-import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -68,36 +68,76 @@ def parse_obj(text: str, name: str = "<obj>") -> Mesh:
 
 
 def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
-    """The common file at numpy's speed: ``v`` lines of three numbers, ``f`` lines of three
-    positive indices (any index form), comments, blank lines and ignored statements.
+    """The common file at numpy's speed, every line at once: ``v`` lines of three numbers,
+    ``f`` lines of three or more indices (any index form, negative ones too), comments,
+    blank lines and ignored statements.
 
     None for anything else, or anything wrong: the line-by-line reader then reads it, and
-    names the line of a mistake. (A million triangles: 3.2 s here against 13.5 s.)"""
-    vertices, faces, defined = [], [], []  # defined: vertices before each face (an index may not look ahead)
-    for line in text.splitlines():
-        if line.startswith("v "):
-            vertices.append(line[2:])
-        elif line.startswith("f "):
-            faces.append(line[2:])
-            defined.append(len(vertices))
-        elif line.strip() and not line.lstrip().startswith("#") and line.split(None, 1)[0] not in IGNORED:
+    names the line of a mistake. (A million triangles: 0.5 s here, against 3.5 s for a
+    Python loop over the lines and 13.5 s for the line reader.)"""
+    raw = text.encode() + b"\n"
+    data = np.frombuffer(raw, np.uint8)
+    space = _spaces(data)
+    newlines = np.flatnonzero(data == 10)
+    starts = np.r_[0, newlines[:-1] + 1]  # one a line; the last newline is the one added
+    first, spaced = data[starts], space[np.minimum(starts + 1, len(data) - 1)]
+    is_vertex, is_face = (first == ord("v")) & spaced, (first == ord("f")) & spaced
+    token_start = ~space
+    token_start[1:] &= space[:-1]
+    tokens = np.diff(np.searchsorted(np.flatnonzero(token_start), np.r_[starts, len(data)]))  # fields a line
+    other = ~(is_vertex | is_face | (first == ord("#")) | (tokens == 0))
+    for line in np.flatnonzero(other):
+        if raw[starts[line]:newlines[line]].split(None, 1)[0].decode() not in IGNORED:
             return None
-    if len(faces) > MAX_TRIANGLES:
+    face_sizes = tokens[is_face] - 1
+    if np.any(tokens[is_vertex] != 4) or np.any(face_sizes < 3) or np.sum(face_sizes - 2) > MAX_TRIANGLES:
         return None
-    joined = " ".join(faces)
-    if "/" in joined:
-        joined = re.sub(r"/\S*", "", joined)  # v/vt/vn -> v
-    try:
-        positions = np.array(" ".join(vertices).split(), np.float64)
-        indices = np.array(joined.split(), np.int64)
-    except ValueError:
+    positions = _numbers(data, starts, newlines, is_vertex, np.float64)
+    indices = _numbers(data, starts, newlines, is_face, np.int64)
+    if positions is None or indices is None or indices.size != face_sizes.sum() or not np.isfinite(positions).all():
         return None
-    if positions.size != 3 * len(vertices) or indices.size != 3 * len(faces) or not np.isfinite(positions).all():
+    # An index counts the vertices defined before its face (a negative one back from the last).
+    defined = np.repeat(np.cumsum(is_vertex)[is_face], face_sizes)
+    indices = np.where(indices > 0, indices - 1, defined + indices)
+    if np.any(indices < 0) or np.any(indices >= defined):
         return None
-    triangles = indices.reshape(-1, 3) - 1
-    if len(triangles) and (triangles.min() < 0 or np.any(triangles.max(axis=1) >= np.array(defined))):
+    return positions.reshape(-1, 3), _fans(indices, face_sizes)
+
+
+def _spaces(data: np.ndarray) -> np.ndarray:
+    """Where the bytes are ASCII white space (tab, newline, vertical tab, form feed, return, space)."""
+    return (data == 32) | ((data >= 9) & (data <= 13))
+
+
+def _numbers(data: np.ndarray, starts: np.ndarray, newlines: np.ndarray, lines: np.ndarray, dtype) -> np.ndarray | None:
+    """The numbers of the chosen ``lines`` (their keyword and any ``/vt/vn`` left out), in order;
+    None where some field is not a number of ``dtype``."""
+    keep = np.repeat(lines, newlines - starts + 1)
+    keep[starts[lines]] = False  # the keyword's one letter
+    chosen = data[keep]
+    if np.any(chosen == ord("#")):
         return None
-    return positions.reshape(-1, 3), triangles
+    slashes = chosen == ord("/")
+    if slashes.any():  # "7/3/2" -> "7": drop from a slash to the end of its field
+        at = np.arange(len(chosen))
+        last_slash = np.maximum.accumulate(np.where(slashes, at, -1))
+        last_space = np.maximum.accumulate(np.where(_spaces(chosen), at, -1))
+        chosen = chosen[last_slash <= last_space]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a field that is not a number stops numpy with a warning
+        try:
+            numbers = np.fromstring(chosen.tobytes(), dtype=dtype, sep=" ")
+        except (ValueError, DeprecationWarning):
+            return None
+    return numbers
+
+
+def _fans(indices: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """Each polygon of ``sizes`` corners (its ``indices`` in a row) as a fan of triangles."""
+    fans = sizes - 2
+    first = np.repeat(np.cumsum(sizes) - sizes, fans)  # each triangle's polygon's first corner
+    corner = np.arange(fans.sum()) - np.repeat(np.cumsum(fans) - fans, fans) + 1
+    return np.stack([indices[first], indices[first + corner], indices[first + corner + 1]], axis=1)
 
 
 def _parse_lines(text: str, name: str) -> tuple[np.ndarray, np.ndarray]:
@@ -147,26 +187,38 @@ def _vertex_index(field: str, count: int, where: str) -> int:
 
 
 def mesh_from_triangles(positions: np.ndarray, triangles: np.ndarray, name: str = "mesh") -> Mesh:
-    """Weld equal positions, drop triangles that collapse, and compute smooth normals."""
-    unique, inverse = np.unique(np.round(positions, WELD_DECIMALS), axis=0, return_inverse=True)
-    triangles = inverse.reshape(-1)[triangles]
+    """Weld equal positions, drop triangles that collapse and vertices no face uses, and
+    compute smooth normals."""
+    unique, inverse = _welded(np.round(positions, WELD_DECIMALS))
+    triangles = inverse[triangles]
     degenerate = (triangles[:, 0] == triangles[:, 1]) | (triangles[:, 1] == triangles[:, 2]) | (triangles[:, 0] == triangles[:, 2])
     triangles = triangles[~degenerate]
     if not len(triangles):
         raise ValueError(f"{name}: every face is degenerate")
-    used, triangles = np.unique(triangles, return_inverse=True)
-    triangles = triangles.reshape(-1, 3)
+    used = np.zeros(len(unique), bool)
+    used[triangles] = True
+    triangles = (np.cumsum(used) - 1)[triangles]
     unique = unique[used]
     return Mesh(unique, vertex_normals(unique, triangles), triangles.astype(np.int64))
+
+
+def _welded(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of ``positions`` in lexicographic order, and each row's index among
+    them (``np.unique(axis=0)``'s answer, by one lexsort: a third of its time)."""
+    order = np.lexsort(positions.T[::-1])
+    ordered = positions[order]
+    new = np.r_[True, np.any(ordered[1:] != ordered[:-1], axis=1)]
+    inverse = np.empty(len(positions), np.int64)
+    inverse[order] = np.cumsum(new) - 1
+    return ordered[new], inverse
 
 
 def vertex_normals(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals, unit length (a vertex on no face gets +y)."""
     p0, p1, p2 = (positions[triangles[:, k]] for k in range(3))
     face = np.cross(p1 - p0, p2 - p0)
-    normals = np.zeros_like(positions)
-    for k in range(3):
-        np.add.at(normals, triangles[:, k], face)
+    corners = triangles.reshape(-1)
+    normals = np.column_stack([np.bincount(corners, np.repeat(face[:, axis], 3), len(positions)) for axis in range(3)])
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     return np.where(length > 1e-12, normals / np.maximum(length, 1e-12), [0.0, 1.0, 0.0])
 

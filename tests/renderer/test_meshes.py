@@ -48,11 +48,24 @@ def test_the_fast_reader_reads_what_the_line_reader_reads(name):
     np.testing.assert_array_equal(_parse_simple(f"vt 0 0\n{vertices}\n{with_forms}\n")[1], slow[1])
 
 
+@pytest.mark.parametrize("text", ["v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\nf -1 -2 -3\n",
+                                  "v 0 0 0\r\nv 1 0 0\r\n\r\nv 0 1 0\r\nvn 0 0 1\r\nf 1//1 2//1 3//1\r\n",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 1 1 0\nf 2 4 -2\nf 4/1 3/1 1/1 2/1"])
+def test_the_fast_reader_reads_polygons_negative_indices_and_crlf_as_the_line_reader(text):
+    fast = _parse_simple(text)
+    assert fast is not None
+    slow = _parse_lines(text, "x")
+    np.testing.assert_array_equal(fast[0], slow[0])
+    np.testing.assert_array_equal(fast[1], slow[1])
+
+
 @pytest.mark.parametrize("text", ["v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n",  # a face looking ahead
-                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -1\n",  # a negative index
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n",  # a negative index before the first
                                   "v 0 0 0 # a comment\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
-                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\n",  # a quad
-                                  "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "bogus 1\n"])
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "v 0 0\nf 1 1 1\n",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3.5\n", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n",
+                                  "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a/1\n", " v 0 0 0\n",
+                                  "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "v 0 0 x\n", "bogus 1\n"])
 def test_anything_else_goes_to_the_line_reader(text):
     assert _parse_simple(text) is None
 

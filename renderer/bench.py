@@ -127,8 +127,7 @@ def gpu_volume_build_ms(renderer: ShadowRenderer, state: SceneState, caps: bool 
     llvmpipe's time queries answer 0 or 2**32 ns here, so they are not used."""
     ctx = renderer.ctx
     volumes = renderer.volume_technique.builders[VolumeBuilder.GPU]
-    renderer.upload_scene(state)
-    volumes.bind(state)
+    volumes.bind(state, renderer.scene_buffer.draws(state))
     renderer.target.fbo.use()  # a complete framebuffer, though nothing reaches it
     volumes.program["u_view_proj"].write(np.eye(4, dtype=np.float32).tobytes())
     volumes.program["u_light"].value = tuple(state.light)

@@ -1,6 +1,7 @@
 """Triangle meshes as plain numpy arrays, and the shapes of the demo scene."""
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,20 @@ class Mesh:
     @property
     def triangle_count(self) -> int:
         return len(self.triangles)
+
+    @functools.cached_property
+    def planes(self) -> np.ndarray:
+        """The triangles' planes (:func:`face_planes`), made once: a moving caster tests them
+        against the light brought into its own frame (a third of a volume's cost otherwise)."""
+        return face_planes(self.positions, self.triangles)
+
+
+def face_planes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
+    """Plane equations ``(a, b, c, d)`` of the triangles, shape (F, 4); the normal is not unit."""
+    p0, p1, p2 = (positions[triangles[:, k]] for k in range(3))
+    normal = np.cross(p1 - p0, p2 - p0)
+    d = -np.einsum("ij,ij->i", normal, p0)
+    return np.column_stack([normal, d])
 
 
 def torus(ring_radius: float, tube_radius: float, precision: int = 24) -> Mesh:

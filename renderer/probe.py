@@ -19,7 +19,6 @@ import numpy as np
 from visilab.renderer.camera import Camera
 from visilab.renderer.raycast import shadowed as ray_cast_shadowed
 from visilab.renderer.scene import SceneState
-from visilab.renderer.shadow_volume import build_shadow_volume
 
 STENCIL_VALUES = 256  # an 8-bit stencil counts with INCR_WRAP / DECR_WRAP
 
@@ -129,8 +128,7 @@ class VolumeProbe:
         self.eye = np.asarray(camera.eye, np.float64)
         self._volumes = []  # (name, world (T, 3, 4), clip (T, 3, 4), parts (T,))
         for occluder in state.occluders:
-            volume = build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles, occluder.connectivity,
-                                         state.light, caps=True)
+            volume = occluder.shadow_volume(state.light, caps=True)
             world = volume.vertices[volume.triangles]
             parts = np.array(["side"] * volume.side_triangles + ["near cap"] * volume.near_cap_triangles
                              + ["far cap"] * volume.far_cap_triangles)

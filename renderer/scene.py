@@ -5,12 +5,14 @@ Everything here is plain numpy; a frame's geometry is a pure function of the tim
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from visilab.renderer.connectivity import Connectivity, build_connectivity, close_two_sided
 from visilab.renderer.mesh import Mesh, box, torus, transformed
+from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, build_shadow_volume
 from visilab.renderer.transforms import rotation, translation
 
 ROOM_LOWER = np.array([-9.0, 0.0, -9.0])
@@ -48,15 +50,47 @@ TORI = (
 
 @dataclass(frozen=True)
 class Occluder:
-    """A shadow caster placed in the world for one frame."""
+    """A shadow caster placed in the world for one frame: its shape and where it is.
+
+    The shape stays in object space, shared by every frame (and by the four copies of
+    a loaded mesh), so the GPU keeps it and a frame sends only ``model``; the world-space
+    ``mesh`` is made when something on the CPU asks for it.
+    """
 
     name: str
-    mesh: Mesh  # world space
+    shape: Mesh  # object space
+    model: np.ndarray  # (4, 4) object -> world: a turn, a move and a uniform scale
     connectivity: Connectivity
     color: tuple[float, float, float]
     centre: np.ndarray  # (3,)
     bounding_radius: float
     shell: bool = False  # a zero-thickness two-sided shell (an open mesh closed by close_two_sided)
+
+    @functools.cached_property
+    def mesh(self) -> Mesh:
+        """The shape in world space (made on first use: 0.1 s for a million triangles)."""
+        return transformed(self.shape, self.model)
+
+    def to_world(self, points: np.ndarray) -> np.ndarray:
+        """Object-space ``points`` (N, 3) in the world."""
+        return points @ self.model[:3, :3].T + self.model[:3, 3]
+
+    def shadow_volume(self, light: np.ndarray, caps: bool = True) -> ShadowVolume:
+        """The volume the caster casts from ``light``, in world space.
+
+        Built in the caster's own frame, where its face planes are made once for every
+        frame (``Mesh.planes``), and then moved: a million triangles in a third of the time."""
+        inverse = np.linalg.inv(self.model)
+        local_light = inverse[:3, :3] @ np.asarray(light, np.float64) + inverse[:3, 3]
+        scale = np.cbrt(np.linalg.det(self.model[:3, :3]))  # the offset is in world metres
+        volume = build_shadow_volume(self.shape.positions, self.shape.triangles, self.connectivity, local_light,
+                                     caps=caps, offset=NEAR_CAP_OFFSET / scale, planes=self.shape.planes)
+        return volume.moved(self.model)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The caster's world box (its vertices moved, without the rest of the world mesh)."""
+        world = self.to_world(self.shape.positions)
+        return world.min(axis=0), world.max(axis=0)
 
 
 @dataclass(frozen=True)
@@ -75,7 +109,7 @@ class SceneState:
 
     @property
     def triangle_count(self) -> int:
-        return sum(o.mesh.triangle_count for o in self.occluders) + self.room.triangle_count
+        return sum(o.shape.triangle_count for o in self.occluders) + self.room.triangle_count
 
 
 @dataclass(frozen=True)
@@ -100,11 +134,11 @@ class MeshHealth:
                 f"{self.nonmanifold_edges} non-manifold edges ({state})")
 
 
-def normalised(mesh: Mesh, radius: float) -> Mesh:
-    """``mesh`` centred on its bounding box and scaled so it fits a sphere of ``radius``."""
+def normalised(mesh: Mesh) -> Mesh:
+    """``mesh`` centred on its bounding box and scaled so it fits the unit sphere."""
     lower, upper = mesh.positions.min(axis=0), mesh.positions.max(axis=0)
     centred = mesh.positions - (lower + upper) / 2
-    scale = radius / max(np.linalg.norm(centred, axis=1).max(), 1e-12)
+    scale = 1.0 / max(np.linalg.norm(centred, axis=1).max(), 1e-12)
     return Mesh(centred * scale, mesh.normals, mesh.triangles)
 
 
@@ -113,9 +147,9 @@ class Scene:
 
     With ``mesh`` (a :class:`Mesh`, e.g. from ``visilab.renderer.obj.load_obj``) four copies of
     it replace the tori, each scaled to its torus' bounding sphere and moving as that
-    torus does. An open mesh is made a closed two-sided shell for its shadows
-    (``close_two_sided``) unless ``single_sided``, which keeps it as it is to show why
-    z-fail needs closed volumes.
+    torus does; the copies share one shape, scaled by their model matrices. An open mesh
+    is made a closed two-sided shell for its shadows (``close_two_sided``) unless
+    ``single_sided``, which keeps it as it is to show why z-fail needs closed volumes.
     """
 
     def __init__(self, precision: int = DEFAULT_PRECISION, mesh: Mesh | None = None, mesh_name: str = "mesh",
@@ -127,32 +161,35 @@ class Scene:
         self.mesh = mesh
         self.health = None
         if mesh is None:
-            self._tori = [torus(spec.ring_radius, spec.tube_radius, precision) for spec in TORI]
+            self._shapes = [torus(spec.ring_radius, spec.tube_radius, precision) for spec in TORI]
+            self._scales = [1.0] * len(TORI)
             # All tori share one grid topology, so one connectivity serves them all.
-            self._connectivity = build_connectivity(self._tori[0].triangles)
+            self._connectivity = build_connectivity(self._shapes[0].triangles)
             return
         connectivity = build_connectivity(mesh.triangles)
         self.health = MeshHealth(mesh_name, mesh.triangle_count, connectivity.open_edges, connectivity.nonmanifold_edges,
                                  connectivity.misoriented_edges, two_sided=not connectivity.closed and not single_sided)
         if self.health.two_sided:
             mesh, connectivity = close_two_sided(mesh, connectivity)
-        self._tori = [normalised(mesh, spec.ring_radius + spec.tube_radius) for spec in TORI]
+        self._shapes = [normalised(mesh)] * len(TORI)
+        self._scales = [spec.ring_radius + spec.tube_radius for spec in TORI]
         self._connectivity = connectivity
 
-    def model_matrix(self, spec: TorusSpec, t: float) -> np.ndarray:
+    def model_matrix(self, index: int, t: float) -> np.ndarray:
+        """Caster ``index``'s object -> world matrix at time ``t``."""
+        spec = TORI[index]
         angle = spec.orbit_phase + spec.orbit_speed * t
         centre = [spec.orbit_radius * np.cos(angle), spec.height, spec.orbit_radius * np.sin(angle)]
-        return translation(centre) @ rotation(spec.spin_axis, spec.spin_speed * t)
+        return translation(centre) @ rotation(spec.spin_axis, spec.spin_speed * t) @ np.diag([*[self._scales[index]] * 3, 1.0])
 
     def at(self, t: float, light=None) -> SceneState:
         light = DEFAULT_LIGHT if light is None else np.asarray(light, dtype=np.float64)
         occluders = []
-        for spec, mesh in zip(TORI, self._tori):
-            model = self.model_matrix(spec, t)
+        for index, (spec, shape) in enumerate(zip(TORI, self._shapes)):
+            model = self.model_matrix(index, t)
             occluders.append(
-                Occluder(spec.name, transformed(mesh, model), self._connectivity, spec.color,
-                         model[:3, 3].copy(), spec.ring_radius + spec.tube_radius,
-                         shell=bool(self.health and self.health.two_sided))
+                Occluder(spec.name, shape, model, self._connectivity, spec.color, model[:3, 3].copy(),
+                         spec.ring_radius + spec.tube_radius, shell=bool(self.health and self.health.two_sided))
             )
         return SceneState(float(t), light.copy(), tuple(occluders), self.room,
                           self.health.line() if self.health else "")
@@ -161,7 +198,7 @@ class Scene:
         """World position of the point at angle ``parameter`` on torus ``index``'s tube centre circle."""
         spec = TORI[index]
         local = [spec.ring_radius * np.cos(parameter), 0.0, spec.ring_radius * np.sin(parameter), 1.0]
-        return (self.model_matrix(spec, t) @ local)[:3]
+        return (self.model_matrix(index, t) @ local)[:3]
 
     def inner_points(self, index: int, t: float, count: int = 16) -> np.ndarray:
         """World points just inside caster ``index``'s surface, shape (count, 3).
@@ -171,10 +208,10 @@ class Scene:
         """
         if self.mesh is None:
             return np.array([self.tube_centre_point(index, t, a) for a in np.linspace(0, 2 * np.pi, count, endpoint=False)])
-        spec, mesh = TORI[index], self._tori[index]
-        picks = np.linspace(0, len(mesh.positions) // (2 if self.health.two_sided else 1) - 1, count).astype(int)
-        local = mesh.positions[picks] - 0.02 * (spec.ring_radius + spec.tube_radius) * mesh.normals[picks]
-        model = self.model_matrix(spec, t)
+        shape = self._shapes[index]
+        picks = np.linspace(0, len(shape.positions) // (2 if self.health.two_sided else 1) - 1, count).astype(int)
+        local = shape.positions[picks] - 0.02 * shape.normals[picks]  # the shape fits the unit sphere
+        model = self.model_matrix(index, t)
         return local @ model[:3, :3].T + model[:3, 3]
 
 

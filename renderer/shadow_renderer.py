@@ -25,14 +25,14 @@ from visilab.renderer.mesh import uv_sphere
 from visilab.renderer.options import Overlay, RenderOptions, Technique, gets_caps
 from visilab.renderer.passes import Draws, Pass, Target
 from visilab.renderer.scene import SceneState
+from visilab.renderer.scene_buffer import SceneBuffer
 from visilab.renderer.shadow_map import ShadowMap
-from visilab.renderer.shadow_volume import ShadowVolume, build_shadow_volume
+from visilab.renderer.shadow_volume import ShadowVolume
 from visilab.renderer.techniques import FrameWork, ShadowMapTechnique, VolumeTechnique, choose_methods, set_flat, volume_scissors
 
 __all__ = ["Frame", "FrameStats", "RenderOptions", "ShadowRenderer"]
 
 BACKGROUND = (0.02, 0.02, 0.03, 1.0)
-ROOM_COLOR = (0.78, 0.76, 0.72, 1.0)  # alpha 1: the room shows the checker
 SILHOUETTE_COLOR = (1.0, 1.0, 0.3, 1.0)
 LIGHT_COLOR = (1.0, 0.95, 0.7, 1.0)
 
@@ -108,7 +108,8 @@ class ShadowRenderer:
         self.pool = BufferPool(ctx)
         self.scene_program = shaders.scene_program(ctx)
         self.flat_program = shaders.flat_program(ctx)
-        self.volume_technique = VolumeTechnique(ctx, self.pool, self.scene_program, self.flat_program)
+        self.scene_buffer = SceneBuffer(self.pool, self.scene_program)
+        self.volume_technique = VolumeTechnique(ctx, self.pool, self.scene_buffer, self.flat_program)
         self.shadow_map_technique = ShadowMapTechnique(ctx, self.pool)
         own = {Draws.SILHOUETTES: self._draw_silhouettes, Draws.LIGHT: self._draw_light}
         self._drawers = {technique: {**own, **technique.drawers}
@@ -123,20 +124,6 @@ class ShadowRenderer:
 
     def technique_for(self, options: RenderOptions) -> VolumeTechnique | ShadowMapTechnique:
         return self.shadow_map_technique if options.technique == Technique.SHADOWMAP else self.volume_technique
-
-    def upload_scene(self, state: SceneState) -> tuple[moderngl.VertexArray, int]:
-        """The scene into the pool's "scene" buffer; returns its vertex array and index count."""
-        # The casters first: drawn before the room, early depth rejects the room behind them.
-        parts, indices, base = [], [], 0
-        for mesh, rgba in [(o.mesh, (*o.color, 0.0)) for o in state.occluders] + [(state.room, ROOM_COLOR)]:
-            colors = np.broadcast_to(np.asarray(rgba, np.float64), (len(mesh.positions), 4))
-            parts.append(np.column_stack([mesh.positions, mesh.normals, colors]))
-            indices.append(mesh.triangles + base)
-            base += len(mesh.positions)
-        index = np.concatenate(indices).reshape(-1)
-        vao = self.pool.upload("scene", np.concatenate(parts), self.scene_program, "3f 3f 4f",
-                               ("in_position", "in_normal", "in_color"), index)
-        return vao, len(index)
 
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
@@ -164,7 +151,8 @@ class ShadowRenderer:
         build_ms = (time.perf_counter() - started) * 1e3
 
         passes = technique.passes(work)
-        work.scene, work.scene_count = self.upload_scene(state)
+        work.scene_draws = self.scene_buffer.draws(state)  # uploads the shapes when they change
+        work.scene = self.scene_buffer.array
         technique.prepare(work)
         if Overlay.SCISSOR in options.overlays and work.methods and work.scissors is None:
             work.scissors = volume_scissors(state, camera, view_proj, self.size, options.depth_clamp)
@@ -215,9 +203,8 @@ class ShadowRenderer:
         state, segments = work.state, []
         for occluder, volume in zip(state.occluders, work.volumes or [None] * len(state.occluders)):
             if volume is None:  # no volumes built on the CPU: find the silhouettes all the same
-                volume = build_shadow_volume(occluder.mesh.positions, occluder.mesh.triangles, occluder.connectivity,
-                                             state.light, caps=False)
-            segments.append(occluder.mesh.positions[volume.silhouette.reshape(-1)])
+                volume = occluder.shadow_volume(state.light, caps=False)
+            segments.append(occluder.to_world(occluder.shape.positions[volume.silhouette.reshape(-1)]))
         points = np.concatenate(segments)
         set_flat(self.flat_program, 2e-4, SILHOUETTE_COLOR)
         vao = self.pool.upload("silhouettes", np.column_stack([points, np.ones(len(points))]), self.flat_program, "4f",

@@ -6,24 +6,17 @@ projected to infinity (``w = 0``, the direction from the light through it).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from visilab.renderer.connectivity import Connectivity, half_edges
+from visilab.renderer.mesh import face_planes
 
 # The near cap lies on the lit surface itself; nudging the volume this far (metres)
 # away from the light puts it just behind that surface, so z-fail's depth test on it
 # fails reliably instead of speckling the lit faces with shadow.
 NEAR_CAP_OFFSET = 0.002
-
-
-def face_planes(positions: np.ndarray, triangles: np.ndarray) -> np.ndarray:
-    """Plane equations ``(a, b, c, d)`` of the triangles, shape (F, 4); the normal is not unit."""
-    p0, p1, p2 = (positions[triangles[:, k]] for k in range(3))
-    normal = np.cross(p1 - p0, p2 - p0)
-    d = -np.einsum("ij,ij->i", normal, p0)
-    return np.column_stack([normal, d])
 
 
 def facing_light(planes: np.ndarray, light: np.ndarray) -> np.ndarray:
@@ -71,6 +64,10 @@ class ShadowVolume:
     far_cap_triangles: int
     silhouette: np.ndarray
 
+    def moved(self, model: np.ndarray) -> ShadowVolume:
+        """The volume of a mesh moved by the 4x4 ``model`` (its infinite vertices turn with it)."""
+        return replace(self, vertices=self.vertices @ model.T)
+
 
 def build_shadow_volume(
     positions: np.ndarray,
@@ -79,12 +76,14 @@ def build_shadow_volume(
     light: np.ndarray,
     caps: bool = True,
     offset: float = NEAR_CAP_OFFSET,
+    planes: np.ndarray | None = None,
 ) -> ShadowVolume:
     """Extrude the silhouette of a world-space mesh away from ``light`` to infinity.
 
     positions : ndarray of shape (V, 3)
     triangles : ndarray of shape (F, 3), counter-clockwise seen from outside
     light : ndarray of shape (3,)
+    planes : the triangles' planes (``Mesh.planes``), if they are made already
 
     Sides: a quad per silhouette edge ``a -> b`` of a lit triangle, wound ``b, a, a_inf,
     b_inf`` so it runs the edge opposite to the lit triangle. Caps (optional): the lit
@@ -98,7 +97,7 @@ def build_shadow_volume(
     near = positions + offset * away
     vertices = np.concatenate([np.column_stack([near, np.ones(count)]), np.column_stack([near - light, np.zeros(count)])])
 
-    facing = facing_light(face_planes(positions, triangles), light)
+    facing = facing_light(face_planes(positions, triangles) if planes is None else planes, light)
     start, end = half_edges(triangles)
     edges = silhouette_half_edges(facing, connectivity)
     a, b = start[edges], end[edges]

@@ -21,9 +21,10 @@ from visilab.renderer.culling import near_clip_volume_planes, near_plane_corners
 from visilab.renderer.options import Overlay, RenderOptions, Technique, VolumeBuilder, gets_caps
 from visilab.renderer.passes import Draws, Pass, Shading, frame_passes
 from visilab.renderer.scene import SceneState
+from visilab.renderer.scene_buffer import LAYOUT, POSITION_ONLY, SceneBuffer, SceneDraw, draw_scene
 from visilab.renderer.scissor import scissor_rect, swept_region_points
 from visilab.renderer.shadow_map import ShadowMap
-from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices, build_shadow_volume
+from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices
 
 VOLUME_FRONT = (1.0, 0.75, 0.2, 0.16)
 VOLUME_BACK = (0.25, 0.55, 1.0, 0.16)
@@ -39,8 +40,8 @@ class FrameWork:
     options: RenderOptions
     view_proj: np.ndarray  # (4, 4) float32
     methods: dict[str, Technique]  # occluder name -> z-pass / z-fail; empty without volumes
-    scene: moderngl.VertexArray | None = None  # the scene, casters first, then the room
-    scene_count: int = 0  # indices of the scene
+    scene: moderngl.VertexArray | None = None  # the scene's shapes, each drawn by one of scene_draws
+    scene_draws: list[SceneDraw] = field(default_factory=list)  # one a caster, then the room
     volumes: list[ShadowVolume] = field(default_factory=list)  # built on the CPU, one an occluder
     volume_primitives: int = 0  # triangles the geometry shader made this frame
     size: tuple[int, int] = (0, 0)  # the frame's pixels
@@ -97,14 +98,13 @@ def volume_scissors(state: SceneState, camera: Camera, view_proj: np.ndarray, si
     """Per occluder, the window rectangle where its volume can change a count (``renderer.scissor``)."""
     lower, upper = state.room.positions.min(axis=0), state.room.positions.max(axis=0)  # the casters are inside
     near = 1e-4 if depth_clamp else camera.near  # depth clamp rasterises what lies before the near plane too
-    return [scissor_rect(swept_region_points(state.light, o.mesh.positions.min(axis=0), o.mesh.positions.max(axis=0),
-                                             lower, upper), view_proj, size, near) for o in state.occluders]
+    return [scissor_rect(swept_region_points(state.light, *o.bounds(), lower, upper), view_proj, size, near)
+            for o in state.occluders]
 
 
 def build_volumes(state: SceneState, methods: dict, caps: bool) -> list[ShadowVolume]:
     """Every occluder's volume in numpy, capped where its method needs caps."""
-    return [build_shadow_volume(o.mesh.positions, o.mesh.triangles, o.connectivity, state.light,
-                                caps=gets_caps(methods[o.name], caps)) for o in state.occluders]
+    return [o.shadow_volume(state.light, caps=gets_caps(methods[o.name], caps)) for o in state.occluders]
 
 
 # -- who builds the volumes ----------------------------------------------------------------
@@ -153,55 +153,59 @@ class CpuVolumes:
 
 
 class AdjacencyIndex(NamedTuple):
-    """The casters' ``TRIANGLES_ADJACENCY`` index, for the meshes it was made from."""
+    """The casters' ``TRIANGLES_ADJACENCY`` index over the scene buffer, for the shapes it was made from."""
 
-    key: tuple  # (id of the triangle array, vertex count) an occluder
-    kept: list  # the triangle arrays themselves: while kept, their ids stay unique
+    key: tuple  # (id of the shape, its first vertex in the scene buffer) a caster
+    kept: list  # the shapes themselves: while kept, their ids stay unique
     buffer: moderngl.Buffer
-    ranges: list[DrawRange]  # one an occluder
+    ranges: dict[int, DrawRange]  # id of a shape -> its part of the index
 
 
 class GpuVolumes:
     """Volumes extruded by a geometry shader from the scene's own vertices: no CPU work a frame.
 
-    The adjacency index depends on the meshes' topology only, so it is made once and
-    kept while the scene's meshes stay the same; each frame only the vertices (which
-    the scene pass uploads anyway) change.
+    The adjacency index depends on the shapes' topology only, so it is made once for each
+    distinct shape and kept while the scene's shapes stay the same; a frame sends each
+    caster's model matrix.
     """
 
-    def __init__(self, ctx: moderngl.Context, pool: BufferPool):
+    def __init__(self, ctx: moderngl.Context, pool: BufferPool, scene_buffer: SceneBuffer):
         self.ctx = ctx
         self.pool = pool
+        self.scene_buffer = scene_buffer
         self.program = shaders.volume_program(ctx)
         self._primitives = ctx.query(primitives=True)
         self._adjacency: AdjacencyIndex | None = None
         self._array: moderngl.VertexArray | None = None
+        self._models: list[bytes] = []
 
     def build(self, work: FrameWork) -> None:
         """Nothing: the GPU builds the volumes as it draws them."""
 
     def prepare(self, work: FrameWork) -> None:
-        self.bind(work.state)
+        self.bind(work.state, work.scene_draws)
         self.program["u_view_proj"].write(work.view_proj.T.copy())
         self.program["u_light"].value = tuple(work.state.light)
         self.program["u_offset"].value = NEAR_CAP_OFFSET
 
-    def bind(self, state: SceneState) -> None:
+    def bind(self, state: SceneState, scene_draws: list[SceneDraw]) -> None:
         """Make the vertex array over the scene's buffer (uploaded already) and the adjacency index."""
-        key = tuple((id(o.mesh.triangles), len(o.mesh.positions)) for o in state.occluders)
+        bases = self.scene_buffer.bases
+        key = tuple((id(o.shape), bases[id(o.shape)]) for o in state.occluders)
         if self._adjacency is None or self._adjacency.key != key:
             if self._adjacency is not None:
                 self._adjacency.buffer.release()
-            indices, ranges, base, first = [], [], 0, 0  # the casters' vertices come first
-            for occluder in state.occluders:
-                index = adjacency_indices(occluder.mesh.triangles, occluder.connectivity).reshape(-1) + base
-                indices.append(index)
-                ranges.append(DrawRange(first, len(index)))
-                base += len(occluder.mesh.positions)
+            shapes = {id(o.shape): o for o in state.occluders}  # each shape once
+            indices, ranges, first = [], {}, 0
+            for shape_id, occluder in shapes.items():
+                index = adjacency_indices(occluder.shape.triangles, occluder.connectivity).reshape(-1) + bases[shape_id]
+                indices.append(index.astype(np.uint32))
+                ranges[shape_id] = DrawRange(first, len(index))
                 first += len(index)
-            buffer = self.ctx.buffer(np.concatenate(indices).astype(np.uint32))
-            self._adjacency = AdjacencyIndex(key, [o.mesh.triangles for o in state.occluders], buffer, ranges)
-        self._array = self.pool.view("scene", self.program, "3f 28x", ("in_position",), index=self._adjacency.buffer)
+            buffer = self.ctx.buffer(np.concatenate(indices))
+            self._adjacency = AdjacencyIndex(key, [o.shape for o in state.occluders], buffer, ranges)
+        self._models = [draw.model for draw in scene_draws[:len(state.occluders)]]
+        self._array = self.pool.view("scene", self.program, POSITION_ONLY, ("in_position",), index=self._adjacency.buffer)
 
     def draw(self, state: SceneState, methods: dict, caps: bool, front, back=None, wanted: Technique | None = None,
              scissors: list | None = None) -> None:
@@ -209,10 +213,12 @@ class GpuVolumes:
         each in its scissor rectangle if given."""
         self.program["u_front_color"].value = front
         self.program["u_back_color"].value = back or front
-        for i, ((first, count), occluder) in enumerate(zip(self._adjacency.ranges, state.occluders)):
+        for i, (occluder, model) in enumerate(zip(state.occluders, self._models)):
             method = methods[occluder.name]
             if wanted is None or method == wanted:
+                first, count = self._adjacency.ranges[id(occluder.shape)]
                 self.program["u_caps"].value = int(gets_caps(method, caps))
+                self.program["u_model"].write(model)
                 gl_stencil.scissor(scissors[i] if scissors else None)
                 self._array.render(moderngl.TRIANGLES_ADJACENCY, vertices=count, first=first)
         gl_stencil.scissor(None)
@@ -228,7 +234,7 @@ class GpuVolumes:
     def counts(self, work: FrameWork) -> VolumeCounts:
         # Every triangle of a capped mesh is a cap, near or far, so the rest of what the
         # GPU made are sides, two a silhouette edge.
-        caps = sum(o.mesh.triangle_count for o in work.state.occluders
+        caps = sum(o.shape.triangle_count for o in work.state.occluders
                    if gets_caps(work.methods[o.name], work.options.caps))
         return VolumeCounts((work.volume_primitives - caps) // 2, work.volume_primitives)
 
@@ -256,10 +262,11 @@ class VolumeTechnique:
     """Stencil shadow volumes (and technique none, which is their frame without volumes):
     ambient pass, the volumes counted into the stencil, the lit pass where the count is 0."""
 
-    def __init__(self, ctx: moderngl.Context, pool: BufferPool, scene_program: moderngl.Program,
+    def __init__(self, ctx: moderngl.Context, pool: BufferPool, scene_buffer: SceneBuffer,
                  flat_program: moderngl.Program):
-        self.scene_program = scene_program
-        self.builders = {VolumeBuilder.CPU: CpuVolumes(pool, flat_program), VolumeBuilder.GPU: GpuVolumes(ctx, pool)}
+        self.scene_program = scene_buffer.program
+        self.builders = {VolumeBuilder.CPU: CpuVolumes(pool, flat_program),
+                         VolumeBuilder.GPU: GpuVolumes(ctx, pool, scene_buffer)}
         self._none = NoVolumes()
         self.drawers = {Draws.SCENE: self._draw_scene, Draws.VOLUMES: self._count, Draws.VOLUME_OVERLAY: self._overlay}
 
@@ -280,7 +287,7 @@ class VolumeTechnique:
 
     def _draw_scene(self, state_pass: Pass, work: FrameWork) -> None:
         self.scene_program["u_ambient_only"].value = int(state_pass.shading == Shading.AMBIENT)
-        work.scene.render(moderngl.TRIANGLES, vertices=work.scene_count)
+        draw_scene(work.scene, self.scene_program, work.scene_draws)
 
     def _count(self, state_pass: Pass, work: FrameWork) -> None:
         self._builder(work).count(work, state_pass.method)
@@ -321,7 +328,7 @@ class ShadowMapTechnique:
         self.map: ShadowMap | None = None  # made on first use
         self.programs = shaders.ShadowMapPrograms(ctx)
         self._faces: FaceMatrices | None = None  # the light rarely moves
-        self._face_draws: list[list[DrawRange]] = []
+        self._face_draws: list[list[SceneDraw]] = []
         self.drawers = {Draws.SHADOW_MAP_FACE: self._draw_face, Draws.SCENE: self._draw_lit}
 
     def build(self, work: FrameWork) -> None:
@@ -353,36 +360,32 @@ class ShadowMapTechnique:
             if name in program:  # a kernel's program may not use them all
                 program[name].value = value
         self.map.clear()
-        self._face_draws = self.face_draws(state, self._faces.planes, options.map_room)
+        self._face_draws = self.face_draws(state, work.scene_draws, self._faces.planes, options.map_room)
 
     @staticmethod
-    def face_draws(state: SceneState, face_planes: np.ndarray, map_room: bool) -> list[list[DrawRange]]:
-        """Per face, the ranges of the scene's index to draw into its tile: the room if
-        asked, and each caster whose bounding sphere reaches the face's view (a caster
-        beside the light is in one to three faces of six)."""
-        ranges, first = [], 0
-        for occluder in state.occluders:
-            ranges.append(DrawRange(first, 3 * occluder.mesh.triangle_count))
-            first += 3 * occluder.mesh.triangle_count
+    def face_draws(state: SceneState, scene_draws: list[SceneDraw], face_planes: np.ndarray,
+                   map_room: bool) -> list[list[SceneDraw]]:
+        """Per face, the scene's draws to make into its tile: the room if asked, and each
+        caster whose bounding sphere reaches the face's view (a caster beside the light is
+        in one to three faces of six)."""
+        count = len(state.occluders)
+        casters, room = scene_draws[:count], (scene_draws[count:] if map_room else [])
         seen = cube_faces.faces_seeing_spheres(face_planes, np.array([o.centre for o in state.occluders]),
                                                np.array([o.bounding_radius for o in state.occluders]))
-        room = [DrawRange(first, 3 * state.room.triangle_count)] if map_room else []  # the room's indices come last
-        return [room + [r for r, visible in zip(ranges, seen[face]) if visible] for face in range(len(face_planes))]
+        return [room + [draw for draw, visible in zip(casters, seen[face]) if visible] for face in range(len(face_planes))]
 
     def _draw_face(self, state_pass: Pass, work: FrameWork) -> None:
         self.map.select_face(state_pass.face, self._faces.view_proj)
         gl_stencil.apply(self.ctx, self.map.fbo, state_pass)
-        depth_only = self.pool.view("scene", self.map.program, "3f 28x", ("in_position",))
-        for first, count in self._face_draws[state_pass.face]:
-            depth_only.render(moderngl.TRIANGLES, vertices=count, first=first)
+        depth_only = self.pool.view("scene", self.map.program, POSITION_ONLY, ("in_position",))
+        draw_scene(depth_only, self.map.program, self._face_draws[state_pass.face])
 
     def _draw_lit(self, state_pass: Pass, work: FrameWork) -> None:
         program = self.programs.get(work.options.pcf, work.options.shadowmap_size)
         program["u_view_proj"].write(work.view_proj.T.copy())
         program["u_eye"].value = tuple(work.camera.eye)
         self.map.bind(work.options.pcf, 0)
-        self.pool.view("scene", program, "3f 3f 4f", ("in_position", "in_normal", "in_color")).render(
-            moderngl.TRIANGLES, vertices=work.scene_count)
+        draw_scene(self.pool.view("scene", program, LAYOUT, ("in_position", "in_normal")), program, work.scene_draws)
         self.map.unbind(0)
 
     def read_color(self, target: gl_stencil.StencilFramebuffer) -> tuple[np.ndarray, np.ndarray]:

@@ -1,9 +1,11 @@
 #version 330
-// World-space geometry of the scene (the tori are moved on the CPU each frame).
+// The scene, a shape at a time: object-space vertices kept on the GPU, placed by
+// u_model (a turn, a move and a uniform scale) and coloured by u_color.
 uniform mat4 u_view_proj;
+uniform mat4 u_model;
+uniform vec4 u_color;  // rgb, and a = how strongly the floor/wall checker shows
 in vec3 in_position;
 in vec3 in_normal;
-in vec4 in_color;  // rgb, and a = how strongly the floor/wall checker shows
 out vec3 v_position;
 out vec3 v_normal;
 out vec4 v_color;
@@ -12,8 +14,9 @@ out vec4 v_color;
 invariant gl_Position;
 
 void main() {
-    v_position = in_position;
-    v_normal = in_normal;
-    v_color = in_color;
-    gl_Position = u_view_proj * vec4(in_position, 1.0);
+    vec4 world = u_model * vec4(in_position, 1.0);
+    v_position = world.xyz;
+    v_normal = mat3(u_model) * in_normal;  // a uniform scale: the direction is right, its length is not needed
+    v_color = u_color;
+    gl_Position = u_view_proj * world;
 }

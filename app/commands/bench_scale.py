@@ -200,6 +200,7 @@ def plot(results: dict, path) -> None:
     if meshes:
         tris = [r["triangles"] for r in meshes]
         right.loglog(tris, [r["first_frame_s_cpu"] for r in meshes], "o-", label="load + first z-fail frame (CPU volumes), s")
+        right.loglog(tris, [r["first_frame_s_gpu"] for r in meshes], "o:", label="load + first z-fail frame (GPU volumes), s")
         right.loglog(tris, [r["later_ms_zfail_gpu"] / 1e3 for r in meshes], "s-", label="later z-fail frame (GPU volumes), s")
         right.loglog(tris, [r["later_ms_none"] / 1e3 for r in meshes], "x-", label="later frame without shadows, s")
         right.loglog(tris, [r["rss_gb_cpu"] for r in meshes], "^--", label="peak memory, GB")

@@ -78,7 +78,7 @@ def build_shadow_volume(
     offset: float = NEAR_CAP_OFFSET,
     planes: np.ndarray | None = None,
 ) -> ShadowVolume:
-    """Extrude the silhouette of a world-space mesh away from ``light`` to infinity.
+    """Extrude the silhouette of a mesh away from ``light`` (in the mesh's frame) to infinity.
 
     positions : ndarray of shape (V, 3)
     triangles : ndarray of shape (F, 3), counter-clockwise seen from outside

@@ -7,11 +7,20 @@ blending) stays with ModernGL, so its cached state never goes stale.
 """
 from __future__ import annotations
 
+import ctypes
+from types import SimpleNamespace
+
 import moderngl
 import numpy as np
-from OpenGL import GL
+from OpenGL.raw.GL.VERSION import GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2
 
 from visilab.renderer.passes import Pass
+
+# PyOpenGL's raw entry points of the GL versions this module needs, as one namespace:
+# importing OpenGL.GL wraps every extension first, 0.3 s of every command's start
+# (these cost 0.1 s). Raw functions check no errors and fill arrays instead of returning.
+GL = SimpleNamespace(**{name: getattr(version, name) for version in (GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2)
+                        for name in dir(version) if name.startswith(("gl", "GL_"))})
 
 _FUNCS = {"always": GL.GL_ALWAYS, "equal": GL.GL_EQUAL, "notequal": GL.GL_NOTEQUAL, "less": GL.GL_LESS,
           "lequal": GL.GL_LEQUAL, "greater": GL.GL_GREATER}
@@ -22,6 +31,24 @@ _CULL = {"back": "back", "front": "front"}
 DEPTH_CLAMP = GL.GL_DEPTH_CLAMP
 
 
+def _new_name(generate) -> int:
+    """One name from a raw ``glGen*`` entry point."""
+    names = np.zeros(1, np.uint32)
+    generate(1, names)
+    return int(names[0])
+
+
+def _read_pixels(size: tuple[int, int], format: int, channels: int) -> np.ndarray:
+    """The bound read framebuffer's pixels as (H, W, channels) uint8, bottom row first."""
+    pixels = np.empty((size[1], size[0], channels), np.uint8)
+    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
+    # A ctypes array: what the raw entry point takes, and what it takes once OpenGL.GL
+    # (imported by others) has given it PyOpenGL's array handling.
+    GL.glReadPixels(0, 0, size[0], size[1], format, GL.GL_UNSIGNED_BYTE,
+                    (ctypes.c_ubyte * pixels.size).from_buffer(pixels))
+    return pixels
+
+
 class StencilFramebuffer:
     """An offscreen RGBA8 + DEPTH24_STENCIL8 framebuffer, wrapped as a ModernGL framebuffer."""
 
@@ -29,10 +56,10 @@ class StencilFramebuffer:
         self.ctx = ctx
         self.size = size
         self.color = ctx.renderbuffer(size, 4)
-        self._depth_stencil = GL.glGenRenderbuffers(1)
+        self._depth_stencil = _new_name(GL.glGenRenderbuffers)
         GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, self._depth_stencil)
         GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, GL.GL_DEPTH24_STENCIL8, *size)
-        self._glo = GL.glGenFramebuffers(1)
+        self._glo = _new_name(GL.glGenFramebuffers)
         GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._glo)
         GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_COLOR_ATTACHMENT0, GL.GL_RENDERBUFFER, self.color.glo)
         GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, GL.GL_DEPTH_STENCIL_ATTACHMENT, GL.GL_RENDERBUFFER, self._depth_stencil)
@@ -69,9 +96,7 @@ class StencilFramebuffer:
     def read_stencil(self) -> np.ndarray:
         """(H, W) uint8 stencil values, bottom row first."""
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._glo)
-        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
-        data = GL.glReadPixels(0, 0, self.size[0], self.size[1], GL.GL_STENCIL_INDEX, GL.GL_UNSIGNED_BYTE)
-        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0])
+        return _read_pixels(self.size, GL.GL_STENCIL_INDEX, 1)[..., 0]
 
     def blit_color(self, screen: moderngl.Framebuffer) -> None:
         """Copy the colour to ``screen`` (same size) on the GPU. ModernGL's copy_framebuffer
@@ -88,8 +113,8 @@ class StencilFramebuffer:
         if self.ctx.fbo is self.fbo:  # leave nobody holding a framebuffer about to vanish
             default_framebuffer(self.ctx).use()
         self.fbo.release()
-        GL.glDeleteFramebuffers(1, [self._glo])
-        GL.glDeleteRenderbuffers(1, [self._depth_stencil])
+        GL.glDeleteFramebuffers(1, np.array([self._glo], np.uint32))
+        GL.glDeleteRenderbuffers(1, np.array([self._depth_stencil], np.uint32))
         self.color.release()
 
 
@@ -103,9 +128,7 @@ def read_screen(size: tuple[int, int]) -> np.ndarray:
     ``ctx.screen.read`` selects a colour attachment, which the default framebuffer lacks."""
     GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
     GL.glReadBuffer(GL.GL_BACK)
-    GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
-    data = GL.glReadPixels(0, 0, size[0], size[1], GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
-    return np.frombuffer(data, np.uint8).reshape(size[1], size[0], 3)
+    return _read_pixels(size, GL.GL_RGB, 3)
 
 
 def apply(ctx: moderngl.Context, fbo: moderngl.Framebuffer, state: Pass) -> None:

@@ -73,7 +73,7 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     blank lines and ignored statements.
 
     None for anything else, or anything wrong: the line-by-line reader then reads it, and
-    names the line of a mistake. (A million triangles: 0.5 s here, against 3.5 s for a
+    names the line of a mistake. (A million triangles: 0.9 s here, against 3.5 s for a
     Python loop over the lines and 13.5 s for the line reader.)"""
     raw = text.encode() + b"\n"
     data = np.frombuffer(raw, np.uint8)
@@ -86,8 +86,9 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     token_start[1:] &= space[:-1]
     tokens = np.diff(np.searchsorted(np.flatnonzero(token_start), np.r_[starts, len(data)]))  # fields a line
     other = ~(is_vertex | is_face | (first == ord("#")) | (tokens == 0))
-    for line in np.flatnonzero(other):
-        if raw[starts[line]:newlines[line]].split(None, 1)[0].decode() not in IGNORED:
+    for line in np.flatnonzero(other):  # indented comments, and statements to ignore
+        keyword = raw[starts[line]:newlines[line]].split(None, 1)[0].decode()
+        if not keyword.startswith("#") and keyword not in IGNORED:
             return None
     face_sizes = tokens[is_face] - 1
     if np.any(tokens[is_vertex] != 4) or np.any(face_sizes < 3) or np.sum(face_sizes - 2) > MAX_TRIANGLES:

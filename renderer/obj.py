@@ -85,7 +85,9 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     token_start = ~space
     token_start[1:] &= space[:-1]
     tokens = np.diff(np.searchsorted(np.flatnonzero(token_start), np.r_[starts, len(data)]))  # fields a line
-    other = ~(is_vertex | is_face | (first == ord("#")) | (tokens == 0))
+    second = data[np.minimum(starts + 1, len(data) - 1)]
+    vertex_data = (first == ord("v")) & np.isin(second, list(b"tnp")) & space[np.minimum(starts + 2, len(data) - 1)]
+    other = ~(is_vertex | is_face | vertex_data | (first == ord("#")) | (tokens == 0))
     for line in np.flatnonzero(other):  # indented comments, and statements to ignore
         keyword = raw[starts[line]:newlines[line]].split(None, 1)[0].decode()
         if not keyword.startswith("#") and keyword not in IGNORED:
@@ -93,8 +95,10 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     face_sizes = tokens[is_face] - 1
     if np.any(tokens[is_vertex] != 4) or np.any(face_sizes < 3) or np.sum(face_sizes - 2) > MAX_TRIANGLES:
         return None
-    positions = _numbers(data, starts, newlines, is_vertex, np.float64)
-    indices = _numbers(data, starts, newlines, is_face, np.int64)
+    vertex_text, face_text = (_fields(data, starts, newlines, lines) for lines in (is_vertex, is_face))
+    if vertex_text is None or face_text is None:
+        return None
+    positions, indices = _numbers(vertex_text, np.float64), _corner_indices(face_text)
     if positions is None or indices is None or indices.size != face_sizes.sum() or not np.isfinite(positions).all():
         return None
     # An index counts the vertices defined before its face (a negative one back from the last).
@@ -110,27 +114,37 @@ def _spaces(data: np.ndarray) -> np.ndarray:
     return (data == 32) | ((data >= 9) & (data <= 13))
 
 
-def _numbers(data: np.ndarray, starts: np.ndarray, newlines: np.ndarray, lines: np.ndarray, dtype) -> np.ndarray | None:
-    """The numbers of the chosen ``lines`` (their keyword and any ``/vt/vn`` left out), in order;
-    None where some field is not a number of ``dtype``."""
+def _fields(data: np.ndarray, starts: np.ndarray, newlines: np.ndarray, lines: np.ndarray) -> np.ndarray | None:
+    """The bytes of the chosen ``lines`` without their one-letter keyword; None if one has a comment."""
     keep = np.repeat(lines, newlines - starts + 1)
-    keep[starts[lines]] = False  # the keyword's one letter
+    keep[starts[lines]] = False
     chosen = data[keep]
-    if np.any(chosen == ord("#")):
-        return None
-    slashes = chosen == ord("/")
-    if slashes.any():  # "7/3/2" -> "7": drop from a slash to the end of its field
-        at = np.arange(len(chosen))
-        last_slash = np.maximum.accumulate(np.where(slashes, at, -1))
-        last_space = np.maximum.accumulate(np.where(_spaces(chosen), at, -1))
-        chosen = chosen[last_slash <= last_space]
+    return None if np.any(chosen == ord("#")) else chosen
+
+
+def _numbers(text: np.ndarray, dtype) -> np.ndarray | None:
+    """The white-space separated numbers of ``text`` (bytes); None where one is not a ``dtype``."""
     with warnings.catch_warnings():
-        warnings.simplefilter("error")  # a field that is not a number stops numpy with a warning
+        warnings.simplefilter("error")  # older numpy warns where a field is not a number
         try:
-            numbers = np.fromstring(chosen.tobytes(), dtype=dtype, sep=" ")
+            return np.fromstring(text.tobytes(), dtype=dtype, sep=" ")
         except (ValueError, DeprecationWarning):
             return None
-    return numbers
+
+
+def _corner_indices(text: np.ndarray) -> np.ndarray | None:
+    """The vertex index of every corner of ``text``'s faces, in order (``7``, ``7/3``, ``7//2``
+    and ``7/3/2`` alike): each field is cut at its first slash."""
+    slashes = np.flatnonzero(text == ord("/"))
+    if len(slashes):
+        spaces = np.flatnonzero(_spaces(text))  # the text ends in a newline: every field ends before one
+        ends = np.searchsorted(spaces, slashes)  # the white space after each slash
+        first = np.r_[True, ends[1:] != ends[:-1]]  # a field's first slash
+        cut = np.zeros(len(text) + 1, np.int8)
+        cut[slashes[first]] = 1
+        cut[spaces[ends[first]]] = -1
+        text = text[np.cumsum(cut[:-1], dtype=np.int8) == 0]
+    return _numbers(text, np.int64)
 
 
 def _fans(indices: np.ndarray, sizes: np.ndarray) -> np.ndarray:

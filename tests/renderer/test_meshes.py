@@ -51,7 +51,9 @@ def test_the_fast_reader_reads_what_the_line_reader_reads(name):
 @pytest.mark.parametrize("text", ["v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3 4\nf -1 -2 -3\n",
                                   "v 0 0 0\r\nv 1 0 0\r\n\r\nv 0 1 0\r\nvn 0 0 1\r\nf 1//1 2//1 3//1\r\n",
                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nv 1 1 0\nf 2 4 -2\nf 4/1 3/1 1/1 2/1",
-                                  "  # an indented comment\no part\nv 0 0 0\nv 1 0 0\nv 0 1 0\ns off\nf 1 2 3\n"])
+                                  "  # an indented comment\no part\nv 0 0 0\nv 1 0 0\nv 0 1 0\ns off\nf 1 2 3\n",
+                                  "mtllib a.mtl\r\no Cube\r\nv 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\nvt 0 0\r\n"
+                                  "vn 0 0 1\r\nusemtl a\r\ns 1\r\nf 1/1/1 2/1/1 3/1/1 4/1/1\r\nf 4/1/1 3/1/1 -3/1/1\r\n"])
 def test_the_fast_reader_reads_polygons_negative_indices_and_crlf_as_the_line_reader(text):
     fast = _parse_simple(text)
     assert fast is not None

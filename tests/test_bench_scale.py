@@ -41,3 +41,9 @@ def test_a_small_run_end_to_end(tmp_path, capsys):
     assert mesh["triangles"] == 800 and mesh["later_ms_zfail_gpu"] > 0 and mesh["rss_gb_cpu"] > 0.05
     assert results["targets"]["train_s_at_10000"]["met"] is None
     assert "targets:" in capsys.readouterr().out
+
+
+def test_either_half_can_be_left_out(capsys):
+    assert main(["bench", "scale", "--frames", "none", "--triangles", "none"]) == 0
+    out = capsys.readouterr().out
+    assert "train_s_at_10000: - (bound 600) not run" in out and "mesh_first_frame_s_at_1000000: - (bound 5) not run" in out

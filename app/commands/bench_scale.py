@@ -32,9 +32,11 @@ def register_bench(benches) -> None:
     scale = benches.add_parser("scale", help="time and peak memory against the traversal's frames and the mesh's "
                                              "triangles, with a log-log plot")
     scale.add_argument("--frames", type=_sizes, default=FRAME_SIZES, metavar="N,N,...",
-                       help=f"map (and query) frames of the synthetic traversals (default {_listed(FRAME_SIZES)})")
+                       help=f"map (and query) frames of the synthetic traversals (default {_listed(FRAME_SIZES)}; "
+                            "none: meshes only)")
     scale.add_argument("--triangles", type=_sizes, default=TRIANGLE_SIZES, metavar="T,T,...",
-                       help=f"triangles of the generated torus meshes (default {_listed(TRIANGLE_SIZES)})")
+                       help=f"triangles of the generated torus meshes (default {_listed(TRIANGLE_SIZES)}; "
+                            "none: traversals only)")
     scale.add_argument("--json", type=arguments.writable_file, metavar="PATH", help="also write the results as JSON")
     scale.add_argument("--plot", type=arguments.writable_file, metavar="PNG", help="write the log-log plot")
     scale.add_argument("--work", metavar="DIR", help="keep the datasets and models here (default: a temporary folder)")
@@ -42,6 +44,8 @@ def register_bench(benches) -> None:
 
 
 def _sizes(text: str) -> tuple[int, ...]:
+    if text == "none":  # only the other half of the bench
+        return ()
     values = tuple(arguments.positive_int(part) for part in text.split(",") if part)
     if not values:
         raise argparse.ArgumentTypeError("give at least one size")

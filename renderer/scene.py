@@ -180,7 +180,8 @@ class Scene:
         spec = TORI[index]
         angle = spec.orbit_phase + spec.orbit_speed * t
         centre = [spec.orbit_radius * np.cos(angle), spec.height, spec.orbit_radius * np.sin(angle)]
-        return translation(centre) @ rotation(spec.spin_axis, spec.spin_speed * t) @ np.diag([*[self._scales[index]] * 3, 1.0])
+        scale = self._scales[index]
+        return translation(centre) @ rotation(spec.spin_axis, spec.spin_speed * t) @ np.diag([scale, scale, scale, 1.0])
 
     def at(self, t: float, light=None) -> SceneState:
         light = DEFAULT_LIGHT if light is None else np.asarray(light, dtype=np.float64)

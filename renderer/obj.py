@@ -76,6 +76,8 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     names the line of a mistake. (A million triangles: 0.9 s here, against 3.5 s for a
     Python loop over the lines and 13.5 s for the line reader.)"""
     raw = text.encode() + b"\n"
+    if _other_line_breaks(raw):
+        return None
     data = np.frombuffer(raw, np.uint8)
     space = _spaces(data)
     newlines = np.flatnonzero(data == 10)
@@ -107,6 +109,17 @@ def _parse_simple(text: str) -> tuple[np.ndarray, np.ndarray] | None:
     if np.any(indices < 0) or np.any(indices >= defined):
         return None
     return positions.reshape(-1, 3), _fans(indices, face_sizes)
+
+
+def _other_line_breaks(raw: bytes) -> bool:
+    r"""Whether the text ends a line anywhere but at "\n": the line reader cuts lines with
+    ``str.splitlines``, which also cuts at a lone "\r", "\v", "\f", "\x1c"-"\x1e" and at
+    U+0085, U+2028 and U+2029. (Byte searches: 0.03 s for 37 MB.)"""
+    if any(code in raw for code in (b"\x0b", b"\x0c", b"\x1c", b"\x1d", b"\x1e")):
+        return True
+    if b"\r" in raw and raw.count(b"\r") != raw.count(b"\r\n"):
+        return True
+    return not raw.isascii() and any(brk.encode() in raw for brk in ("\x85", "\u2028", "\u2029"))
 
 
 def _spaces(data: np.ndarray) -> np.ndarray:

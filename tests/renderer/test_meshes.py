@@ -68,9 +68,30 @@ def test_the_fast_reader_reads_polygons_negative_indices_and_crlf_as_the_line_re
                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", "v 0 0\nf 1 1 1\n",
                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3.5\n", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n",
                                   "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 a/1\n", " v 0 0 0\n",
-                                  "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "v 0 0 x\n", "bogus 1\n"])
+                                  "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "v 0 0 x\n", "bogus 1\n",
+                                  "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r", "v 0 0 0\nv 1 0\x0b0\nv 0 1 0\nf 1 2 3\n"])
 def test_anything_else_goes_to_the_line_reader(text):
     assert _parse_simple(text) is None
+
+
+def test_whatever_the_fast_reader_takes_the_line_reader_reads_alike():
+    """Small files with random insertions (seeded): where the fast reader gives an answer, the
+    line reader gives the same one, and does not refuse the file (line breaks, slashes, signs...)."""
+    base = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf 2 4 3\nf -1 -2 -3 -4\n# café\n"
+    pieces = ["v", "f", "vt", "#", " ", "\t", "\r", "\n", "\r\n", "/", "//", "-", "+", "1", "0", "1e400", "nan", "-1", "3.5",
+              "x", "o", "s", "1/2/3", "f 1 2 3 4", "v 1 2 3", "v 1 2 3 4", "\n  #c\n", "\x0b", "\x0c", "\u2028", "\x85", "é"]
+    rng, read_fast = np.random.default_rng(0), 0
+    for _ in range(400):
+        text = base
+        for _ in range(rng.integers(1, 5)):
+            at = int(rng.integers(0, len(text) + 1))
+            text = text[:at] + pieces[rng.integers(len(pieces))] + text[at:]
+        fast = _parse_simple(text)
+        if fast is not None:
+            read_fast += 1
+            slow = _parse_lines(text, "x")  # raises if the line reader refuses what the fast one took
+            assert np.array_equal(fast[0], slow[0]) and np.array_equal(fast[1], slow[1]), repr(text)
+    assert read_fast > 20
 
 
 def test_duplicate_positions_are_welded_and_collapsed_faces_dropped():

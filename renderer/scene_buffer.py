@@ -40,6 +40,7 @@ class SceneBuffer:
         self._kept: list = []  # the shapes themselves: while kept, their ids stay unique
         self._ranges: dict[int, tuple[int, int]] = {}  # id of a shape -> (first index, count)
         self.bases: dict[int, int] = {}  # id of a shape -> its first vertex in the buffer
+        self.uploads = 0  # how many times the shapes were written: what is built over them follows it
         self.array: moderngl.VertexArray | None = None
 
     def draws(self, state: SceneState) -> list[SceneDraw]:
@@ -49,6 +50,7 @@ class SceneBuffer:
         if key != self._key:
             self._upload(list({id(shape): shape for shape in shapes}.values()))
             self._key, self._kept = key, shapes
+            self.uploads += 1
         draws = [SceneDraw(*self._ranges[id(o.shape)], np.asarray(o.model, np.float32).T.tobytes(), (*o.color, 0.0))
                  for o in state.occluders]
         return draws + [SceneDraw(*self._ranges[id(state.room)], IDENTITY, ROOM_COLOR)]

@@ -153,10 +153,9 @@ class CpuVolumes:
 
 
 class AdjacencyIndex(NamedTuple):
-    """The casters' ``TRIANGLES_ADJACENCY`` index over the scene buffer, for the shapes it was made from."""
+    """The casters' ``TRIANGLES_ADJACENCY`` index over the scene buffer, for one upload of its shapes."""
 
-    key: tuple  # (id of the shape, its first vertex in the scene buffer) a caster
-    kept: list  # the shapes themselves: while kept, their ids stay unique
+    upload: int  # the scene buffer's ``uploads`` it was made for
     buffer: moderngl.Buffer
     ranges: dict[int, DrawRange]  # id of a shape -> its part of the index
 
@@ -165,7 +164,7 @@ class GpuVolumes:
     """Volumes extruded by a geometry shader from the scene's own vertices: no CPU work a frame.
 
     The adjacency index depends on the shapes' topology only, so it is made once for each
-    distinct shape and kept while the scene's shapes stay the same; a frame sends each
+    distinct shape and kept until the scene buffer uploads other shapes; a frame sends each
     caster's model matrix.
     """
 
@@ -190,20 +189,18 @@ class GpuVolumes:
 
     def bind(self, state: SceneState, scene_draws: list[SceneDraw]) -> None:
         """Make the vertex array over the scene's buffer (uploaded already) and the adjacency index."""
-        bases = self.scene_buffer.bases
-        key = tuple((id(o.shape), bases[id(o.shape)]) for o in state.occluders)
-        if self._adjacency is None or self._adjacency.key != key:
+        upload = self.scene_buffer.uploads
+        if self._adjacency is None or self._adjacency.upload != upload:
             if self._adjacency is not None:
                 self._adjacency.buffer.release()
             shapes = {id(o.shape): o for o in state.occluders}  # each shape once
             indices, ranges, first = [], {}, 0
             for shape_id, occluder in shapes.items():
-                index = adjacency_indices(occluder.shape.triangles, occluder.connectivity).reshape(-1) + bases[shape_id]
-                indices.append(index.astype(np.uint32))
+                index = adjacency_indices(occluder.shape.triangles, occluder.connectivity).reshape(-1)
+                indices.append((index + self.scene_buffer.bases[shape_id]).astype(np.uint32))
                 ranges[shape_id] = DrawRange(first, len(index))
                 first += len(index)
-            buffer = self.ctx.buffer(np.concatenate(indices))
-            self._adjacency = AdjacencyIndex(key, [o.shape for o in state.occluders], buffer, ranges)
+            self._adjacency = AdjacencyIndex(upload, self.ctx.buffer(np.concatenate(indices)), ranges)
         self._models = [draw.model for draw in scene_draws[:len(state.occluders)]]
         self._array = self.pool.view("scene", self.program, POSITION_ONLY, ("in_position",), index=self._adjacency.buffer)
 

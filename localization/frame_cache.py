@@ -17,7 +17,7 @@ import numpy as np
 from visilab.files import digest_file
 
 from .features import FeatureExtractor
-from .gist import IMAGE_SIZE
+from .gist import DESCRIPTOR_SIZE, IMAGE_SIZE
 from .synthetic.cache import ensure_cached
 
 FORMAT = 2  # 2: descriptors that are whole numbers in 0..255 stored as bytes
@@ -55,7 +55,7 @@ def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, 
         stacked = np.concatenate(kept) if kept else np.empty((0, extractor.dimension), np.uint8)
         np.savez(into / FILE, names=np.array(frames.names, dtype=str), counts=counts,
                  descriptors=stacked, skipped=np.array(frames.skipped, dtype=str),
-                 gist=frames.gist if frames.gist is not None else np.empty((0, 512), np.float32))
+                 gist=frames.gist if frames.gist is not None else np.empty((0, DESCRIPTOR_SIZE), np.float32))
 
     entry = ensure_cached(f"frames-{hashlib.blake2b(repr(sorted(key.items())).encode(), digest_size=12).hexdigest()}",
                           build, key)

@@ -25,7 +25,7 @@ from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
 from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
 from .features import DEFAULT_MAX_FEATURES, FeatureExtractor, compact_descriptors
-from .gist import IMAGE_SIZE, gist_descriptors, grey_of
+from .gist import DESCRIPTOR_SIZE, IMAGE_SIZE, gist_descriptors, grey_of
 from .methods import METHOD_LABELS, METHODS  # noqa: F401 (named here too)
 from .vocabulary import learn_vocabulary, presence_matrix
 
@@ -156,7 +156,7 @@ def extract_frames(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_
     if with_gist:
         if smalls:
             gists.append(gist_descriptors(smalls))
-        gist = np.concatenate(gists).astype(np.float32) if gists else np.empty((0, 512), np.float32)
+        gist = np.concatenate(gists).astype(np.float32) if gists else np.empty((0, DESCRIPTOR_SIZE), np.float32)
     return Frames(kept_names, descs, gist, skipped)
 
 
@@ -204,7 +204,7 @@ def frame_chunks(paths, extractor: FeatureExtractor, with_gist: bool, *, skip_ba
 def join_frames(chunks: list[Frames], with_gist: bool) -> Frames:
     gists = [c.gist for c in chunks if c.gist is not None]
     return Frames([n for c in chunks for n in c.names], [d for c in chunks for d in c.descriptors],
-                  (np.concatenate(gists) if gists else np.empty((0, 512), np.float32)) if with_gist else None,
+                  (np.concatenate(gists) if gists else np.empty((0, DESCRIPTOR_SIZE), np.float32)) if with_gist else None,
                   [s for c in chunks for s in c.skipped])
 
 

@@ -62,21 +62,6 @@ def route_polyline(layout: Layout, corner_radius: float = 0.6) -> np.ndarray:
     return _round_corners(points[keep], corner_radius) if corner_radius > 0 else points[keep]
 
 
-def sample_route(polyline: np.ndarray, frames: int, phase: float = 0.0) -> tuple[np.ndarray, np.ndarray, float]:
-    """Sample ``frames`` points evenly along ``polyline``.
-
-    ``phase`` in [0, 1) shifts every sample by that fraction of the step, so a second
-    traversal falls between the first one's frames. Returns the points (N, 2), unit
-    tangents (N, 2) and the step in metres.
-    """
-    if frames < 2:
-        raise ValueError(f"a traversal needs at least 2 frames, got {frames}")
-    total = float(np.hypot(*np.diff(polyline, axis=0).T).sum())
-    step = total / (frames - 1 + phase)
-    points, tangents = points_along(polyline, np.minimum((np.arange(frames) + phase) * step, total))
-    return points, tangents, float(step)
-
-
 def points_along(polyline: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Points (N, 2) and unit tangents (N, 2) of ``polyline`` at arc lengths ``s`` (N,)."""
     seg = np.diff(polyline, axis=0)

@@ -5,7 +5,7 @@ import pytest
 from visilab.localization.synthetic import LibraryParams, SynthConfig, build_layout, build_scenes, route_polyline
 from visilab.localization.synthetic.layout import FIXED_PROPS, MOVABLE_MARKS, move_props
 from visilab.localization.synthetic.motion import EVEN, KINDS, MotionParams
-from visilab.localization.synthetic.route import CameraParams, sample_route, traversal_poses
+from visilab.localization.synthetic.route import CameraParams, points_along, route_length, traversal_poses
 
 
 def layout_for(seed=0, **params):
@@ -79,7 +79,8 @@ def test_is_free_rejects_shelves_walls_and_props():
 
 def test_route_visits_every_aisle_and_loops_back_to_aisle_0():
     layout = layout_for(0)
-    points, tangents, step = sample_route(route_polyline(layout), 800)
+    step = route_length(layout) / 799  # 800 frames evenly along the route
+    points, tangents = points_along(route_polyline(layout), np.arange(800) * step)
     for a in range(layout.params.aisles):
         assert (np.abs(points[:, 0] - layout.aisle_centre_x(a)) < 0.01).sum() > 50
     # The last stretch drives aisle 0 again in the same direction as the first.

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from visilab.renderer.transforms import transform_points
+
 
 @dataclass(frozen=True)
 class Mesh:
@@ -120,9 +122,8 @@ def uv_sphere(radius: float, segments: int = 12) -> Mesh:
 
 def transformed(mesh: Mesh, model: np.ndarray) -> Mesh:
     """``mesh`` moved by the 4x4 ``model`` matrix (column vectors: p' = M @ p)."""
-    linear = model[:3, :3]
-    positions = mesh.positions @ linear.T + model[:3, 3]
-    normals = mesh.normals @ np.linalg.inv(linear)  # inverse transpose, applied to row vectors
+    positions = transform_points(model, mesh.positions)
+    normals = mesh.normals @ np.linalg.inv(model[:3, :3])  # inverse transpose, applied to row vectors
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     return Mesh(positions, normals, mesh.triangles)
 

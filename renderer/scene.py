@@ -13,7 +13,7 @@ import numpy as np
 from visilab.renderer.connectivity import Connectivity, build_connectivity, close_two_sided
 from visilab.renderer.mesh import Mesh, box, torus, transformed
 from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, build_shadow_volume
-from visilab.renderer.transforms import rotation, translation
+from visilab.renderer.transforms import rotation, transform_points, translation
 
 ROOM_LOWER = np.array([-9.0, 0.0, -9.0])
 ROOM_UPPER = np.array([9.0, 9.0, 9.0])
@@ -73,15 +73,14 @@ class Occluder:
 
     def to_world(self, points: np.ndarray) -> np.ndarray:
         """Object-space ``points`` (N, 3) in the world."""
-        return points @ self.model[:3, :3].T + self.model[:3, 3]
+        return transform_points(self.model, points)
 
     def shadow_volume(self, light: np.ndarray, caps: bool = True) -> ShadowVolume:
         """The volume the caster casts from ``light``, in world space.
 
         Built in the caster's own frame, where its face planes are made once for every
         frame (``Mesh.planes``), and then moved: a million triangles in a third of the time."""
-        inverse = np.linalg.inv(self.model)
-        local_light = inverse[:3, :3] @ np.asarray(light, np.float64) + inverse[:3, 3]
+        local_light = transform_points(np.linalg.inv(self.model), light)
         scale = np.cbrt(np.linalg.det(self.model[:3, :3]))  # the offset is in world metres
         volume = build_shadow_volume(self.shape.positions, self.shape.triangles, self.connectivity, local_light,
                                      caps=caps, offset=NEAR_CAP_OFFSET / scale, planes=self.shape.planes)
@@ -212,8 +211,7 @@ class Scene:
         shape = self._shapes[index]
         picks = np.linspace(0, len(shape.positions) // (2 if self.health.two_sided else 1) - 1, count).astype(int)
         local = shape.positions[picks] - 0.02 * shape.normals[picks]  # the shape fits the unit sphere
-        model = self.model_matrix(index, t)
-        return local @ model[:3, :3].T + model[:3, 3]
+        return transform_points(self.model_matrix(index, t), local)
 
 
 def inside_room(point, margin: float = 0.0) -> bool:

@@ -31,6 +31,11 @@ def rotation(axis, angle: float) -> np.ndarray:
     return matrix
 
 
+def transform_points(model: np.ndarray, points) -> np.ndarray:
+    """``points`` (..., 3) moved by the affine 4x4 ``model`` (p' = M @ [p, 1])."""
+    return np.asarray(points, dtype=np.float64) @ model[:3, :3].T + model[:3, 3]
+
+
 def translation(offset) -> np.ndarray:
     matrix = np.eye(4)
     matrix[:3, 3] = offset

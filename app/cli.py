@@ -11,9 +11,9 @@ import re
 import sys
 import warnings
 
-from visilab.app.commands import COMMAND_MODULES
-from visilab.app.errors import CliError
-from visilab.renderer.context import ContextError
+from ..renderer.context import ContextError
+from .commands import COMMAND_MODULES
+from .errors import CliError
 
 USAGE_ERROR = 2
 DESCRIPTION = ("visilab: study stencil shadow volumes and FAB-MAP / FAB-MAP* localisation. "

@@ -18,20 +18,21 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
-from visilab.app.capture import picture_path
-from visilab.app.describe import describe_window
-from visilab.app.errors import CliError
-from visilab.app.help_text import LESSON_HELP
-from visilab.app.lesson_state import apply_localize, apply_render, current_lesson
-from visilab.app.lessons import Lesson, LessonError, load_lesson, save_lesson
-from visilab.app.live_scale import LiveScale
-from visilab.app.localize_lab import LocalizeLab
-from visilab.app.localize_panel import LocalizePanel
-from visilab.app.render_lab import RenderLab
-from visilab.app.render_panel import RenderPanel
-from visilab.app.widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded, with_help
 from visilab.files import IMAGE_SUFFIXES, write_bytes
-from visilab.renderer.context import create_context, set_shared_context
+
+from ..renderer.context import create_context, set_shared_context
+from .capture import picture_path
+from .describe import describe_window
+from .errors import CliError
+from .help_text import LESSON_HELP
+from .lesson_state import apply_localize, apply_render, current_lesson
+from .lessons import Lesson, LessonError, load_lesson, save_lesson
+from .live_scale import LiveScale
+from .localize_lab import LocalizeLab
+from .localize_panel import LocalizePanel
+from .render_lab import RenderLab
+from .render_panel import RenderPanel
+from .widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded, with_help
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
 ERROR_COLOUR = (255, 90, 90)
@@ -310,7 +311,7 @@ class StudyApp:
 
     def save_screenshot(self, path: str) -> None:
         """Save what the window shows, and beside it a JSON of what was on screen where."""
-        from visilab.app.capture import capture_window
+        from .capture import capture_window
 
         capture_window(path)
         # first_frame_at is wall-clock time, for a launcher timing the whole start-up

@@ -6,7 +6,7 @@ import os
 import shutil
 import subprocess
 
-from visilab.app.errors import CliError
+from .errors import CliError
 
 
 @contextlib.contextmanager

@@ -9,10 +9,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from visilab.app.lessons import Lesson, LocalizeState, RenderState
-from visilab.app.localize_lab import LocalizeLab
-from visilab.app.render_lab import Orbit, RenderLab
-from visilab.renderer.camera import Camera
+from ..renderer.camera import Camera
+from .lessons import Lesson, LocalizeState, RenderState
+from .localize_lab import LocalizeLab
+from .render_lab import Orbit, RenderLab
 
 
 def apply_render(lab: RenderLab, state: RenderState) -> None:

@@ -21,11 +21,12 @@ import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from visilab import assets
 from visilab.files import write_bytes
-from visilab.renderer.camera import PRESETS
-from visilab.renderer.obj import SHIPPED_MESHES
-from visilab.renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, RenderOptions
+
+from .. import assets
+from ..renderer.camera import PRESETS
+from ..renderer.obj import SHIPPED_MESHES
+from ..renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, RenderOptions
 
 FORMAT = "visilab-lesson"
 VERSION = 1

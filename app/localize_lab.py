@@ -15,13 +15,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from visilab.localization.distinct import consecutive_distances, select_distinct
-from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
-from visilab.localization.match_plot import MatchPanel, match_panel
-from visilab.localization.methods import METHOD_LABELS, METHODS
+from ..localization.distinct import consecutive_distances, select_distinct
+from ..localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
+from ..localization.match_plot import MatchPanel, match_panel
+from ..localization.methods import METHOD_LABELS, METHODS
 
 if TYPE_CHECKING:
-    from visilab.localization.study import Study
+    from ..localization.study import Study
 
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
 MAX_PLAY_RATE = 30.0
@@ -143,8 +143,8 @@ class LocalizeLab:
         """The worker's part of :meth:`load`; None when the built-in library must be rendered first
         (GL work: it is handed to the GUI's thread). The localisation stack is imported here, in
         the background, so that the window's first frame does not wait for it."""
-        from visilab.localization.study import ensure_default_study, ensure_folder_study
-        from visilab.localization.synthetic.cache import default_dataset_key, default_dataset_path, is_complete
+        from ..localization.study import ensure_default_study, ensure_folder_study
+        from ..localization.synthetic.cache import default_dataset_key, default_dataset_path, is_complete
 
         if folder is not None:
             return ensure_folder_study(folder, self._report)
@@ -156,8 +156,8 @@ class LocalizeLab:
 
     def retrain(self) -> None:
         """Train FAB-MAP* again with the slider's theta_GIST (FAB-MAP does not use it: it is kept)."""
-        from visilab.localization.study import DEFAULT_TRAINING, build_study
-        from visilab.localization.synthetic.cache import default_dataset_path
+        from ..localization.study import DEFAULT_TRAINING, build_study
+        from ..localization.synthetic.cache import default_dataset_path
 
         if self.busy or not self.ready:
             return
@@ -174,8 +174,8 @@ class LocalizeLab:
             work(pump)
 
     def _render_default_library(self, pump) -> None:
-        from visilab.localization.study import ensure_default_study
-        from visilab.localization.synthetic.cache import ensure_default_dataset
+        from ..localization.study import ensure_default_study
+        from ..localization.synthetic.cache import ensure_default_dataset
 
         def progress(done, total):
             self._report("rendering the built-in library", done, total)
@@ -298,10 +298,10 @@ class LocalizeLab:
     def explain(self) -> tuple[object, np.ndarray]:
         """Why the method chose its place for the current query: the words that moved the decision most
         (``visilab explain``), and the picture of both images with their words, as (H, W, 3) uint8."""
-        from visilab.localization.dataset import read_image
-        from visilab.localization.explain import explain_image, image_words
-        from visilab.localization.explain_plot import explanation_figure
-        from visilab.localization.figures import figure_rgb
+        from ..localization.dataset import read_image
+        from ..localization.explain import explain_image, image_words
+        from ..localization.explain_plot import explanation_figure
+        from ..localization.figures import figure_rgb
 
         localizer = self.view.results.localizer
         query_path = self.study.queries.path(self.index)
@@ -315,8 +315,8 @@ class LocalizeLab:
     def tree_picture(self, count: int = 12) -> np.ndarray:
         """The chosen method's Chow-Liu tree, its ``count`` strongest edges with a patch of each word
         (``visilab tree``), as (H, W, 3) uint8."""
-        from visilab.localization.figures import figure_rgb
-        from visilab.localization.tree_plot import strongest_edges, tree_figure, word_patches
+        from ..localization.figures import figure_rgb
+        from ..localization.tree_plot import strongest_edges, tree_figure, word_patches
 
         localizer = self.view.results.localizer
         edges = strongest_edges(localizer, count)

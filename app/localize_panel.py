@@ -11,15 +11,16 @@ import dearpygui.dearpygui as dpg
 import numpy as np
 
 from visilab import colours
-from visilab.app.capture import Recorder, picture_path
-from visilab.app.help_text import LOCALIZE_HELP
-from visilab.app.localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
-from visilab.app.shared_texture import SharedTexture
-from visilab.app.widgets import on, rgba_float, with_help
 from visilab.colours import rgba
 from visilab.files import write_image
-from visilab.localization.dataset import read_image
-from visilab.localization.methods import METHOD_LABELS, METHODS
+
+from ..localization.dataset import read_image
+from ..localization.methods import METHOD_LABELS, METHODS
+from .capture import Recorder, picture_path
+from .help_text import LOCALIZE_HELP
+from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
+from .shared_texture import SharedTexture
+from .widgets import on, rgba_float, with_help
 
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
 # The match plot's series: (marker, size, fill, outline)

@@ -11,14 +11,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from visilab.renderer.annotate import compose, depth_image, draw_info, stencil_image
-from visilab.renderer.camera import Camera, preset_camera
-from visilab.renderer.compare import compose_comparison, split, technique_label
-from visilab.renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
-from visilab.renderer.options import Overlay, Technique
-from visilab.renderer.passes import TECHNIQUES, Pass
-from visilab.renderer.scene import DEFAULT_LIGHT, Scene
-from visilab.renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from ..renderer.annotate import compose, depth_image, draw_info, stencil_image
+from ..renderer.camera import Camera, preset_camera
+from ..renderer.compare import compose_comparison, split, technique_label
+from ..renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
+from ..renderer.options import Overlay, Technique
+from ..renderer.passes import TECHNIQUES, Pass
+from ..renderer.scene import DEFAULT_LIGHT, Scene
+from ..renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
 PASS_BUFFERS = ("colour", "depth", "stencil")
@@ -162,7 +162,7 @@ class RenderLab:
 
     def _render_pass(self, ctx) -> np.ndarray:
         """The frame as it stood after pass ``pass_index``: its colour, depth or stencil (the heat map)."""
-        from visilab.renderer.steps import render_steps
+        from ..renderer.steps import render_steps
 
         self.disagreement = None
         renderer = self._renderer_of(self.size, ctx)
@@ -221,7 +221,7 @@ class RenderLab:
 
     def probe(self, x: int, y: int) -> str:
         """What the eye ray through pixel (x, y) of the last frame crosses, counted on the CPU (``visilab probe``)."""
-        from visilab.renderer.probe import VolumeProbe, describe
+        from ..renderer.probe import VolumeProbe, describe
 
         if self.last_frame is None:
             raise ValueError("no frame yet to probe")

@@ -8,15 +8,16 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
-from visilab.app.capture import Recorder, picture_path
-from visilab.app.help_text import RENDER_HELP
-from visilab.app.live_scale import LiveScale, scaled
-from visilab.app.render_lab import PASS_BUFFERS, RenderLab
-from visilab.app.shared_texture import SharedTexture
-from visilab.app.widgets import TOOLTIP_DELAY, on, with_help
 from visilab.files import write_image
-from visilab.renderer.obj import SHIPPED_MESHES
-from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
+
+from ..renderer.obj import SHIPPED_MESHES
+from ..renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
+from .capture import Recorder, picture_path
+from .help_text import RENDER_HELP
+from .live_scale import LiveScale, scaled
+from .render_lab import PASS_BUFFERS, RenderLab
+from .shared_texture import SharedTexture
+from .widgets import TOOLTIP_DELAY, on, with_help
 
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
 OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes", Overlay.STENCIL: "stencil counts",

@@ -15,7 +15,7 @@ import dearpygui.dearpygui as dpg
 import moderngl
 import numpy as np
 
-from visilab.app.widgets import rgba_float
+from .widgets import rgba_float
 
 _markers = itertools.count(1)
 

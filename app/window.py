@@ -12,15 +12,16 @@ import glfw
 import moderngl
 import numpy as np
 
-from visilab import assets
-from visilab.app.capture import Recorder, picture_path
-from visilab.app.errors import CliError
-from visilab.app.render_lab import RenderLab
 from visilab.files import write_image
-from visilab.renderer.annotate import compose, draw_info, line_height
-from visilab.renderer.context import create_context, set_shared_context
-from visilab.renderer.gl_stencil import read_screen
-from visilab.renderer.options import TECHNIQUES, Overlay
+
+from .. import assets
+from ..renderer.annotate import compose, draw_info, line_height
+from ..renderer.context import create_context, set_shared_context
+from ..renderer.gl_stencil import read_screen
+from ..renderer.options import TECHNIQUES, Overlay
+from .capture import Recorder, picture_path
+from .errors import CliError
+from .render_lab import RenderLab
 
 KEYS = (
     ("T", "technique"), ("C", "caps"), ("S", "silhouettes"), ("V", "volumes"), ("H", "stencil heat map"),

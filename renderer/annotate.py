@@ -10,7 +10,7 @@ import functools
 import cv2
 import numpy as np
 
-from visilab.renderer import cube_faces
+from . import cube_faces
 
 # Stencil counts wrap: 255 is -1, 254 is -2 (z-pass with the eye inside a volume).
 HEAT_LEVELS = ((-2, "<=-2"), (-1, "-1"), (1, "1"), (2, "2"), (3, "3"), (4, "4+"))

@@ -12,16 +12,16 @@ import moderngl
 import numpy as np
 from tqdm import tqdm
 
-from visilab.renderer import gl_stencil
-from visilab.renderer.camera import Camera, preset_camera
-from visilab.renderer.connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
-from visilab.renderer.mesh import torus
-from visilab.renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, RenderOptions, Technique, VolumeBuilder
-from visilab.renderer.passes import Cull, DepthFunc, Draws, Pass
-from visilab.renderer.scene import Scene, SceneState
-from visilab.renderer.shadow_renderer import BACKGROUND, ShadowRenderer
-from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET
-from visilab.renderer.techniques import UNSEEN, FrameWork, build_volumes, choose_methods, volume_scissors
+from . import gl_stencil
+from .camera import Camera, preset_camera
+from .connectivity import PairwiseTimeout, build_connectivity, build_connectivity_pairwise
+from .mesh import torus
+from .options import TECHNIQUES, VOLUME_TECHNIQUES, RenderOptions, Technique, VolumeBuilder
+from .passes import Cull, DepthFunc, Draws, Pass
+from .scene import Scene, SceneState
+from .shadow_renderer import BACKGROUND, ShadowRenderer
+from .shadow_volume import NEAR_CAP_OFFSET
+from .techniques import UNSEEN, FrameWork, build_volumes, choose_methods, volume_scissors
 
 CONNECTIVITY_PRECISIONS = (23, 71, 224, 708)  # 1,058 to 1,002,528 triangles
 PAIRWISE_LIMIT_S = 10.0

@@ -5,8 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from visilab.renderer.scene import Scene, SceneState, inside_room
-from visilab.renderer.transforms import look_at, perspective
+from .scene import Scene, SceneState, inside_room
+from .transforms import look_at, perspective
 
 PRESETS = ("overview", "inside")
 
@@ -42,7 +42,7 @@ def preset_camera(name: str, scene: Scene, state: SceneState) -> Camera:
     if name == "overview":
         return Camera(eye=(6.2, 6.0, 6.8), target=(0.0, 2.0, 0.0))
     if name == "inside":
-        from visilab.renderer.raycast import shadowed
+        from .raycast import shadowed
 
         light = state.light
         green = state.occluders[1]

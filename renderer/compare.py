@@ -10,9 +10,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from visilab.renderer.annotate import compose, draw_info
-from visilab.renderer.options import VOLUME_TECHNIQUES, RenderOptions, Technique
-from visilab.renderer.shadow_renderer import Frame, ShadowRenderer
+from .annotate import compose, draw_info
+from .options import VOLUME_TECHNIQUES, RenderOptions, Technique
+from .shadow_renderer import Frame, ShadowRenderer
 
 DISAGREE_RGB = (255, 0, 255)
 

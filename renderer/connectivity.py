@@ -118,7 +118,7 @@ def close_two_sided(mesh, connectivity: Connectivity):
     every dangling edge is a silhouette edge, as the thesis treats them, and an open
     surface shadows from either side. Returns ``(Mesh, Connectivity)``.
     """
-    from visilab.renderer.mesh import Mesh
+    from .mesh import Mesh
 
     count, faces = len(mesh.positions), len(mesh.triangles)
     triangles = np.concatenate([mesh.triangles, mesh.triangles[:, [0, 2, 1]] + count])

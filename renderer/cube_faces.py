@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from visilab.renderer.transforms import look_at, perspective
+from .transforms import look_at, perspective
 
 # Face order, direction the face looks along, its up vector (any fixed choice works:
 # the lookup uses the very same matrices), and its tile (column, row) in the atlas.

@@ -7,7 +7,8 @@ import zipfile
 import numpy as np
 
 from visilab.files import write_bytes
-from visilab.renderer.shadow_renderer import Frame
+
+from .shadow_renderer import Frame
 
 DUMP_FIELDS = ("color", "depth", "stencil", "shadow", "view", "proj", "light", "occluders", "technique", "caps")
 

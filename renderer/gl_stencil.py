@@ -14,7 +14,7 @@ import moderngl
 import numpy as np
 from OpenGL.raw.GL.VERSION import GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2
 
-from visilab.renderer.passes import Pass
+from .passes import Pass
 
 # PyOpenGL's raw entry points of the GL versions this module needs, as one namespace:
 # importing OpenGL.GL wraps every extension first, 0.3 s of every command's start

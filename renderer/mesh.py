@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from visilab.renderer.transforms import transform_points
+from .transforms import transform_points
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from visilab.renderer.mesh import Mesh
+from .mesh import Mesh
 
 IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
            "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
@@ -33,7 +33,7 @@ SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made b
 
 def shipped_mesh_path(name: str):
     """Path of one of the lab's own meshes (for a GUI's mesh choice)."""
-    from visilab import assets
+    from .. import assets
 
     if name not in SHIPPED_MESHES:
         raise ValueError(f"unknown shipped mesh {name!r}: use {', '.join(SHIPPED_MESHES)}")

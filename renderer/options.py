@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import StrEnum
 
-from visilab.renderer import cube_faces
+from . import cube_faces
 
 
 class Choice(StrEnum):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 
-from visilab.renderer.options import COUNTING_METHODS, TECHNIQUES, VOLUME_TECHNIQUES, Choice, Overlay, Technique
+from .options import COUNTING_METHODS, TECHNIQUES, VOLUME_TECHNIQUES, Choice, Overlay, Technique
 
 __all__ = ["CUBE_FACES", "TECHNIQUES", "VOLUME_TECHNIQUES", "Cull", "DepthFunc", "Draws", "Pass", "Shading", "StencilFunc",
            "StencilOp", "StencilOps", "Target", "frame_passes", "shadow_map_passes", "volume_pass"]

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from visilab.renderer.camera import Camera
-from visilab.renderer.raycast import shadowed as ray_cast_shadowed
-from visilab.renderer.scene import SceneState
+from .camera import Camera
+from .raycast import shadowed as ray_cast_shadowed
+from .scene import SceneState
 
 STENCIL_VALUES = 256  # an 8-bit stencil counts with INCR_WRAP / DECR_WRAP
 

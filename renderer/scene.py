@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from visilab.renderer.connectivity import Connectivity, build_connectivity, close_two_sided
-from visilab.renderer.mesh import Mesh, box, torus, transformed
-from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, build_shadow_volume
-from visilab.renderer.transforms import rotation, transform_points, translation
+from .connectivity import Connectivity, build_connectivity, close_two_sided
+from .mesh import Mesh, box, torus, transformed
+from .shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, build_shadow_volume
+from .transforms import rotation, transform_points, translation
 
 ROOM_LOWER = np.array([-9.0, 0.0, -9.0])
 ROOM_UPPER = np.array([9.0, 9.0, 9.0])

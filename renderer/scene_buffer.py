@@ -12,8 +12,8 @@ from typing import NamedTuple
 import moderngl
 import numpy as np
 
-from visilab.renderer.buffers import BufferPool
-from visilab.renderer.scene import SceneState
+from .buffers import BufferPool
+from .scene import SceneState
 
 ROOM_COLOR = (0.78, 0.76, 0.72, 1.0)  # alpha 1: the room shows the checker
 LAYOUT = "3f 3f"  # position, normal

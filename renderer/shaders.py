@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import moderngl
 
-from visilab import assets
-from visilab.renderer import cube_faces
+from .. import assets
+from . import cube_faces
 
 
 def scene_program(ctx: moderngl.Context) -> moderngl.Program:

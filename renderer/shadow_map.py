@@ -14,8 +14,8 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from visilab import assets
-from visilab.renderer import cube_faces
+from .. import assets
+from . import cube_faces
 
 
 class ShadowMap:

@@ -18,17 +18,17 @@ from dataclasses import dataclass, field
 import moderngl
 import numpy as np
 
-from visilab.renderer import gl_stencil, shaders
-from visilab.renderer.buffers import BufferPool
-from visilab.renderer.camera import Camera
-from visilab.renderer.mesh import uv_sphere
-from visilab.renderer.options import Overlay, RenderOptions, Technique, gets_caps
-from visilab.renderer.passes import Draws, Pass, Target
-from visilab.renderer.scene import SceneState
-from visilab.renderer.scene_buffer import SceneBuffer
-from visilab.renderer.shadow_map import ShadowMap
-from visilab.renderer.shadow_volume import ShadowVolume
-from visilab.renderer.techniques import FrameWork, ShadowMapTechnique, VolumeTechnique, choose_methods, set_flat, volume_scissors
+from . import gl_stencil, shaders
+from .buffers import BufferPool
+from .camera import Camera
+from .mesh import uv_sphere
+from .options import Overlay, RenderOptions, Technique, gets_caps
+from .passes import Draws, Pass, Target
+from .scene import SceneState
+from .scene_buffer import SceneBuffer
+from .shadow_map import ShadowMap
+from .shadow_volume import ShadowVolume
+from .techniques import FrameWork, ShadowMapTechnique, VolumeTechnique, choose_methods, set_flat, volume_scissors
 
 __all__ = ["Frame", "FrameStats", "RenderOptions", "ShadowRenderer"]
 

@@ -10,8 +10,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from visilab.renderer.connectivity import Connectivity, half_edges
-from visilab.renderer.mesh import face_planes
+from .connectivity import Connectivity, half_edges
+from .mesh import face_planes
 
 # The near cap lies on the lit surface itself; nudging the volume this far (metres)
 # away from the light puts it just behind that surface, so z-fail's depth test on it

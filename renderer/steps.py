@@ -15,13 +15,14 @@ from pathlib import Path
 import numpy as np
 
 from visilab.files import write_bytes, write_png
-from visilab.renderer import cube_faces
-from visilab.renderer.annotate import depth_image, shadow_map_image, stencil_image
-from visilab.renderer.camera import Camera
-from visilab.renderer.options import RenderOptions
-from visilab.renderer.passes import Pass, Target
-from visilab.renderer.scene import SceneState
-from visilab.renderer.shadow_renderer import Frame, ShadowRenderer
+
+from . import cube_faces
+from .annotate import depth_image, shadow_map_image, stencil_image
+from .camera import Camera
+from .options import RenderOptions
+from .passes import Pass, Target
+from .scene import SceneState
+from .shadow_renderer import Frame, ShadowRenderer
 
 MANIFEST = "passes.json"
 

@@ -14,17 +14,17 @@ from typing import NamedTuple
 import moderngl
 import numpy as np
 
-from visilab.renderer import cube_faces, gl_stencil, shaders
-from visilab.renderer.buffers import BufferPool
-from visilab.renderer.camera import Camera
-from visilab.renderer.culling import near_clip_volume_planes, near_plane_corners, needs_zfail
-from visilab.renderer.options import Overlay, RenderOptions, Technique, VolumeBuilder, gets_caps
-from visilab.renderer.passes import Draws, Pass, Shading, frame_passes
-from visilab.renderer.scene import SceneState
-from visilab.renderer.scene_buffer import LAYOUT, POSITION_ONLY, SceneBuffer, SceneDraw, draw_scene
-from visilab.renderer.scissor import scissor_rect, swept_region_points
-from visilab.renderer.shadow_map import ShadowMap
-from visilab.renderer.shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices
+from . import cube_faces, gl_stencil, shaders
+from .buffers import BufferPool
+from .camera import Camera
+from .culling import near_clip_volume_planes, near_plane_corners, needs_zfail
+from .options import Overlay, RenderOptions, Technique, VolumeBuilder, gets_caps
+from .passes import Draws, Pass, Shading, frame_passes
+from .scene import SceneState
+from .scene_buffer import LAYOUT, POSITION_ONLY, SceneBuffer, SceneDraw, draw_scene
+from .scissor import scissor_rect, swept_region_points
+from .shadow_map import ShadowMap
+from .shadow_volume import NEAR_CAP_OFFSET, ShadowVolume, adjacency_indices
 
 VOLUME_FRONT = (1.0, 0.75, 0.2, 0.16)
 VOLUME_BACK = (0.25, 0.55, 1.0, 0.16)

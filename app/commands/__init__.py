@@ -1,4 +1,4 @@
 """Sub-commands of ``visilab``; each module has ``register(subparsers)``."""
-from visilab.app.commands import bench, dataset, explain, gui, lessons, localization, probe, render, tree, window
+from . import bench, dataset, explain, gui, lessons, localization, probe, render, tree, window
 
 COMMAND_MODULES = [render, probe, localization, explain, tree, dataset, bench, gui, lessons, window]

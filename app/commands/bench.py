@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import json
 
-from visilab.app.commands import arguments
-from visilab.app.commands.bench_localize import register_bench as register_localize_bench
-from visilab.app.commands.bench_scale import register_bench as register_scale_bench
+from . import arguments
+from .bench_localize import register_bench as register_localize_bench
+from .bench_scale import register_bench as register_scale_bench
 
 
 def register(commands) -> None:
@@ -35,8 +35,8 @@ def write_json(path, results: dict) -> None:
 
 
 def run_render(args) -> int:
-    from visilab.renderer import bench
-    from visilab.renderer.context import shared_context
+    from ...renderer import bench
+    from ...renderer.context import shared_context
 
     results = bench.run(shared_context(), args.size, args.frames)
     print(bench.table(results))
@@ -63,7 +63,7 @@ def run_gui(args) -> int:
     import contextlib
     import os
 
-    from visilab.app.headless import xvfb_display
+    from ..headless import xvfb_display
 
     display = contextlib.nullcontext(os.environ.get("DISPLAY")) if os.environ.get("DISPLAY") else \
         xvfb_display(screen="2000x1200x24")

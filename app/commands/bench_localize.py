@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from visilab.app.commands.arguments import positive_int, writable_file
+from .arguments import positive_int, writable_file
 
 DEFAULT_DATA = Path(__file__).resolve().parents[3] / "shared" / "data"
 
@@ -27,7 +27,7 @@ def register_bench(bench_subparsers) -> None:
 
 
 def run_bench_localize(args) -> int:
-    from visilab.localization.bench import run_bench
+    from ...localization.bench import run_bench
 
     if args.data is not None and not os.path.isdir(args.data):  # a typo must not pass as "no data here"
         raise ValueError(f"--data {args.data}: no such folder")

@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from visilab.app.commands import arguments
+from . import arguments
 
 FRAME_SIZES = (500, 2000, 10000)
 TRIANGLE_SIZES = (10_000, 100_000, 1_000_000)
@@ -130,12 +130,12 @@ def later_frame_ms(path) -> dict:
     """Median ms of the frames after the first, per technique, four copies of the mesh turning."""
     import statistics
 
-    from visilab.renderer.camera import preset_camera
-    from visilab.renderer.context import create_context
-    from visilab.renderer.obj import load_obj
-    from visilab.renderer.options import RenderOptions
-    from visilab.renderer.scene import Scene
-    from visilab.renderer.shadow_renderer import ShadowRenderer
+    from ...renderer.camera import preset_camera
+    from ...renderer.context import create_context
+    from ...renderer.obj import load_obj
+    from ...renderer.options import RenderOptions
+    from ...renderer.scene import Scene
+    from ...renderer.shadow_renderer import ShadowRenderer
 
     ctx = create_context("egl")
     scene = Scene(8, mesh=load_obj(path), mesh_name=Path(path).name)
@@ -187,7 +187,7 @@ def targets(results: dict) -> dict:
 
 
 def plot(results: dict, path) -> None:
-    from visilab.localization.figures import new_figure, save_figure
+    from ...localization.figures import new_figure, save_figure
 
     fig = new_figure(11, 4.2)
     left, right = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
@@ -217,7 +217,7 @@ def plot(results: dict, path) -> None:
 
 
 def run_scale(args) -> int:
-    from visilab.app.commands.bench import write_json
+    from .bench import write_json
 
     with tempfile.TemporaryDirectory(prefix="visilab-scale-") as temporary:
         work = Path(args.work) if args.work else Path(temporary)

@@ -5,8 +5,8 @@ import argparse
 import sys
 import time
 
-from visilab.app.commands.arguments import positive_int, seed, size
-from visilab.app.commands.progress import progress_bar
+from .arguments import positive_int, seed, size
+from .progress import progress_bar
 
 
 def register(subparsers) -> None:
@@ -36,8 +36,8 @@ def register(subparsers) -> None:
 
 
 def run_synth(args) -> int:
-    from visilab.localization.synthetic import SynthConfig, with_overrides, write_dataset
-    from visilab.localization.synthetic.traversal import check_output
+    from ...localization.synthetic import SynthConfig, with_overrides, write_dataset
+    from ...localization.synthetic.traversal import check_output
 
     config = with_overrides(SynthConfig(seed=args.seed, frames=args.frames, size=args.size), dict(args.overrides))
     check_output(args.out, args.force, hint="remove it, or pass --force to replace it")
@@ -50,7 +50,7 @@ def run_synth(args) -> int:
 
 
 def run_default(args) -> int:
-    from visilab.localization.synthetic import ensure_default_dataset
+    from ...localization.synthetic import ensure_default_dataset
 
     with progress_bar("rendering the built-in library") as progress:
         path = ensure_default_dataset(progress)

@@ -5,7 +5,7 @@ import json
 import os
 from pathlib import Path
 
-from visilab.app.commands.arguments import positive_int, writable_file
+from .arguments import positive_int, writable_file
 
 
 def register(commands) -> None:
@@ -39,12 +39,13 @@ def place_image_path(map_dir, image: str, name: str) -> Path:
 
 
 def run(args) -> int:
-    from visilab.app.commands.localization import _check_outputs
     from visilab.files import write_text
-    from visilab.localization import load_model, read_image
-    from visilab.localization.explain import explain_image, image_words
-    from visilab.localization.explain_plot import plot_explanation
-    from visilab.localization.figures import plot_format
+
+    from ...localization import load_model, read_image
+    from ...localization.explain import explain_image, image_words
+    from ...localization.explain_plot import plot_explanation
+    from ...localization.figures import plot_format
+    from .localization import _check_outputs
 
     if args.out:
         plot_format(args.out)

@@ -3,9 +3,9 @@ from __future__ import annotations
 
 import argparse
 
-from visilab.app.commands import arguments
-from visilab.app.commands.render import overlay_list
-from visilab.renderer.options import OVERLAYS, TECHNIQUES
+from ...renderer.options import OVERLAYS, TECHNIQUES
+from . import arguments
+from .render import overlay_list
 
 LABS = ("render", "localize")
 
@@ -56,8 +56,8 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from visilab.app.gui import GuiOptions
-    from visilab.app.gui import run as run_gui
+    from ..gui import GuiOptions
+    from ..gui import run as run_gui
 
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,

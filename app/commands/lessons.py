@@ -10,7 +10,7 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from visilab.app.lessons import shipped_lessons
+    from ..lessons import shipped_lessons
 
     for lesson in shipped_lessons():
         print(lesson.name if args.names else f"{lesson.name}: {lesson.title}\n    look at: {lesson.look_at}")

@@ -10,7 +10,7 @@ import os
 import sys
 import warnings
 
-from visilab.app.commands.arguments import finite_float, positive_int, seed, writable_file
+from .arguments import finite_float, positive_int, seed, writable_file
 
 DEFAULT_TOLERANCE = 0.4
 
@@ -164,7 +164,7 @@ def _report_skipped(command: str, skipped: list[str]) -> None:
 @contextlib.contextmanager
 def _quiet_bad_images():
     """Skipped images are listed once at the end, not as Python warnings on the way."""
-    from visilab.localization import BadImageWarning
+    from ...localization import BadImageWarning
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", BadImageWarning)
@@ -173,8 +173,8 @@ def _quiet_bad_images():
 
 def _default_study(no_progress: bool):
     """The built-in library and both default models, built once into the cache."""
-    from visilab.app.commands.progress import staged_progress
-    from visilab.localization.study import ensure_default_study
+    from ...localization.study import ensure_default_study
+    from .progress import staged_progress
 
     with staged_progress() as progress:
         return ensure_default_study(None if no_progress else progress)
@@ -189,7 +189,7 @@ def localizer_options(args) -> dict:
 
 
 def run_train(args) -> int:
-    from visilab.localization import FabMapLocalizer, load_traversal, save_model
+    from ...localization import FabMapLocalizer, load_traversal, save_model
 
     if args.map_dir is None:
         if args.out:
@@ -219,7 +219,7 @@ def run_train(args) -> int:
 
 
 def _localize(args):
-    from visilab.localization import load_model, load_traversal
+    from ...localization import load_model, load_traversal
 
     localizer = load_model(args.model)
     if args.path:
@@ -273,7 +273,7 @@ def _tolerance_of(args) -> float:
 
 
 def _check_evaluate_outputs(args, queries=None) -> None:
-    from visilab.localization.figures import plot_format
+    from ...localization.figures import plot_format
 
     for path in (args.plot, args.match_plot, args.reliability_plot):
         if path:
@@ -285,9 +285,10 @@ def _check_evaluate_outputs(args, queries=None) -> None:
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
     from visilab.files import write_text
-    from visilab.localization import match_panel, plot_matches, plot_pr, plot_reliability
-    from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
-    from visilab.localization.pipeline import METHOD_LABELS
+
+    from ...localization import match_panel, plot_matches, plot_pr, plot_reliability
+    from ...localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
+    from ...localization.pipeline import METHOD_LABELS
 
     _check_evaluate_outputs(args)
     tolerance = _tolerance_of(args)
@@ -315,9 +316,10 @@ def run_evaluate_default(args) -> int:
 
 def run_evaluate(args) -> int:
     from visilab.files import write_text
-    from visilab.localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability, summarize
-    from visilab.localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
-    from visilab.localization.pipeline import METHOD_LABELS
+
+    from ...localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability, summarize
+    from ...localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
+    from ...localization.pipeline import METHOD_LABELS
 
     if args.model is None:
         return run_evaluate_default(args)

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import json
 
-from visilab.app.commands import arguments
-from visilab.app.commands.render import add_scene_arguments, render_options, scene_and_camera
+from . import arguments
+from .render import add_scene_arguments, render_options, scene_and_camera
 
 
 def register(commands) -> None:
@@ -21,9 +21,9 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from visilab.renderer.context import shared_context
-    from visilab.renderer.probe import VolumeProbe, describe
-    from visilab.renderer.shadow_renderer import ShadowRenderer
+    from ...renderer.context import shared_context
+    from ...renderer.probe import VolumeProbe, describe
+    from ...renderer.shadow_renderer import ShadowRenderer
 
     _, state, camera = scene_and_camera(args)
     options = render_options(args)

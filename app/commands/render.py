@@ -4,10 +4,10 @@ from __future__ import annotations
 import argparse
 import os
 
-from visilab.app.commands import arguments, render_instruments
-from visilab.renderer import cube_faces
-from visilab.renderer.camera import PRESETS
-from visilab.renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, VOLUME_BUILDERS, Overlay, RenderOptions, Technique, VolumeBuilder
+from ...renderer import cube_faces
+from ...renderer.camera import PRESETS
+from ...renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, VOLUME_BUILDERS, Overlay, RenderOptions, Technique, VolumeBuilder
+from . import arguments, render_instruments
 
 # 2 * 1024^2 triangles a torus, 8.4 million in the scene: 14 s and 3.5 GB for one frame on a
 # 2-core llvmpipe machine; 2048 would need about four times that.
@@ -96,12 +96,12 @@ def register(commands) -> None:
 
 def scene_and_camera(args):
     """The scene state and camera the shared scene options describe."""
-    from visilab.renderer.camera import Camera, preset_camera
-    from visilab.renderer.scene import Scene
+    from ...renderer.camera import Camera, preset_camera
+    from ...renderer.scene import Scene
 
     mesh = None
     if args.mesh:
-        from visilab.renderer.obj import load_obj
+        from ...renderer.obj import load_obj
 
         mesh = load_obj(args.mesh)
     scene = Scene(args.precision, mesh=mesh, mesh_name=os.path.basename(args.mesh or ""), single_sided=args.single_sided)
@@ -125,10 +125,11 @@ def check_outputs(args) -> None:
 
 def run(args) -> int:
     from visilab.files import write_png
-    from visilab.renderer.annotate import compose
-    from visilab.renderer.context import shared_context
-    from visilab.renderer.dump import write_dump
-    from visilab.renderer.shadow_renderer import ShadowRenderer
+
+    from ...renderer.annotate import compose
+    from ...renderer.context import shared_context
+    from ...renderer.dump import write_dump
+    from ...renderer.shadow_renderer import ShadowRenderer
 
     if args.compare and args.dump:
         raise ValueError("--dump saves one frame: leave out --compare, or render each technique with --dump")
@@ -142,7 +143,7 @@ def run(args) -> int:
         renderer.release()
         return 0
     if args.compare:
-        from visilab.renderer.compare import compare, compose_comparison
+        from ...renderer.compare import compare, compose_comparison
 
         comparison = compare(renderer, state, camera, options)
         write_png(args.out, compose_comparison(comparison, args.overlay, info=args.info))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from visilab.renderer.options import TECHNIQUES, Technique
+from ...renderer.options import TECHNIQUES, Technique
 
 
 def technique_pair(text: str) -> tuple[Technique, Technique]:
@@ -50,7 +50,8 @@ def check(args) -> None:
 
 def run_split(args, renderer, state, camera, options) -> None:
     from visilab.files import write_png
-    from visilab.renderer.compare import compose_comparison, split
+
+    from ...renderer.compare import compose_comparison, split
 
     comparison = split(renderer, state, camera, options, args.split)
     write_png(args.out, compose_comparison(comparison, args.overlay, info=args.info))
@@ -59,7 +60,7 @@ def run_split(args, renderer, state, camera, options) -> None:
 
 def render_with_passes(args, renderer, state, camera, options):
     """The frame, its pass-by-pass pictures written into ``args.passes``."""
-    from visilab.renderer.steps import render_steps, write_steps
+    from ...renderer.steps import render_steps, write_steps
 
     frame, steps = render_steps(renderer, state, camera, options)
     write_steps(args.passes, steps)

@@ -1,7 +1,7 @@
 """``visilab tree``: the Chow-Liu tree's strongest edges as a picture of word patches."""
 from __future__ import annotations
 
-from visilab.app.commands.arguments import positive_int, writable_file
+from .arguments import positive_int, writable_file
 
 
 def register(commands) -> None:
@@ -19,13 +19,13 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from visilab.localization import load_model
-    from visilab.localization.figures import plot_format
-    from visilab.localization.tree_plot import plot_tree
+    from ...localization import load_model
+    from ...localization.figures import plot_format
+    from ...localization.tree_plot import plot_tree
 
     plot_format(args.out)
     if args.model is None:
-        from visilab.app.commands.localization import _default_study
+        from .localization import _default_study
 
         study, _ = _default_study(args.no_progress)
         localizer, map_dir = study.methods["fabmap-star"].localizer, args.map_dir or study.map.folder

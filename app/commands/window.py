@@ -1,7 +1,7 @@
 """``visilab window``: the rendering lab alone, full frame rate, keyboard-driven."""
 from __future__ import annotations
 
-from visilab.app.commands import arguments
+from . import arguments
 
 
 def register(commands) -> None:
@@ -17,9 +17,10 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
-    from visilab.app.errors import CliError
-    from visilab.app.window import Window
     from visilab.files import IMAGE_SUFFIXES
+
+    from ..errors import CliError
+    from ..window import Window
 
     if args.screenshot and not args.frames:
         raise CliError("--screenshot needs --frames N")

@@ -11,9 +11,8 @@ import math
 import moderngl
 import numpy as np
 
-from visilab.assets import read_text
-from visilab.renderer.context import shared_context
-
+from ...assets import read_text
+from ...renderer.context import shared_context
 from .scene import Scene
 
 NEAR, FAR = 0.05, 60.0

@@ -12,7 +12,7 @@ import dearpygui.dearpygui as dpg
 KINDS = {
     "mvButton": "button", "mvCheckbox": "checkbox", "mvRadioButton": "radio", "mvSliderFloat": "slider",
     "mvSliderInt": "slider", "mvCombo": "combo", "mvInputText": "input", "mvTab": "tab", "mvImage": "image",
-    "mvTreeNode": "tree node",
+    "mvTreeNode": "tree node", "mvCollapsingHeader": "header",
 }
 _CLOSED: dict[int, dict] = {}  # combo -> its rect while closed
 # Dear ImGui's default style, in pixels at font scale 1.
@@ -24,20 +24,23 @@ def describe_window(app) -> dict:
     x, y = dpg.get_viewport_pos()
     widgets = []
     for lab, area in app.areas.items():
-        for item in _items_under(area):
-            widgets.extend(_entries(item, lab, app.options.font_scale))
-    for item in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab
-        widgets.extend(_entries(item, None, app.options.font_scale))
+        for item, within in _items_under(area):
+            widgets.extend(entry | {"within": list(within)} for entry in _entries(item, lab, app.options.font_scale))
+    for item, within in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab
+        widgets.extend(entry | {"within": list(within)} for entry in _entries(item, None, app.options.font_scale))
     return {"window": {"x": int(x), "y": int(y), "width": dpg.get_viewport_client_width(),
                        "height": dpg.get_viewport_client_height()},
-            "widgets": widgets, "labs": app.state(moving=False)}
+            "widgets": widgets, "labs": app.state(moving=False), "lecture": app.lecture_state()}
 
 
-def _items_under(item):
+def _items_under(item, within: tuple[str, ...] = ()):
+    """(item, the labels of the tabs and collapsing headers it lies in) for everything under ``item``."""
     for slot in range(4):
         for child in dpg.get_item_children(item, slot) or []:
-            yield child
-            yield from _items_under(child)
+            yield child, within
+            kind = dpg.get_item_info(child)["type"].split("::")[-1]
+            inner = within + (dpg.get_item_label(child) or "",) if kind in ("mvTab", "mvCollapsingHeader") else within
+            yield from _items_under(child, inner)
 
 
 def _kind(item) -> str | None:
@@ -53,7 +56,7 @@ def _entries(item, lab, scale: float) -> list[dict]:
     x, y = (int(v) for v in dpg.get_item_rect_min(item))
     w, h = (int(v) for v in dpg.get_item_rect_size(item))
     label = config.get("label") or ""
-    value = dpg.get_value(item) if kind not in ("button", "image", "tab", "tree node") else None
+    value = dpg.get_value(item) if kind not in ("button", "image", "tab", "tree node", "header") else None
     base = {"label": label.split("##")[0], "kind": kind, "value": _plain(value), "rect": [x, y, w, h], "lab": lab,
             "visible": shown, "enabled": bool(config.get("enabled", True))}
     if kind in ("slider", "combo", "input") and config.get("width", 0) > 0:

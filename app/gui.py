@@ -25,13 +25,16 @@ from .capture import picture_path
 from .describe import describe_window
 from .errors import CliError
 from .help_text import LESSON_HELP
+from .keys import help_lines, key_name, setting_keys
 from .lesson_state import apply_localize, apply_render, current_lesson
-from .lessons import Lesson, LessonError, load_lesson, save_lesson
+from .lessons import Lecture, Lesson, LessonError, add_to_lecture, load_lecture, load_lesson, save_lesson
 from .live_scale import LiveScale
 from .localize_lab import LocalizeLab
 from .localize_panel import LocalizePanel
 from .render_lab import RenderLab
 from .render_panel import RenderPanel
+from .setting_widgets import change
+from .settings import json_value, read_state
 from .widgets import ERRORS, TOOLTIP_DELAY, on, run_guarded, with_help
 
 SCREENSHOT_STEP = 1 / 30  # seconds of animation per frame in screenshot runs: reproducible
@@ -41,6 +44,7 @@ PANEL_GAP = 12
 DESCRIBE_AFTER_FRAMES = 3  # items have their places once a frame or two laid them out
 WINDOW_BACKGROUND = (37, 37, 38, 255)  # Dear PyGui's own window colour
 WAITING_FRAME_S = 0.05  # while the localisation lab trains: no frames flat out
+FLY_SECONDS = 0.8  # the camera's way from one lesson's view to the next
 
 
 @dataclass
@@ -57,6 +61,8 @@ class GuiOptions:
     wait_s: float = 600.0  # screenshot runs: longest wait for the localisation lab's data
     describe: str | None = None  # a JSON file kept up to date with every widget's place on screen
     lesson: str | None = None  # a shipped lesson's name or a lesson file: both labs' state to open with
+    lecture: str | None = None  # a shipped lecture's name or a lecture file: lessons in order, keys to move
+    step: int = 1  # the lecture's lesson to open with, from 1
     technique: str = "zfail"  # the rendering lab's first technique
     overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
     render_scale: float | str | None = None  # the moving picture's resolution: "auto" adapts; None: auto,
@@ -85,11 +91,15 @@ def check_display() -> Callable[[], None]:
 
 def run(options: GuiOptions) -> int:
     started = time.perf_counter()
-    if options.lesson:
-        try:
-            load_lesson(options.lesson)  # a bad lesson is one line, before any window opens
-        except LessonError as exc:
-            raise CliError(str(exc)) from None
+    try:  # a bad lesson or lecture is one line, before any window opens
+        if options.lesson:
+            load_lesson(options.lesson)
+        if options.lecture:
+            lecture = load_lecture(options.lecture)
+            if not 1 <= options.step <= len(lecture.lessons):
+                raise CliError(f"{options.lecture}: --step {options.step}: the lecture has steps 1 to {len(lecture.lessons)}")
+    except LessonError as exc:
+        raise CliError(str(exc)) from None
     if options.screenshot and Path(options.screenshot).suffix.lower() not in IMAGE_SUFFIXES:
         raise CliError(f"{options.screenshot}: a screenshot is PNG or JPEG ({', '.join(IMAGE_SUFFIXES)})")
     close_check = check_display()
@@ -132,6 +142,9 @@ class StudyApp:
         dpg.set_global_font_scale(options.font_scale)
         self.step = SCREENSHOT_STEP if options.screenshot else None
         self.lesson: Lesson | None = None
+        self.lecture: Lecture | None = load_lecture(options.lecture) if options.lecture else None
+        self.step_index = options.step - 1  # the lecture's lesson shown, from 0
+        self.writing: Path | None = None  # the lecture "add to lecture" writes
         self.first_frame_s = self.first_frame_at = None
         self._last = time.perf_counter()
         self._resize_pending = False
@@ -141,7 +154,7 @@ class StudyApp:
 
     def _panel_size(self, size) -> tuple[int, int]:
         labs = len(self.options.labs)
-        banner = int(34 * self.options.font_scale)
+        banner = int((23 + 2 * 17) * self.options.font_scale) + 8  # a row of buttons, two lines of what to look at
         return size[0] // labs - PANEL_GAP - 8, size[1] - banner - 24
 
     def _render_scale(self) -> float | None:
@@ -170,13 +183,8 @@ class StudyApp:
         panel = self._panel_size(options.size)
         self.render_panel = self.localize_panel = None
         with dpg.window(tag="main", no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True):
-            with dpg.group(horizontal=True) as self.banner:
-                with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
-                          "save_lesson", LESSON_HELP)
-                self.lesson_text = dpg.add_text("", color=LESSON_COLOUR, wrap=options.size[0] - 140)
-                self.error_text = dpg.add_text("", color=ERROR_COLOUR, wrap=options.size[0] - 140)
-                self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
-                                                                                      lambda _: ERRORS.clear()))
+            with dpg.group() as self.banner:
+                self._banner()
             with dpg.group(horizontal=True) as self.row:
                 self.areas = {}
                 if "render" in options.labs:
@@ -197,7 +205,7 @@ class StudyApp:
                     self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
                                                         self.ctx)
                     self.localize_panel.show_tab(options.localize_tab)
-                    if not options.lesson:  # a lesson names its own dataset
+                    if not (options.lesson or options.lecture):  # a lesson names its own dataset
                         lab.load(options.data)
         dpg.set_primary_window("main", True)
         # The viewport's clear is the main window's background: a drawn one is a blended
@@ -205,34 +213,161 @@ class StudyApp:
         # (After set_primary_window, which resets the window's flags.)
         dpg.set_viewport_clear_color(WINDOW_BACKGROUND)
         dpg.configure_item("main", no_background=True)
+        self._keys_window()
         if options.lesson:
             self.open_lesson(load_lesson(options.lesson))
+        elif self.lecture:
+            self.go_to(self.step_index, fly=False)
+        with dpg.handler_registry():
+            dpg.add_key_press_handler(callback=on("keys", self._on_key))
         dpg.set_viewport_resize_callback(on("window resize", lambda _: setattr(self, "_resize_pending", True)))
 
-    # -- lessons ---------------------------------------------------------------------------
-    def open_lesson(self, lesson: Lesson) -> None:
+    def _banner(self) -> None:
+        """The lecture's arrows, save lesson, add to lecture, keys, the step and title, errors; under
+        them what to look at."""
+        with dpg.group(horizontal=True):
+            if self.lecture:
+                with_help(dpg.add_button(label="<", callback=on("previous lesson", lambda _: self.press("PageUp"))),
+                          "previous_lesson", LESSON_HELP)
+                with_help(dpg.add_button(label=">", callback=on("next lesson", lambda _: self.press("PageDown"))),
+                          "next_lesson", LESSON_HELP)
+            with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
+                      "save_lesson", LESSON_HELP)
+            with_help(dpg.add_button(label="add to lecture", callback=on("add to lecture", lambda _: self.add_to_lecture())),
+                      "add_to_lecture", LESSON_HELP)
+            with_help(dpg.add_button(label="keys", callback=on("keys", lambda _: self.toggle_keys())), "keys", LESSON_HELP)
+            self.title_text = dpg.add_text("", color=LESSON_COLOUR)
+            self.error_text = dpg.add_text("", color=ERROR_COLOUR, wrap=self.options.size[0] - 480)
+            self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
+                                                                                  lambda _: ERRORS.clear()))
+        self.lesson_text = dpg.add_text("", color=LESSON_COLOUR, wrap=self.options.size[0] - 24)
+
+    def _keys_window(self) -> None:
+        """The key-help overlay (F1 or ?) and the blank screen (B or .), both hidden at first."""
+        lines = help_lines(self.options.labs)
+        width = max(len(keys) for keys, _ in lines) + 2
+        text = "\n".join(f"{keys:<{width}}{what}" for keys, what in lines)
+        with dpg.window(label="Keys", show=False, modal=False, no_collapse=True, autosize=True,
+                        pos=(40, 60)) as self.keys_window:
+            self.keys_text = dpg.add_text(text)
+        # A viewport drawlist cannot be hidden in Dear PyGui 2.3 (show is ignored): a black window is.
+        with dpg.window(show=False, no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True,
+                        no_collapse=True, pos=(0, 0), width=8192, height=8192) as self.blank:
+            pass
+        with dpg.theme() as black, dpg.theme_component(dpg.mvAll):
+            dpg.add_theme_color(dpg.mvThemeCol_WindowBg, (0, 0, 0, 255))
+            dpg.add_theme_style(dpg.mvStyleVar_WindowBorderSize, 0)
+        dpg.bind_item_theme(self.blank, black)
+
+    # -- lessons and lectures ----------------------------------------------------------------
+    def open_lesson(self, lesson: Lesson, fly: bool = False) -> None:
         """Both labs as the lesson left them; its title and what to look at in the banner."""
         self.lesson = lesson
+        if self.options.data and lesson.localize.dataset is None:  # --data stands for the built-in library
+            lesson = Lesson(lesson.title, lesson.look_at, lesson.render,
+                            lesson.localize.replace(dataset=str(Path(self.options.data).resolve())), lesson.name)
         if self.render_panel:
-            apply_render(self.render_panel.lab, lesson.render)
+            apply_render(self.render_panel.lab, lesson.render, FLY_SECONDS if fly else 0.0)
             self.render_panel.show_lab_state()
         if self.localize_panel:
             apply_localize(self.localize_panel.lab, lesson.localize)
-            self.localize_panel.show_tab(lesson.localize.tab)
             self.localize_panel.show_lab_state()
-        dpg.set_value(self.lesson_text, f"{lesson.title}: {lesson.look_at}")
+        self._show_lesson_text()
+
+    def _show_lesson_text(self) -> None:
+        lesson = self.lesson
+        if lesson is None:
+            return
+        where = f"{self.step_index + 1} / {len(self.lecture.lessons)}   " if self.lecture else ""
+        dpg.set_value(self.title_text, f"{where}{lesson.title}")
+        dpg.set_value(self.lesson_text, lesson.look_at)
+
+    def go_to(self, index: int, fly: bool = True) -> None:
+        """Open the lecture's lesson ``index`` (from 0; kept within the lecture), flying the camera there."""
+        if not self.lecture:
+            return
+        self.step_index = max(0, min(len(self.lecture.lessons) - 1, index))
+        self.set_blank(False)
+        self.open_lesson(self.lecture.lessons[self.step_index], fly=fly)
+
+    def lecture_state(self) -> dict | None:
+        """What ``--describe`` reports of the lecture: its name, title, and the step shown (from 1)."""
+        if not self.lecture:
+            return None
+        return {"name": self.lecture.name, "title": self.lecture.title, "step": self.step_index + 1,
+                "steps": len(self.lecture.lessons), "blank": dpg.is_item_shown(self.blank)}
+
+    def _current(self) -> Lesson:
+        title = self.lesson.title if self.lesson else "A saved view"
+        look_at = self.lesson.look_at if self.lesson else "What the labs showed when this lesson was saved."
+        return current_lesson(self.render_panel.lab if self.render_panel else None,
+                              self.localize_panel.lab if self.localize_panel else None, title, look_at)
 
     def save_lesson(self, path=None) -> Path:
         """The current state of both labs as a lesson file (in the working folder unless ``path`` says)."""
-        title = self.lesson.title if self.lesson else "A saved view"
-        look_at = self.lesson.look_at if self.lesson else "What the labs showed when this lesson was saved."
-        tab = self.localize_panel.current_tab() if self.localize_panel else "step"
-        lesson = current_lesson(self.render_panel.lab if self.render_panel else None,
-                                self.localize_panel.lab if self.localize_panel else None, tab, title, look_at)
         path = Path(path) if path else picture_path("lesson", ".json")
-        save_lesson(path, lesson)
+        save_lesson(path, self._current())
         dpg.set_value(self.lesson_text, f"saved {path}")
         return path
+
+    def add_to_lecture(self, path=None) -> Path:
+        """Add the current state to the lecture being written (made in the working folder at the first add)."""
+        if path is not None:
+            self.writing = Path(path)
+        elif self.writing is None:
+            self.writing = picture_path("lecture", ".json")
+        step = add_to_lecture(self.writing, self._current())
+        dpg.set_value(self.lesson_text, f"added step {step} to {self.writing}")
+        return self.writing
+
+    # -- keys ------------------------------------------------------------------------------
+    def set_blank(self, blank: bool) -> None:
+        """A black screen while the teacher talks (B or . again brings the labs back)."""
+        dpg.configure_item(self.blank, show=blank)
+        if blank:
+            dpg.focus_item(self.blank)
+
+    def toggle_keys(self) -> None:
+        dpg.configure_item(self.keys_window, show=not dpg.is_item_shown(self.keys_window))
+
+    def _on_key(self, code) -> None:
+        if self.localize_panel and dpg.is_item_active(self.localize_panel.folder):
+            return  # typing a folder's name
+        shift = dpg.is_key_down(dpg.mvKey_LShift) or dpg.is_key_down(dpg.mvKey_RShift)
+        name = key_name(int(code), shift)
+        if name is not None:
+            self.press(name)
+
+    def press(self, name: str) -> bool:
+        """Do what key ``name`` does (as :mod:`app.keys` names them); False if it does nothing here."""
+        lecture = {"PageDown": 1, "Right": 1, "PageUp": -1, "Left": -1}
+        if name in lecture:
+            self.go_to(self.step_index + lecture[name])
+        elif name in ("Home", "End"):
+            self.go_to(0 if name == "Home" else len(self.lecture.lessons) - 1 if self.lecture else 0)
+        elif name in ("B", "."):
+            self.set_blank(not dpg.is_item_shown(self.blank))
+        elif name in ("F1", "?"):
+            self.toggle_keys()
+        else:
+            return self._press_lab_key(name)
+        return True
+
+    def _press_lab_key(self, name: str) -> bool:
+        panels = {"render": self.render_panel, "localize": self.localize_panel}
+        for lab_name, panel in panels.items():
+            if panel is None:
+                continue
+            for key, _, item, step in setting_keys(lab_name):
+                if key == name:
+                    change(item, panel.lab, step(item.get(panel.lab)))
+                    panel.show_lab_state()
+                    return True
+        if self.render_panel and name in ("N", "P", "R"):
+            {"N": lambda: self.render_panel.lab.step(), "P": self.render_panel.save_picture,
+             "R": self.render_panel.toggle_record}[name]()
+            return True
+        return False
 
     # -- one frame -------------------------------------------------------------------------
     def frame(self) -> None:
@@ -320,21 +455,24 @@ class StudyApp:
         write_bytes(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
 
     def state(self, moving: bool = True) -> dict:
-        """What each lab shows now (``moving=False``: without what changes every frame)."""
+        """What each lab shows now, every setting under its lesson key (``moving=False``: without
+        what changes every frame)."""
         state = {}
         if self.localize_panel:
-            lab, panel = self.localize_panel.lab, self.localize_panel
-            state["localize"] = {"ready": lab.ready, "busy": lab.busy, "error": lab.error, "method": lab.method,
-                                 "query": lab.index, "theta_fabmap": lab.theta_fabmap, "tab": panel.current_tab()}
+            lab = self.localize_panel.lab
+            settings = {key: json_value(value) for key, value in read_state("localize", lab).items()}
+            state["localize"] = {"ready": lab.ready, "busy": lab.busy, "error": lab.error, **settings}
         if self.render_panel:
             lab = self.render_panel.lab
-            camera = lab.camera()
-            state["render"] = {"rect": self.render_panel.image_rect(), "technique": lab.technique, "caps": lab.caps,
-                               "overlays": sorted(lab.overlays), "precision": lab.precision, "mesh": lab.mesh,
-                               "paused": lab.paused, "light": lab.light.tolist(), "preset": lab.preset}
+            settings = {key: json_value(value) for key, value in read_state("render", lab).items()}
+            if not moving:
+                settings.pop("time")
+                if "eye" in settings["camera"]:
+                    settings.pop("camera")
+            state["render"] = {"rect": self.render_panel.image_rect(), "preset": lab.preset, **settings}
             if moving:
-                state["render"] |= {"time": lab.time, "eye": list(camera.eye), "target": list(camera.target),
-                                    "rendered": list(lab.size)}
+                camera = lab.camera()
+                state["render"] |= {"eye": list(camera.eye), "target": list(camera.target), "rendered": list(lab.size)}
         return state
 
     def close(self) -> None:

@@ -54,6 +54,13 @@ RENDER_HELP = {
     "save_picture": "Save the picture alone (no controls) as a PNG in the folder visilab was started from.",
     "record": "Record the picture as it changes (at most 10 s, 15 frames a second), then stop: an animated GIF\n"
               "for a slide, in the folder visilab was started from.",
+    "depth_clamp": "Where the volumes end. Off: the projection's far plane is at infinity, so the far cap (pushed to\n"
+                   "w = 0) is never clipped. On: a far plane at 200 m with GL's depth clamp, which keeps the\n"
+                   "clipped far cap's depths at 1 instead; both count the same.",
+    "map_room": "Draw the room into the shadow map too, not only the casters: the walls then show acne.",
+    "time": "The animation's time in seconds: the scene is a pure function of it.",
+    "camera": "Where the eye is: a preset, or where the drag and the wheel took it.",
+    "overlays": "What is drawn over the frame to show how it was made.",
     "frame_time": "Milliseconds for the whole frame, the volumes built on the CPU and the GPU work finished.",
 }
 
@@ -109,7 +116,13 @@ LOCALIZE_HELP = {
 }
 
 LESSON_HELP = {
-    "save_lesson": "Save both labs as they are now (technique, camera, time, overlays, mesh; dataset, method,\n"
-                   "thresholds, query, tab) as a lesson file in the folder visilab was started from; open it again\n"
-                   "with visilab gui --lesson FILE. visilab lessons lists the shipped ones.",
+    "save_lesson": "Save every setting of both labs as they are now (technique, camera, time, overlays, mesh, shadow map;\n"
+                   "dataset, method, thresholds, query, tab) as a lesson file in the folder visilab was started from;\n"
+                   "open it again with visilab gui --lesson FILE. visilab lessons lists the shipped ones.",
+    "add_to_lecture": "Add both labs as they are now as the next step of the lecture being written: a lecture file\n"
+                      "in the folder visilab was started from (made at the first add). Open it with\n"
+                      "visilab gui --lecture FILE, then Page Down / Page Up (a presenter's clicker) to move through it.",
+    "previous_lesson": "The lecture's previous lesson. Key: Page Up or Left.",
+    "next_lesson": "The lecture's next lesson. Key: Page Down or Right (a presenter's clicker).",
+    "keys": "Every key of the study app. Key: F1 or ?",
 }

@@ -1,52 +1,33 @@
 """A lesson onto the labs and back: what ``visilab gui --lesson`` opens and "save lesson" writes.
 
-Plain Python over :class:`RenderLab` and :class:`LocalizeLab` (no window): the
-localisation part waits for its data, so it is applied when the study is ready.
+Plain Python over :class:`RenderLab` and :class:`LocalizeLab` (no window), through the
+settings of ``app/settings.py``: the localisation part waits for its data, so it is applied
+when the study is ready.
 """
 from __future__ import annotations
 
-from dataclasses import replace
-
-import numpy as np
-
-from ..renderer.camera import Camera
-from .lessons import Lesson, LocalizeState, RenderState
+from .lessons import Lesson
 from .localize_lab import LocalizeLab
-from .render_lab import Orbit, RenderLab
+from .render_lab import RenderLab
+from .settings import RENDER_SETTINGS, State, defaults, read_state
 
 
-def apply_render(lab: RenderLab, state: RenderState) -> None:
-    """Put the rendering lab in ``state`` (technique, camera, time, mesh ...)."""
-    lab.set_technique(state.technique)
-    lab.caps = state.caps
-    lab.overlays = set()
-    for overlay in state.overlays:
-        lab.toggle_overlay(overlay, True)
-    lab.set_mesh(state.mesh)
-    lab.set_precision(state.precision)
-    lab.move_light(position=state.light)
-    lab.time, lab.paused = state.time, state.paused
-    lab.bias, lab.slope_bias, lab.pcf, lab.map_room = state.bias, state.slope_bias, state.pcf, state.map_room
-    if state.preset is not None:
-        lab.set_preset(state.preset)
-    else:
-        lab.preset, lab.orbit = None, Orbit.from_camera(Camera(eye=tuple(state.eye), target=tuple(state.target)))
+def apply_render(lab: RenderLab, state: State, fly_seconds: float = 0.0) -> None:
+    """Put the rendering lab in ``state``; ``fly_seconds`` > 0 moves the camera there smoothly."""
+    for setting in RENDER_SETTINGS:
+        if setting.key == "camera" and fly_seconds > 0:
+            lab.fly_to(state.camera, fly_seconds)
+        else:
+            setting.set(lab, state[setting.key])
 
 
-def render_state(lab: RenderLab) -> RenderState:
-    camera = lab.camera()
-    free = lab.preset is None
-    return RenderState(technique=str(lab.technique), caps=lab.caps, overlays=tuple(sorted(str(o) for o in lab.overlays)),
-                       preset=lab.preset, eye=tuple(map(float, camera.eye)) if free else None,
-                       target=tuple(map(float, camera.target)) if free else None, time=float(lab.time),
-                       paused=lab.paused, mesh=lab.mesh, precision=lab.precision,
-                       light=tuple(float(v) for v in np.asarray(lab.light)), bias=float(lab.bias),
-                       slope_bias=float(lab.slope_bias), pcf=int(lab.pcf), map_room=lab.map_room)
+def render_state(lab: RenderLab) -> State:
+    return read_state("render", lab)
 
 
-def apply_localize(lab: LocalizeLab, state: LocalizeState) -> None:
+def apply_localize(lab: LocalizeLab, state: State) -> None:
     """Load the lesson's dataset (if another) and choose its method, thresholds and query once it is in."""
-    lab.method, lab.theta_fabmap = state.method, state.theta_fabmap
+    lab.method, lab.theta_fabmap, lab.tab = state.method, state.theta_fabmap, state.tab
     lab.pending_view = state
     wanted = None if state.dataset is None else str(state.dataset)
     loaded = None if lab.source is None else str(lab.source)
@@ -56,16 +37,10 @@ def apply_localize(lab: LocalizeLab, state: LocalizeState) -> None:
         lab.apply_pending_view()
 
 
-def localize_state(lab: LocalizeLab, tab: str) -> LocalizeState:
-    return LocalizeState(dataset=None if lab.source is None else str(lab.source), method=lab.method,
-                         theta_fabmap=float(lab.theta_fabmap), theta_gist=lab.theta_gist if lab.theta_gist_changed()
-                         else None, query=int(lab.index), tab=tab)
+def localize_state(lab: LocalizeLab) -> State:
+    return read_state("localize", lab)
 
 
-def current_lesson(render: RenderLab | None, localize: LocalizeLab | None, tab: str, title: str, look_at: str) -> Lesson:
-    lesson = Lesson(title=title, look_at=look_at)
-    if render is not None:
-        lesson = replace(lesson, render=render_state(render))
-    if localize is not None:
-        lesson = replace(lesson, localize=localize_state(localize, tab))
-    return lesson
+def current_lesson(render: RenderLab | None, localize: LocalizeLab | None, title: str, look_at: str) -> Lesson:
+    return Lesson(title, look_at, render_state(render) if render is not None else defaults("render"),
+                  localize_state(localize) if localize is not None else defaults("localize"))

@@ -1,207 +1,274 @@
-"""Lessons: the state of both labs in one small JSON file, with a title and what to look at.
+"""Lessons and lectures: the state of both labs in a small JSON file, with a title and what to
+look at; a lecture is an ordered list of lessons with a title.
 
 A lesson file (``assets/lessons/NAME.json`` for the shipped ones)::
 
-    {"format": "visilab-lesson", "version": 1, "title": "...", "look_at": "...",
+    {"format": "visilab-lesson", "version": 2, "title": "...", "look_at": "...",
      "render": {"technique": "zpass", "caps": true, "overlays": ["stencil"],
-                "camera": {"preset": "inside"} or {"eye": [x, y, z], "target": [x, y, z]},
-                "time": 2.5, "paused": true, "mesh": "tori", "precision": 24, "light": [0, 3.2, 0],
-                "bias": 0.01, "slope_bias": 0.7, "pcf": 1, "map_room": false},
-     "localize": {"dataset": null, "method": "fabmap-star", "theta_fabmap": 0.4,
-                  "theta_gist": null, "query": 0, "tab": "step"}}
+                "camera": {"preset": "inside"} or {"eye": [x, y, z], "target": [x, y, z]}, ...},
+     "localize": {"dataset": null, "method": "fabmap-star", "query": 0, "tab": "step", ...}}
 
-The shadow-map settings (``bias`` .. ``map_room``) may be left out (the render defaults);
-everything else is required. ``dataset`` null is the built-in library; ``theta_gist``
-null is the model's own. Plain Python: the study app applies a lesson to its labs.
+Each lab's keys are those of ``app/settings.py`` (``visilab gui --describe`` reports them under
+the same names); a key left out takes its default, so version 1 files read as they are. A mesh
+(``.obj``) or dataset path is relative to the lesson's file, so a folder of lessons with their
+meshes and data can be zipped and shared.
+
+A lecture file (``assets/lectures/NAME.json`` for the shipped ones)::
+
+    {"format": "visilab-lecture", "version": 1, "title": "...",
+     "lessons": ["a-lesson-file.json", "a-shipped-lesson-name", {"title": ..., "look_at": ..., "render": ...}]}
+
+Plain Python: the study app applies a lesson to its labs.
 """
 from __future__ import annotations
 
 import json
-import math
-from dataclasses import asdict, dataclass, field
+import os
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from visilab.files import write_bytes
 
 from .. import assets
-from ..renderer.camera import PRESETS
-from ..renderer.obj import SHIPPED_MESHES
-from ..renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, RenderOptions
+from .settings import MESH_NAMES, State, checked_state, defaults, json_value, short_repr
 
-FORMAT = "visilab-lesson"
-VERSION = 1
-MESHES = ("tori", *SHIPPED_MESHES)
-METHODS = ("fabmap", "fabmap-star")
-TABS = ("step", "evaluation")
-_DEFAULTS = RenderOptions()
+LESSON_FORMAT, LESSON_VERSION = "visilab-lesson", 2
+LECTURE_FORMAT, LECTURE_VERSION = "visilab-lecture", 1
+MAX_FILE_BYTES = 1 << 20  # a lesson or lecture is a few kB: anything larger is not one
+MAX_LECTURE_LESSONS = 200
 
 
 class LessonError(ValueError):
-    """A lesson that cannot be read; the message is one line naming the file."""
-
-
-@dataclass(frozen=True)
-class RenderState:
-    """The rendering lab. Camera: ``preset``, or ``eye`` and ``target`` (then ``preset`` is None)."""
-
-    technique: str = "zfail"
-    caps: bool = True
-    overlays: tuple[str, ...] = ()
-    preset: str | None = "overview"
-    eye: tuple[float, float, float] | None = None
-    target: tuple[float, float, float] | None = None
-    time: float = 0.0
-    paused: bool = False
-    mesh: str = "tori"
-    precision: int = 24
-    light: tuple[float, float, float] = (0.0, 3.2, 0.0)
-    bias: float = _DEFAULTS.bias
-    slope_bias: float = _DEFAULTS.slope_bias
-    pcf: int = _DEFAULTS.pcf
-    map_room: bool = _DEFAULTS.map_room
-
-
-@dataclass(frozen=True)
-class LocalizeState:
-    """The localisation lab: ``dataset`` None is the built-in library, ``query`` an index of its query run."""
-
-    dataset: str | None = None
-    method: str = "fabmap-star"
-    theta_fabmap: float = 0.4
-    theta_gist: float | None = None
-    query: int = 0
-    tab: str = "step"
+    """A lesson or lecture that cannot be read; the message is one line naming the file."""
 
 
 @dataclass(frozen=True)
 class Lesson:
     title: str
     look_at: str
-    render: RenderState = field(default_factory=RenderState)
-    localize: LocalizeState = field(default_factory=LocalizeState)
+    render: State = field(default_factory=lambda: defaults("render"))
+    localize: State = field(default_factory=lambda: defaults("localize"))
     name: str = ""  # the file's stem; not stored in it
 
 
-def lessons_folder():
-    return assets.path("lessons")
+@dataclass(frozen=True)
+class Lecture:
+    title: str
+    lessons: tuple[Lesson, ...]
+    name: str = ""
+
+
+# -- where the shipped ones are ------------------------------------------------------------------
+def _shipped(folder: str) -> list[str]:
+    return sorted(p.name[:-len(".json")] for p in assets.path(folder).iterdir() if p.name.endswith(".json"))
 
 
 def shipped_names() -> list[str]:
-    return sorted(p.name[:-len(".json")] for p in lessons_folder().iterdir() if p.name.endswith(".json"))
+    return _shipped("lessons")
+
+
+def shipped_lecture_names() -> list[str]:
+    return _shipped("lectures")
 
 
 def shipped_lessons() -> list[Lesson]:
     return [load_lesson(name) for name in shipped_names()]
 
 
+def shipped_lectures() -> list[Lecture]:
+    return [load_lecture(name) for name in shipped_lecture_names()]
+
+
+def _source(name_or_path, folder: str, names: list[str], what: str) -> tuple[Path, str]:
+    """The file of a shipped ``what`` by name, or the path given; and the name it goes by."""
+    text = str(name_or_path)
+    if "/" in text or "\\" in text or text.endswith(".json"):
+        return Path(text), Path(text).stem
+    if text not in names:
+        raise LessonError(f"no shipped {what} named {text!r}: use one of {', '.join(names)}, or a {what} file's path")
+    return Path(str(assets.path(folder).joinpath(f"{text}.json"))), text
+
+
+def _read_json(path: Path, shown: str, what: str):
+    """The JSON of a small regular file; one line naming it for anything else."""
+    try:
+        if not path.is_file():
+            raise LessonError(f"{shown}: cannot read: {'no such file' if not path.exists() else 'not a regular file'}")
+        with path.open("rb") as file:
+            data = file.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise LessonError(f"{shown}: cannot read: {exc.strerror or exc}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise LessonError(f"{shown}: not a {what} file (larger than {MAX_FILE_BYTES // 1024} KiB)")
+    try:
+        return json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError, RecursionError, ValueError) as exc:
+        raise LessonError(f"{shown}: not a JSON {what} file ({str(exc).splitlines()[0][:120]})") from None
+
+
+# -- lessons ---------------------------------------------------------------------------------------
 def load_lesson(name_or_path) -> Lesson:
     """A shipped lesson by name (``zpass-eye-inside``) or a lesson file by path."""
-    text = str(name_or_path)
-    if "/" not in text and "\\" not in text and not text.endswith(".json"):
-        if text not in shipped_names():
-            raise LessonError(f"no shipped lesson named {text!r}: use one of {', '.join(shipped_names())}, "
-                              "or a lesson file's path")
-        source, name = lessons_folder().joinpath(f"{text}.json"), text
-    else:
-        source, name = Path(text), Path(text).stem
+    path, name = _source(name_or_path, "lessons", shipped_names(), "lesson")
+    shown = str(name_or_path)
+    data = _read_json(path, shown, "lesson")
     try:
-        data = json.loads(source.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise LessonError(f"{text}: cannot read: {exc.strerror or exc}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise LessonError(f"{text}: not a JSON lesson file ({exc})") from None
-    try:
-        return lesson_from_dict(data, name)
+        return lesson_from_dict(data, name, path.parent)
     except ValueError as exc:
-        raise LessonError(f"{text}: {exc}") from None
+        raise LessonError(f"{shown}: {exc}") from None
 
 
 def save_lesson(path, lesson: Lesson) -> None:
     """Write ``lesson`` to ``path`` atomically (a complete file or none)."""
-    text = json.dumps(lesson_to_dict(lesson), indent=2) + "\n"
+    path = Path(path)
+    text = json.dumps(lesson_to_dict(lesson, path.parent), indent=2, ensure_ascii=False) + "\n"
     write_bytes(path, text.encode("utf-8"))
 
 
-def lesson_to_dict(lesson: Lesson) -> dict:
-    render = asdict(lesson.render)
-    eye, target, preset = render.pop("eye"), render.pop("target"), render.pop("preset")
-    camera = {"preset": preset} if preset is not None else {"eye": list(eye), "target": list(target)}
-    render = {"technique": render.pop("technique"), "caps": render.pop("caps"), "overlays": list(render.pop("overlays")),
-              "camera": camera, **render, "light": list(lesson.render.light)}
-    return {"format": FORMAT, "version": VERSION, "title": lesson.title, "look_at": lesson.look_at,
-            "render": render, "localize": asdict(lesson.localize)}
+def lesson_to_dict(lesson: Lesson, folder: Path | None = None) -> dict:
+    """The lesson's JSON; paths relative to ``folder`` (the file's) where they can be."""
+    render = {key: json_value(value) for key, value in lesson.render.items()}
+    localize = {key: json_value(value) for key, value in lesson.localize.items()}
+    if render["mesh"] not in MESH_NAMES:
+        render["mesh"] = _relative(render["mesh"], folder)
+    if localize["dataset"] is not None:
+        localize["dataset"] = _relative(localize["dataset"], folder)
+    return {"format": LESSON_FORMAT, "version": LESSON_VERSION, "title": lesson.title, "look_at": lesson.look_at,
+            "render": render, "localize": localize}
 
 
-def lesson_from_dict(data, name: str = "") -> Lesson:
-    """Check every field of a lesson's JSON; a ValueError says which one is wrong and why."""
-    top = _fields(data, "the lesson", {"format", "version", "title", "look_at", "render", "localize"})
-    if top["format"] != FORMAT:
-        raise ValueError(f"not a visilab lesson (format {top['format']!r})")
-    if top["version"] != VERSION:
-        raise ValueError(f"lesson version {top['version']!r}, this visilab reads version {VERSION}")
-    title, look_at = (_text(top[key], key) for key in ("title", "look_at"))
-    optional = {"bias", "slope_bias", "pcf", "map_room"}
-    r = _fields(top["render"], "render", {"technique", "caps", "overlays", "camera", "time", "paused", "mesh",
-                                          "precision", "light"}, optional)
-    camera = _camera(r["camera"])
-    overlays = r["overlays"]
-    if not isinstance(overlays, list) or not all(o in OVERLAYS for o in overlays):
-        raise ValueError(f"render.overlays must be a list of {', '.join(OVERLAYS)}, got {overlays!r}")
-    precision = r["precision"]
-    if type(precision) is not int or precision < 3:
-        raise ValueError(f"render.precision must be a whole number >= 3, got {precision!r}")
-    pcf = r.get("pcf", _DEFAULTS.pcf)
-    if pcf not in PCF_KERNELS or type(pcf) is not int:
-        raise ValueError(f"render.pcf must be one of {', '.join(map(str, PCF_KERNELS))}, got {pcf!r}")
-    render = RenderState(
-        technique=_choice(r["technique"], TECHNIQUES, "render.technique"), caps=_flag(r["caps"], "render.caps"),
-        overlays=tuple(overlays), **camera, time=_number(r["time"], "render.time"),
-        paused=_flag(r["paused"], "render.paused"), mesh=_choice(r["mesh"], MESHES, "render.mesh"),
-        precision=precision, light=_point(r["light"], "render.light"),
-        bias=_number(r.get("bias", _DEFAULTS.bias), "render.bias"),
-        slope_bias=_number(r.get("slope_bias", _DEFAULTS.slope_bias), "render.slope_bias"), pcf=pcf,
-        map_room=_flag(r.get("map_room", _DEFAULTS.map_room), "render.map_room"))
-    loc = _fields(top["localize"], "localize", {"dataset", "method", "theta_fabmap", "theta_gist", "query", "tab"})
-    dataset = loc["dataset"]
-    if dataset is not None:
-        dataset = _text(dataset, "localize.dataset")
-    theta_fabmap = _number(loc["theta_fabmap"], "localize.theta_fabmap")
-    if not 0 <= theta_fabmap <= 1:
-        raise ValueError(f"localize.theta_fabmap must be in [0, 1], got {theta_fabmap}")
-    theta_gist = loc["theta_gist"]
-    if theta_gist is not None and _number(theta_gist, "localize.theta_gist") < 0:
-        raise ValueError(f"localize.theta_gist must be >= 0 or null, got {theta_gist}")
-    query = loc["query"]
-    if type(query) is not int or query < 0:
-        raise ValueError(f"localize.query must be a whole number >= 0 (a query index), got {query!r}")
-    localize = LocalizeState(dataset, _choice(loc["method"], METHODS, "localize.method"), theta_fabmap,
-                             None if theta_gist is None else float(theta_gist), query,
-                             _choice(loc["tab"], TABS, "localize.tab"))
+def lesson_from_dict(data, name: str = "", folder: Path | None = None, check_files: bool = True) -> Lesson:
+    """Check every field of a lesson's JSON; a ValueError says which one is wrong and why.
+
+    ``folder``: the lesson file's, which its mesh and dataset paths are relative to.
+    """
+    top = _object(data, "the lesson", {"format", "version", "title", "look_at"}, {"render", "localize"})
+    if top["format"] != LESSON_FORMAT:
+        raise ValueError(f"not a visilab lesson (format {short_repr(top['format'])})")
+    if type(top["version"]) is not int or not 1 <= top["version"] <= LESSON_VERSION:
+        raise ValueError(f"lesson version {short_repr(top['version'])}, this visilab reads versions 1 to {LESSON_VERSION}")
+    return _lesson(top, name, folder, check_files)
+
+
+def _lesson(top: dict, name: str, folder: Path | None, check_files: bool) -> Lesson:
+    title, look_at = _text(top["title"], "title"), _text(top["look_at"], "look_at")
+    render = checked_state("render", top.get("render", {}), "render")
+    localize = checked_state("localize", top.get("localize", {}), "localize")
+    if render["mesh"] not in MESH_NAMES:
+        render["mesh"] = _resolve(render["mesh"], folder, "render.mesh", Path.is_file, "file", check_files)
+    if localize["dataset"] is not None:
+        localize["dataset"] = _resolve(localize["dataset"], folder, "localize.dataset", Path.is_dir, "folder",
+                                       check_files)
     return Lesson(title, look_at, render, localize, name)
 
 
-def render_arguments(state: RenderState) -> list[str]:
+def _resolve(value: str, folder: Path | None, where: str, exists, kind: str, check: bool) -> str:
+    path = Path(value).expanduser()
+    if not path.is_absolute() and folder is not None:
+        path = folder / path
+    path = Path(os.path.abspath(path))
+    if check and not exists(path):
+        raise ValueError(f"{where}: {path} is not a {kind} (paths are relative to the lesson's file)")
+    return str(path)
+
+
+def _relative(value: str, folder: Path | None) -> str:
+    if folder is None:
+        return value
+    try:
+        return Path(os.path.relpath(value, os.path.abspath(folder))).as_posix()
+    except ValueError:  # another drive (Windows): keep it absolute
+        return value
+
+
+# -- lectures --------------------------------------------------------------------------------------
+def load_lecture(name_or_path) -> Lecture:
+    """A shipped lecture by name (``hard-shadows``) or a lecture file by path."""
+    path, name = _source(name_or_path, "lectures", shipped_lecture_names(), "lecture")
+    shown = str(name_or_path)
+    data = _read_json(path, shown, "lecture")
+    try:
+        top = _object(data, "the lecture", {"format", "version", "title", "lessons"})
+        if top["format"] != LECTURE_FORMAT:
+            raise ValueError(f"not a visilab lecture (format {short_repr(top['format'])})")
+        if top["version"] != LECTURE_VERSION:
+            raise ValueError(f"lecture version {short_repr(top['version'])}, this visilab reads version {LECTURE_VERSION}")
+        title = _text(top["title"], "title")
+        items = top["lessons"]
+        if not isinstance(items, list) or not 1 <= len(items) <= MAX_LECTURE_LESSONS:
+            raise ValueError(f"lessons must be a list of 1 to {MAX_LECTURE_LESSONS} lessons, got {short_repr(items)}")
+    except ValueError as exc:
+        raise LessonError(f"{shown}: {exc}") from None
+    lessons = []
+    for number, item in enumerate(items, 1):
+        where = f"lesson {number}"
+        if isinstance(item, str):
+            reference = item if item in shipped_names() else str(path.parent / item)
+            try:
+                lessons.append(load_lesson(reference))
+            except LessonError as exc:
+                raise LessonError(f"{shown}: {where}: {exc}") from None
+            continue
+        try:
+            lessons.append(_lesson(_object(item, where, {"title", "look_at"}, {"render", "localize", "name"}),
+                                   str(item.get("name", f"{name}-{number}")), path.parent, True))
+        except ValueError as exc:
+            raise LessonError(f"{shown}: {where}: {exc}") from None
+    return Lecture(title, tuple(lessons), name)
+
+
+def lecture_to_dict(lecture: Lecture, folder: Path | None = None) -> dict:
+    """The lecture's JSON, its lessons inline."""
+    lessons = []
+    for lesson in lecture.lessons:
+        entry = lesson_to_dict(lesson, folder)
+        lessons.append({"name": lesson.name, "title": entry["title"], "look_at": entry["look_at"],
+                        "render": entry["render"], "localize": entry["localize"]})
+    return {"format": LECTURE_FORMAT, "version": LECTURE_VERSION, "title": lecture.title, "lessons": lessons}
+
+
+def save_lecture(path, lecture: Lecture) -> None:
+    path = Path(path)
+    text = json.dumps(lecture_to_dict(lecture, path.parent), indent=2, ensure_ascii=False) + "\n"
+    write_bytes(path, text.encode("utf-8"))
+
+
+def add_to_lecture(path, lesson: Lesson, title: str = "A lecture of saved views") -> int:
+    """Append ``lesson`` to the lecture file at ``path`` (made if missing); returns its step, from 1."""
+    path = Path(path)
+    lecture = load_lecture(path) if path.exists() else Lecture(title, ())
+    if len(lecture.lessons) >= MAX_LECTURE_LESSONS:
+        raise LessonError(f"{path}: a lecture holds at most {MAX_LECTURE_LESSONS} lessons")
+    named = Lesson(lesson.title, lesson.look_at, lesson.render, lesson.localize,
+                   lesson.name or f"{path.stem}-{len(lecture.lessons) + 1}")
+    save_lecture(path, Lecture(lecture.title, (*lecture.lessons, named), lecture.name))
+    return len(lecture.lessons) + 1
+
+
+# -- what ``visilab render`` draws of a lesson ----------------------------------------------------------
+def render_arguments(state: State) -> list[str]:
     """The ``visilab render`` options that draw this state's frame (the CLI's view of a lesson)."""
     args = ["--technique", state.technique, "--time", repr(state.time), "--precision", str(state.precision),
             "--light", ",".join(map(repr, state.light)), "--bias", repr(state.bias),
-            "--slope-bias", repr(state.slope_bias), "--pcf", str(state.pcf)]
-    if state.preset is not None:
-        args += ["--preset", state.preset]
+            "--slope-bias", repr(state.slope_bias), "--pcf", str(state.pcf),
+            "--shadowmap-size", str(state.shadowmap_size), "--volumes", state.volumes]
+    camera = state.camera
+    if "preset" in camera:
+        args += ["--preset", camera["preset"]]
     else:
-        args += ["--camera=" + ",".join(map(repr, state.eye)), "--target=" + ",".join(map(repr, state.target))]
-    if not state.caps:
-        args.append("--no-caps")
+        args += ["--camera=" + ",".join(map(repr, camera["eye"])), "--target=" + ",".join(map(repr, camera["target"]))]
+    flags = {"--no-caps": not state.caps, "--depth-clamp": state.depth_clamp, "--scissor": state.scissor,
+             "--map-room": state.map_room}
+    args += [name for name, on in flags.items() if on]
     if state.overlays:
         args += ["--overlay", ",".join(state.overlays)]
     if state.mesh != "tori":
-        args += ["--mesh", str(assets.path(f"meshes/{state.mesh}.obj"))]
-    if state.map_room:
-        args.append("--map-room")
+        args += ["--mesh", state.mesh if state.mesh not in MESH_NAMES else str(assets.path(f"meshes/{state.mesh}.obj"))]
     return args
 
 
 # -- field checks: each raises a ValueError naming the field --------------------------------
-def _fields(value, where: str, required: set, optional: frozenset | set = frozenset()) -> dict:
+def _object(value, where: str, required: set, optional: set = frozenset()) -> dict:
     if not isinstance(value, dict):
         raise ValueError(f"{where} must be a JSON object, got {type(value).__name__}")
     missing = sorted(required - set(value))
@@ -213,43 +280,7 @@ def _fields(value, where: str, required: set, optional: frozenset | set = frozen
     return value
 
 
-def _camera(value) -> dict:
-    if isinstance(value, dict) and set(value) == {"preset"}:
-        return {"preset": _choice(value["preset"], PRESETS, "render.camera.preset")}
-    if isinstance(value, dict) and set(value) == {"eye", "target"}:
-        eye, target = _point(value["eye"], "render.camera.eye"), _point(value["target"], "render.camera.target")
-        if eye == target:
-            raise ValueError("render.camera.eye and target are the same point")
-        return {"preset": None, "eye": eye, "target": target}
-    raise ValueError(f"render.camera must be {{\"preset\": NAME}} or {{\"eye\": [x, y, z], \"target\": [x, y, z]}}, "
-                     f"got {value!r}")
-
-
 def _text(value, where: str) -> str:
-    if not isinstance(value, str) or not value.strip() or "\n" in value:
-        raise ValueError(f"{where} must be one non-empty line of text, got {value!r}")
+    if not isinstance(value, str) or not value.strip() or "\n" in value or len(value) > 2000:
+        raise ValueError(f"{where} must be one non-empty line of text (at most 2000 characters), got {short_repr(value)}")
     return value
-
-
-def _choice(value, choices, where: str) -> str:
-    if value not in choices or not isinstance(value, str):
-        raise ValueError(f"{where} must be one of {', '.join(choices)}, got {value!r}")
-    return value
-
-
-def _flag(value, where: str) -> bool:
-    if not isinstance(value, bool):
-        raise ValueError(f"{where} must be true or false, got {value!r}")
-    return value
-
-
-def _number(value, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ValueError(f"{where} must be a finite number, got {value!r}")
-    return float(value)
-
-
-def _point(value, where: str) -> tuple[float, float, float]:
-    if not isinstance(value, list) or len(value) != 3:
-        raise ValueError(f"{where} must be three numbers [x, y, z], got {value!r}")
-    return tuple(_number(v, where) for v in value)

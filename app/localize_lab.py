@@ -124,7 +124,8 @@ class LocalizeLab:
         self._main_thread_work = None
         self._views: dict[str, MethodView] = {}
         self.gist_distances: np.ndarray | None = None
-        self.pending_view = None  # a lesson's LocalizeState, applied when its study is in
+        self.tab = "step"  # the panel's tab shown: step or evaluation
+        self.pending_view = None  # a lesson's localisation settings, applied when its study is in
         self._model_theta_gist: float | None = None
 
     # -- loading -------------------------------------------------------------------------
@@ -214,6 +215,11 @@ class LocalizeLab:
         self.index = min(self.index, len(study.queries) - 1)
         self._model_theta_gist = self.theta_gist
         self.gist_distances = consecutive_distances(study.map_gist)  # (M - 1,): between consecutive map frames
+
+    @property
+    def model_theta_gist(self) -> float | None:
+        """The theta_GIST FAB-MAP* was trained with."""
+        return self._model_theta_gist
 
     def theta_gist_changed(self) -> bool:
         """Whether theta_GIST was moved from the one FAB-MAP* was trained with."""

@@ -101,7 +101,7 @@ class LocalizePanel:
                 self.theta_slider = with_help(dpg.add_slider_float(label="theta_FABMAP", width=int(150 * font_scale),
                                                default_value=lab.theta_fabmap, min_value=0.0, max_value=1.0,
                                                callback=on("theta_FABMAP", self._on_theta)), "theta_fabmap", LOCALIZE_HELP)
-            with dpg.tab_bar() as self.tab_bar:
+            with dpg.tab_bar(callback=on("tab", self._on_tab)) as self.tab_bar:
                 with dpg.tab(label="step through") as step_tab:
                     self._step_tab(width)
                 with dpg.tab(label="evaluation") as evaluation_tab:
@@ -110,12 +110,17 @@ class LocalizePanel:
         self.resize(size, force=True)
 
     def show_tab(self, name: str) -> None:
+        self.lab.tab = name
         dpg.set_value(self.tab_bar, self.tabs[name])
+
+    def _on_tab(self, tab) -> None:
+        self.lab.tab = next((name for name, item in self.tabs.items() if item == tab), "step")
 
     def show_lab_state(self) -> None:
         """The method and theta_FABMAP controls show the lab's values (set from outside, by a lesson)."""
         dpg.set_value(self.method_radio, METHOD_LABELS[self.lab.method])
         dpg.set_value(self.theta_slider, self.lab.theta_fabmap)
+        self.show_tab(self.lab.tab)
 
     def current_tab(self) -> str:
         shown = dpg.get_value(self.tab_bar)

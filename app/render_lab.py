@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -19,9 +20,9 @@ from ..renderer.options import Overlay, Technique
 from ..renderer.passes import TECHNIQUES, Pass
 from ..renderer.scene import DEFAULT_LIGHT, Scene
 from ..renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from .settings import PASS_BUFFERS
 
 FRAME_HISTORY = 240
-PASS_BUFFERS = ("colour", "depth", "stencil")
 
 
 @dataclass
@@ -47,6 +48,24 @@ class Orbit:
 
 
 @dataclass
+class Flight:
+    """The camera between two views: eye and target eased from ``start`` to the goal in ``seconds``."""
+
+    start: Camera
+    seconds: float
+    elapsed: float = 0.0
+
+    def between(self, goal: Camera) -> Camera:
+        t = min(1.0, self.elapsed / self.seconds)
+        ease = t * t * (3 - 2 * t)  # smoothstep: no jolt at either end
+        eye, target = ((1 - ease) * np.asarray(a, float) + ease * np.asarray(b, float)
+                       for a, b in ((self.start.eye, goal.eye), (self.start.target, goal.target)))
+        if np.allclose(eye, target):  # eye passing through the target: keep looking where it was going
+            return goal
+        return Camera(eye=tuple(eye), target=tuple(target))
+
+
+@dataclass
 class RenderLab:
     """Everything the rendering-lab panel shows and changes."""
 
@@ -65,8 +84,9 @@ class RenderLab:
     pcf: int = RenderOptions.pcf
     volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
     scissor: bool = RenderOptions.scissor  # each volume drawn in its scissor rectangle only
-    mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
+    mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES, or an OBJ file's path
     map_room: bool = RenderOptions.map_room  # the shadow map holds the room too, not only the casters
+    depth_clamp: bool = RenderOptions.depth_clamp  # far plane at 200 m with depth clamp, not at infinity
     compare: str | None = None  # a second technique rendered beside the first (None: one picture)
     pass_view: bool = False  # show the frame as it stood after one of its passes
     pass_index: int = 0  # which pass (0 = the first), clamped to the frame's passes
@@ -80,16 +100,22 @@ class RenderLab:
         self._renderer: ShadowRenderer | None = None
         self.last_frame: Frame | None = None
         self.disagreement: float | None = None  # in compare mode: share of pixels the techniques disagree on
+        self.flight: Flight | None = None  # the camera on its way to a lesson's view
 
     def _make_scene(self) -> Scene:
         if self.mesh == "tori":
             return Scene(self.precision)
-        return Scene(self.precision, mesh=load_obj(shipped_mesh_path(self.mesh)), mesh_name=self.mesh)
+        path = shipped_mesh_path(self.mesh) if self.mesh in SHIPPED_MESHES else Path(self.mesh)
+        return Scene(self.precision, mesh=load_obj(path), mesh_name=path.stem)
 
     # -- what the controls do ------------------------------------------------------------
     def advance(self, dt: float) -> None:
         if not self.paused:
             self.time += dt * self.speed
+        if self.flight is not None:
+            self.flight.elapsed += dt
+            if self.flight.elapsed >= self.flight.seconds:
+                self.flight = None
 
     def step(self, dt: float = 1 / 30) -> None:
         """One frame forward, also while paused."""
@@ -110,14 +136,35 @@ class RenderLab:
             self._scene = self._make_scene()
 
     def set_mesh(self, name: str) -> None:
-        if name != "tori" and name not in SHIPPED_MESHES:
-            raise ValueError(f"unknown mesh {name!r}: use tori or {', '.join(SHIPPED_MESHES)}")
-        self.mesh = name
-        self._scene = self._make_scene()
+        """``tori``, a shipped mesh's name, or an OBJ file's path."""
+        if name != "tori" and name not in SHIPPED_MESHES and not str(name).lower().endswith(".obj"):
+            raise ValueError(f"unknown mesh {name!r}: use tori, {', '.join(SHIPPED_MESHES)} or an .obj file")
+        if name == self.mesh:
+            return
+        previous, self.mesh = self.mesh, str(name)
+        try:
+            self._scene = self._make_scene()
+        except Exception:
+            self.mesh = previous  # the lab keeps the mesh it could draw
+            raise
 
     def set_preset(self, name: str) -> None:
         preset_camera(name, self._scene, self._scene.at(self.time, self.light))  # refuse an unknown name now
         self.preset, self.orbit = name, None
+
+    def set_camera(self, camera: dict) -> None:
+        """``{"preset": NAME}`` or ``{"eye": (x, y, z), "target": (x, y, z)}`` (a lesson's camera)."""
+        self.flight = None
+        if "preset" in camera:
+            self.set_preset(camera["preset"])
+        else:
+            self.preset, self.orbit = None, Orbit.from_camera(Camera(eye=tuple(camera["eye"]), target=tuple(camera["target"])))
+
+    def fly_to(self, camera: dict, seconds: float) -> None:
+        """Go to ``camera`` (as :meth:`set_camera`) along a smooth path of ``seconds``."""
+        start = self.camera()
+        self.set_camera(camera)
+        self.flight = Flight(start, seconds)
 
     def move_light(self, dy: float = 0.0, position=None) -> None:
         light = np.asarray(position, float) if position is not None else self.light + [0.0, dy, 0.0]
@@ -134,21 +181,23 @@ class RenderLab:
         orbit.distance = float(np.clip(orbit.distance * 0.9 ** steps, 0.5, 30.0))
 
     def _free_orbit(self) -> Orbit:
-        if self.orbit is None:
+        if self.orbit is None or self.flight is not None:  # a drag during a flight takes the camera where it is
             self.orbit = Orbit.from_camera(self.camera())
-            self.preset = None
+            self.preset, self.flight = None, None
         return self.orbit
 
     # -- what is shown -------------------------------------------------------------------
     def camera(self) -> Camera:
         if self.orbit is not None:
-            return self.orbit.camera()
-        return preset_camera(self.preset, self._scene, self._scene.at(self.time, self.light))
+            goal = self.orbit.camera()
+        else:
+            goal = preset_camera(self.preset, self._scene, self._scene.at(self.time, self.light))
+        return goal if self.flight is None else self.flight.between(goal)
 
     def options(self) -> RenderOptions:
         return RenderOptions(self.technique, self.caps, frozenset(self.overlays), shadowmap_size=self.shadowmap_size,
                              bias=self.bias, slope_bias=self.slope_bias, pcf=self.pcf, volumes=self.volumes, scissor=self.scissor,
-                             map_room=self.map_room)
+                             map_room=self.map_room, depth_clamp=self.depth_clamp)
 
     def render(self, ctx) -> np.ndarray:
         """Render the current state; returns the (H, W, 3) uint8 picture, top row first."""
@@ -266,8 +315,25 @@ class RenderLab:
             self._renderer = None
 
 
+STENCIL_CHANGE = {"incr_wrap": "+1", "decr_wrap": "-1", "incr": "+1", "decr": "-1", "zero": "=0", "replace": "=ref",
+                  "invert": "~"}
+WHEN = (("stencil_fail", "s-fail"), ("depth_fail", "z-fail"), ("depth_pass", "z-pass"))
+
+
 def pass_row(state: Pass) -> tuple[str, str, str, str, str]:
+    """(pass, draws, writes, depth, stencil) in short words; the panel shows the pass's purpose on hover."""
     writes = ", ".join(w for w, on in (("colour", state.color_write), ("depth", state.depth_write)) if on) or "none"
     cull = {"none": "both faces", "back": "front faces", "front": "back faces"}[state.cull]
-    depth = f"{state.depth_func}, {cull}"
-    return state.name, state.label, writes, depth, state.stencil_summary()
+    draws = str(state.draws) + (f" {state.face}" if state.face is not None else "")
+    return state.name, draws, writes, f"{state.depth_func}, {cull}", stencil_cell(state)
+
+
+def stencil_cell(state: Pass) -> str:
+    """``equal 0``, or ``always; F -1 on z-fail, B +1 on z-fail``: the test, then each face's count."""
+    if state.stencil_func is None:
+        return "off"
+    test = "always" if state.stencil_func == "always" else f"{state.stencil_func} {state.stencil_ref}"
+    changes = [f"{face} {STENCIL_CHANGE[str(getattr(ops, when))]} on {name}"
+               for face, ops in (("F", state.front), ("B", state.back))
+               for when, name in WHEN if str(getattr(ops, when)) != "keep"]
+    return "; ".join([test, ", ".join(changes)]) if changes else test

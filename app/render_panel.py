@@ -10,25 +10,49 @@ import numpy as np
 
 from visilab.files import write_image
 
-from ..renderer.obj import SHIPPED_MESHES
-from ..renderer.options import TECHNIQUES, VOLUME_TECHNIQUES, Overlay
 from .capture import Recorder, picture_path
 from .help_text import RENDER_HELP
 from .live_scale import LiveScale, scaled
-from .render_lab import PASS_BUFFERS, RenderLab
+from .render_lab import RenderLab
+from .setting_widgets import add_control, enable, show
+from .settings import RENDER_SETTINGS, setting
 from .shared_texture import SharedTexture
 from .widgets import TOOLTIP_DELAY, on, with_help
 
-TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
-OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes", Overlay.STENCIL: "stencil counts",
-                  Overlay.SHADOWMAP: "the shadow map",
-                  Overlay.SCISSOR: "scissor rectangles"}
-CONTROLS_WIDTH = 250  # at font scale 1; the column scrolls instead of widening
-SLIDER_WIDTH = 120
-BELOW_PICTURE = 300  # room under the picture, side by side: counts, controls, passes (px at font scale 1)
-COMPARE_NOTHING = "nothing"
+SECTION_COLOUR = (150, 200, 255)
+
+CONTROLS_WIDTH = 250  # a controls column at font scale 1, beside the picture
+NARROW_COLUMN = 190  # the least width of a column under the picture, at font scale 1
+SLIDER_WIDTH = 110
 MAX_ASPECT = 2.0  # wider pictures leave the room's walls as thin strips
-PASS_COLUMNS = ("pass", "draws", "writes", "depth test", "stencil")
+MIN_PICTURE_HEIGHT = 200
+PASS_COLUMNS = ("pass", "draws", "writes", "depth", "stencil")
+PASS_COLUMN_HELP = ("the pass, in the order drawn", "what it draws", "the buffers it writes",
+                    "its depth test and the faces it draws", "its stencil test, then what front (F) and back (B)\n"
+                    "faces add when the depth test passes or fails")
+# The controls in sections, in the order a lecture on hard shadows meets them. The first
+# ones are on the lectures' path and always on screen; "more" holds the rest.
+SECTIONS = (
+    ("Technique", ("technique", "caps", "depth_clamp", "beside")),
+    ("Show", ("overlays",)),
+    ("Camera", ("camera", "paused", "step")),
+    ("Shadow map", ("shadowmap_size", "bias", "slope_bias")),
+    ("Pass by pass", ("pass_view", "pass", "pass_buffer")),
+)
+MORE = ("pcf", "map_room", "volumes", "scissor", "speed", "light", "precision", "mesh", "pictures", "frame_time")
+ON_PATH = tuple(key for _, keys in SECTIONS for key in keys)
+
+
+def rows_of(key: str) -> int:
+    """Lines a control takes (for the layout)."""
+    if key == "paused":
+        return 0  # beside step, on one line
+    if key == "frame_time":
+        return 5
+    item = setting("render", key) if key not in ("step", "pictures") else None
+    if item is not None and item.widget in ("radio", "checks", "presets"):
+        return len(item.choices)
+    return 2 if key == "pictures" else 1
 
 
 @dataclass(frozen=True)
@@ -36,23 +60,87 @@ class RenderLayout:
     """Where the panel's parts go in a panel of ``size`` pixels (see :func:`render_layout`)."""
 
     picture: tuple[int, int]
-    controls_beside: bool  # True: controls in a column left of the picture; False: under it
-    controls_height: int  # the scrolling controls column's height
-    table_height: int
+    controls_beside: bool  # True: controls in columns left of the picture; False: under it
+    columns: tuple[tuple[int, ...], ...]  # the sections (indices into SECTIONS) of each column
+    column_width: int
+    controls_height: int
+    table_height: int  # 0: the passes table is in a tab beside the controls
+    more_open: bool  # the "more" section starts open
+    text_width: int  # where the lines under the picture wrap
+
+
+FRAME_PADDING, ITEM_SPACING = (4, 2), (8, 3)  # the controls' style: tighter than Dear ImGui's (4, 3), (8, 4)
+
+
+def line_height(font_scale: float) -> float:
+    """A control's line in pixels: the font, its frame's padding, the spacing under it."""
+    return 13 * font_scale + 2 * FRAME_PADDING[1] + ITEM_SPACING[1] + 1
+
+
+def _columns(count: int) -> tuple[tuple[int, ...], ...]:
+    """SECTIONS in ``count`` columns, in order, the tallest as short as it can be."""
+    heights = [1 + sum(rows_of(k) for k in keys) for _, keys in SECTIONS]
+    best = None
+    for cuts in _cut_points(len(SECTIONS), count):
+        columns = tuple(tuple(range(a, b)) for a, b in zip((0, *cuts), (*cuts, len(SECTIONS))))
+        tallest = max(sum(heights[i] for i in column) for column in columns)
+        if best is None or tallest < best[0]:
+            best = (tallest, columns)
+    return best[1]
+
+
+def _cut_points(n: int, count: int):
+    if count == 1:
+        yield ()
+        return
+    for first in range(1, n - count + 2):
+        for rest in _cut_points(n - first, count - 1):
+            yield (first, *(first + r for r in rest))
+
+
+def column_rows(columns) -> int:
+    heights = [1 + sum(rows_of(k) for k in keys) for _, keys in SECTIONS]
+    return max(sum(heights[i] for i in column) for column in columns) + 1  # + the "more" header
 
 
 def render_layout(size: tuple[int, int], font_scale: float = 1.0) -> RenderLayout:
-    """The picture takes the room that is left: a wide panel puts the controls beside it, a narrow one under it."""
+    """The picture takes the room that is left: a wide panel puts the controls beside it, a narrow one
+    under it, in as many columns as fit; every control on a lecture's path stays on screen."""
     width, height = size
-    controls = int(CONTROLS_WIDTH * font_scale)
-    if width - controls >= 1.15 * height:  # a projector's single lab: controls at the left, picture beside
-        table = int(110 + 80 * font_scale)  # the passes table scrolls past its first rows
-        picture_height = height - table - int(75 * font_scale)
-        picture = (min(width - controls - 24, int(MAX_ASPECT * picture_height)), picture_height)
-        return RenderLayout(_even(picture), True, height - 16, table)
-    picture = _even((width - 16, min((width - 16) * 3 // 4, height - int(BELOW_PICTURE * font_scale))))
-    under = height - picture[1] - int(75 * font_scale)  # below the picture and its two lines of numbers
-    return RenderLayout(picture, False, under, under - int(30 * font_scale))
+    line = line_height(font_scale)
+    text_lines = int(3 * (13 * font_scale + 4)) + 8  # the numbers under the picture and two lines of notes
+    if width >= 1.6 * height:  # a projector's single lab: the controls in columns at the left
+        for count in (1, 2, 3):
+            columns = _columns(count)
+            if column_rows(columns) * line + 9 * line <= height:  # room for "more" too
+                break
+        column = int(CONTROLS_WIDTH * font_scale)
+        table = int(110 + 80 * font_scale)
+        picture_height = height - table - text_lines - int(30 * font_scale)
+        picture_width = min(width - count * (column + 8) - 24, int(MAX_ASPECT * picture_height))
+        picture = _even((picture_width, picture_height))
+        return RenderLayout(picture, True, columns, column, height - 16, table, True, picture[0])
+    count = max(1, min(3, int((width - 16) // NARROW_COLUMN)))  # labels are short: three fit at 1.5 too
+    columns = _columns(count)
+    controls = int(column_rows(columns) * line) + 8
+    tabs = int(24 * font_scale)
+    picture_height = max(MIN_PICTURE_HEIGHT, height - controls - text_lines - tabs - 12)
+    picture = _even((min(width - 16, int(MAX_ASPECT * picture_height)), min((width - 16) * 3 // 4, picture_height)))
+    column = (width - 16) // count - 8
+    return RenderLayout(picture, False, columns, column, controls, 0, False, width - 16)
+
+
+_COMPACT = []
+
+
+def compact_theme():
+    """The controls' tighter spacing (made once per Dear PyGui context)."""
+    if not _COMPACT or not dpg.does_item_exist(_COMPACT[0]):
+        with dpg.theme() as theme, dpg.theme_component(dpg.mvAll):
+            dpg.add_theme_style(dpg.mvStyleVar_FramePadding, *FRAME_PADDING)
+            dpg.add_theme_style(dpg.mvStyleVar_ItemSpacing, *ITEM_SPACING)
+        _COMPACT[:] = [theme]
+    return _COMPACT[0]
 
 
 def _even(size) -> tuple[int, int]:
@@ -62,8 +150,9 @@ def _even(size) -> tuple[int, int]:
 class RenderPanel:
     """The rendering lab in the study app: the picture, its numbers, the controls and the passes table.
 
-    It owns no state of the lab: every control calls a :class:`RenderLab` method
-    through :func:`visilab.app.widgets.on`, and :meth:`update` shows the lab each frame.
+    It owns no state of the lab: every control is made from the lab's settings
+    (``app/settings.py``) and changes the lab through them, and :meth:`update` shows the
+    lab each frame.
     """
 
     def __init__(self, lab: RenderLab, parent, texture_registry, size: tuple[int, int], font_scale: float = 1.0,
@@ -74,7 +163,6 @@ class RenderPanel:
         self._save_pending: Path | None = None  # "save picture" while drawn at a live scale: saved next frame
         self._registry = texture_registry
         self._font_scale = font_scale
-        self._passes_shown = None
         self._last_mouse = None
         self._pressed_at, self._moved = None, 0.0  # where a press on the picture began, and how far it moved
         self.picture: np.ndarray | None = None
@@ -83,150 +171,108 @@ class RenderPanel:
         self.layout = render_layout(size, font_scale)
         lab.size = self.layout.picture  # the pixels rendered; the picture is shown at layout.picture
         self.texture = self._new_texture(lab.size)
-        self.controls: dict[str, int] = {}  # name -> item, for enabling what applies
-        controls_width = int(CONTROLS_WIDTH * font_scale)
-        with dpg.group(parent=parent) as self.root:
-            if self.layout.controls_beside:
-                with dpg.group(horizontal=True):
-                    self.controls_window = dpg.add_child_window(width=controls_width, height=self.layout.controls_height)
-                    with dpg.group() as right:
-                        self._picture(right)
-                        self._passes_table(right)
-            else:
-                self._picture(self.root)
-                with dpg.group(horizontal=True):
-                    self.controls_window = dpg.add_child_window(width=controls_width, height=self.layout.controls_height)
-                    with dpg.group() as right:
-                        self._passes_table(right)
-        self._controls(self.controls_window)
+        self.root = dpg.add_group(parent=parent)
+        self._build()
         with dpg.handler_registry():
             dpg.add_mouse_wheel_handler(callback=on("zoom (mouse wheel)", self._on_wheel))
 
     # -- layout ----------------------------------------------------------------------
-    def _picture(self, parent) -> None:
-        width, height = self.layout.picture
-        self.image = with_help(dpg.add_image(self.texture.tag, width=width, height=height, parent=parent), "image",
-                               RENDER_HELP)
-        self.counts = dpg.add_text("", parent=parent, wrap=width)
-        self.notes = dpg.add_text("", parent=parent, wrap=width, color=(255, 200, 90))
-        self.probe_text = dpg.add_text("", parent=parent, wrap=width, color=(170, 210, 255))
+    def _build(self) -> None:
+        """The panel's widgets for ``self.layout``, under ``self.root``."""
+        self.controls: dict[str, int] = {}  # setting key (or key.choice) -> item
+        self._passes_shown = None
+        dpg.push_container_stack(self.root)
+        try:
+            if self.layout.controls_beside:
+                with dpg.group(horizontal=True):
+                    self._control_columns()
+                    with dpg.group():
+                        self._picture()
+                        self._passes_table()
+            else:
+                self._picture()
+                with dpg.tab_bar():
+                    with dpg.tab(label="controls"):
+                        with dpg.group(horizontal=True):
+                            self._control_columns()
+                    with dpg.tab(label="passes of this frame"):
+                        self._passes_table()
+        finally:
+            dpg.pop_container_stack()
+        self.show_lab_state()
 
-    def _passes_table(self, parent) -> None:
-        with dpg.group(parent=parent) as table_group:
-            dpg.add_text("Passes of this frame")
-            with dpg.child_window(height=self.layout.table_height, width=-1, border=False,
+    def _picture(self) -> None:
+        width, height = self.layout.picture
+        self.image = with_help(dpg.add_image(self.texture.tag, width=width, height=height), "image", RENDER_HELP)
+        wrap = max(width, self.layout.text_width)  # the lines may run past a narrow picture
+        self.counts = dpg.add_text("", wrap=wrap)
+        self.notes = dpg.add_text("", wrap=wrap, color=(255, 200, 90))
+        self.probe_text = dpg.add_text("", wrap=wrap, color=(170, 210, 255))
+
+    def _passes_table(self) -> None:
+        with dpg.group() as table_group:
+            if self.layout.table_height:
+                dpg.add_text("Passes of this frame")
+            with dpg.child_window(height=self.layout.table_height or -1, width=-1, border=False,
                                   horizontal_scrollbar=False) as self.table_window:
-                with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True, resizable=True,
-                               policy=dpg.mvTable_SizingStretchProp) as self.table:
-                    for column, weight in zip(PASS_COLUMNS, (1.3, 1.1, 0.9, 1.1, 2.6)):
-                        dpg.add_table_column(label=column, init_width_or_weight=weight)
+                self.table = dpg.add_table(header_row=True, borders_innerH=True, borders_outerV=True,
+                                           policy=dpg.mvTable_SizingStretchProp)
         with_help(table_group, "passes", RENDER_HELP)
 
-    def _controls(self, parent) -> None:
-        lab = self.lab
-        slider = int(SLIDER_WIDTH * self._font_scale)
-        dpg.push_container_stack(parent)
-        dpg.add_text("Technique")
-        self.controls["technique"] = with_help(dpg.add_radio_button(
-            [TECHNIQUE_LABELS[t] for t in TECHNIQUES], default_value=TECHNIQUE_LABELS[lab.technique],
-            callback=on("technique", lambda label: lab.set_technique(_technique_from_label(label)))), "technique", RENDER_HELP)
-        self.controls["caps"] = with_help(dpg.add_checkbox(label="caps", default_value=lab.caps,
-                                                           callback=on("caps", lambda v: setattr(lab, "caps", bool(v)))),
-                                          "caps", RENDER_HELP)
-        self.controls["volumes"] = with_help(dpg.add_checkbox(
-            label="volumes on the GPU", default_value=lab.volumes == "gpu",
-            callback=on("volumes on the GPU", lambda v: setattr(lab, "volumes", "gpu" if v else "cpu"))), "gpu_volumes", RENDER_HELP)
-        self.controls["scissor"] = with_help(dpg.add_checkbox(
-            label="scissor the volumes", default_value=lab.scissor,
-            callback=on("scissor the volumes", lambda v: setattr(lab, "scissor", bool(v)))), "scissor_volumes", RENDER_HELP)
-        self.controls["compare"] = with_help(dpg.add_combo(
-            [COMPARE_NOTHING, *(TECHNIQUE_LABELS[t] for t in TECHNIQUES)], label="beside", width=slider,
-            default_value=COMPARE_NOTHING if not lab.compare else TECHNIQUE_LABELS[lab.compare],
-            callback=on("beside", lambda v: lab.set_compare(None if v == COMPARE_NOTHING else _technique_from_label(v)))),
-            "compare", RENDER_HELP)
-        with dpg.tree_node(label="shadow map", default_open=False) as self.controls["shadow map"]:
-            self.controls["texels"] = with_help(dpg.add_combo(
-                ["256", "512", "1024", "2048"], label="texels", width=slider, default_value=str(lab.shadowmap_size),
-                callback=on("shadow map texels", lambda v: setattr(lab, "shadowmap_size", int(v)))), "map_size", RENDER_HELP)
-            self.controls["bias"] = with_help(dpg.add_slider_float(
-                label="bias", width=slider, default_value=lab.bias, min_value=0.0, max_value=0.2,
-                callback=on("shadow map bias", lambda v: setattr(lab, "bias", float(v)))), "bias", RENDER_HELP)
-            self.controls["slope"] = with_help(dpg.add_slider_float(
-                label="slope", width=slider, default_value=lab.slope_bias, min_value=0.0, max_value=4.0,
-                callback=on("shadow map slope bias", lambda v: setattr(lab, "slope_bias", float(v)))), "slope_bias", RENDER_HELP)
-            self.controls["pcf"] = with_help(dpg.add_combo(
-                ["1", "3", "5", "7"], label="PCF", width=slider, default_value=str(lab.pcf),
-                callback=on("shadow map PCF", lambda v: setattr(lab, "pcf", int(v)))), "pcf", RENDER_HELP)
-        with dpg.tree_node(label="pass by pass", default_open=False):
-            self.controls["pass view"] = with_help(dpg.add_checkbox(
-                label="stop after a pass", default_value=lab.pass_view,
-                callback=on("stop after a pass", lambda v: setattr(lab, "pass_view", bool(v)))), "pass_view", RENDER_HELP)
-            self.controls["pass"] = with_help(dpg.add_slider_int(
-                label="pass", width=slider, min_value=1, max_value=4, default_value=lab.pass_index + 1,
-                callback=on("pass", lambda v: setattr(lab, "pass_index", int(v) - 1))), "pass_view", RENDER_HELP)
-            self.controls["buffer"] = with_help(dpg.add_radio_button(
-                list(PASS_BUFFERS), horizontal=True, default_value=lab.pass_buffer,
-                callback=on("buffer", lambda v: lab.set_pass_buffer(v))), "pass_view", RENDER_HELP)
-        dpg.add_separator()
-        dpg.add_text("Show")
-        for name, label in OVERLAY_LABELS.items():
-            # The overlay's name is bound now, as a default of the action (which takes only the value).
-            self.controls[f"show {name}"] = with_help(dpg.add_checkbox(
-                label=label, default_value=name in lab.overlays,
-                callback=on(f"show {label}", lambda v, name=name: lab.toggle_overlay(name, bool(v)))), name, RENDER_HELP)
-        dpg.add_separator()
+    def _control_columns(self) -> None:
+        """The sections in the layout's columns; "more" (the rest of the settings) under the last."""
+        width = self.layout.column_width
+        for number, column in enumerate(self.layout.columns):
+            with dpg.child_window(width=width, height=self.layout.controls_height, border=False, no_scrollbar=True,
+                                  horizontal_scrollbar=False) as area:
+                dpg.bind_item_theme(area, compact_theme())
+                for index in column:
+                    title, keys = SECTIONS[index]
+                    dpg.add_text(title, color=SECTION_COLOUR)
+                    self._section(keys, width)
+                if number == len(self.layout.columns) - 1:
+                    with dpg.collapsing_header(label="more", default_open=self.layout.more_open) as self.more:
+                        self._section(MORE, width)
+
+    def _section(self, keys, width: int) -> None:
+        slider = min(int(SLIDER_WIDTH * self._font_scale), width - int(60 * self._font_scale))
+        for key in keys:
+            if key == "paused":
+                continue  # drawn with step, on one line
+            if key == "step":
+                with dpg.group(horizontal=True):
+                    self.controls.update(add_control(setting("render", "paused"), self.lab, slider, RENDER_HELP))
+                    self.controls["step"] = with_help(dpg.add_button(label="step", callback=on(
+                        "step", lambda _: self.lab.step())), "step", RENDER_HELP)
+            elif key == "pictures":
+                self._pictures_row()
+            elif key == "frame_time":
+                self._frame_time_plot()
+            else:
+                self.controls.update(add_control(setting("render", key), self.lab, slider, RENDER_HELP))
+
+    def _pictures_row(self) -> None:
         with dpg.group(horizontal=True):
-            self.pause_button = with_help(dpg.add_button(label="pause", callback=on("pause", lambda _: self._toggle_pause())),
-                                          "pause", RENDER_HELP)
-            with_help(dpg.add_button(label="step", callback=on("step", lambda _: lab.step())), "step", RENDER_HELP)
-        self.controls["speed"] = with_help(dpg.add_slider_float(
-            label="speed", width=slider, default_value=lab.speed, min_value=0.0, max_value=3.0,
-            callback=on("speed", lambda v: setattr(lab, "speed", float(v)))), "speed", RENDER_HELP)
-        self.controls["light y"] = with_help(dpg.add_slider_float(
-            label="light y", width=slider, default_value=float(lab.light[1]), min_value=0.5, max_value=8.5,
-            callback=on("light y", lambda v: lab.move_light(position=[lab.light[0], float(v), lab.light[2]]))),
-            "light", RENDER_HELP)
-        self.controls["precision"] = with_help(dpg.add_slider_int(
-            label="precision", width=slider, default_value=lab.precision, min_value=3, max_value=96,
-            callback=on("precision", lambda v: lab.set_precision(int(v)))), "precision", RENDER_HELP)
-        self.controls["mesh"] = with_help(dpg.add_combo(["tori", *SHIPPED_MESHES], label="mesh", width=slider, default_value=lab.mesh,
-                                callback=on("mesh", lambda v: lab.set_mesh(v))), "mesh", RENDER_HELP)
-        dpg.add_separator()
-        dpg.add_text("Camera")
-        with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="overview", callback=on("camera overview", lambda _: lab.set_preset("overview"))),
-                      "overview", RENDER_HELP)
-            with_help(dpg.add_button(label="eye inside", callback=on("camera eye inside", lambda _: lab.set_preset("inside"))),
-                      "inside", RENDER_HELP)
-        dpg.add_separator()
-        dpg.add_text("Pictures for slides")
-        with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="save picture", callback=on("save picture", lambda _: self.save_picture())),
-                      "save_picture", RENDER_HELP)
+            self.controls["save picture"] = with_help(dpg.add_button(
+                label="save picture", callback=on("save picture", lambda _: self.save_picture())), "save_picture", RENDER_HELP)
             self.record_button = with_help(dpg.add_button(label="record", callback=on("record", lambda _: self.toggle_record())),
                                            "record", RENDER_HELP)
-        self.saved_text = dpg.add_text("", wrap=int(CONTROLS_WIDTH * self._font_scale) - 16)
-        dpg.add_separator()
+        self.saved_text = dpg.add_text(self.saved, wrap=self.layout.column_width - 16)
+
+    def _frame_time_plot(self) -> None:
         with dpg.group() as plot_group:  # plots take no tooltips; their group does
-            with dpg.plot(height=int(100 * self._font_scale), width=-1, no_menus=True, no_box_select=True) as self.plot:
+            with dpg.plot(height=int(90 * self._font_scale), width=-1, no_menus=True, no_box_select=True):
                 self.x_axis = dpg.add_plot_axis(dpg.mvXAxis, no_tick_labels=True)
                 with dpg.plot_axis(dpg.mvYAxis, label="ms") as self.y_axis:
                     self.series = dpg.add_line_series([], [])
         with_help(plot_group, "frame_time", RENDER_HELP)
-        dpg.pop_container_stack()
 
     def show_lab_state(self) -> None:
-        """Every control shows the lab's value (after the lab was set from outside, by a lesson)."""
-        lab = self.lab
-        values = {"technique": TECHNIQUE_LABELS[lab.technique], "caps": lab.caps, "volumes": lab.volumes == "gpu",
-                  "compare": TECHNIQUE_LABELS[lab.compare] if lab.compare else COMPARE_NOTHING,
-                  "texels": str(lab.shadowmap_size), "bias": lab.bias, "slope": lab.slope_bias, "pcf": str(lab.pcf),
-                  "speed": lab.speed, "light y": float(lab.light[1]), "precision": lab.precision, "mesh": lab.mesh,
-                  "pass view": lab.pass_view, "pass": lab.pass_index + 1, "buffer": lab.pass_buffer}
-        values |= {f"show {name}": name in lab.overlays for name in OVERLAY_LABELS}
-        for name, value in values.items():
-            dpg.set_value(self.controls[name], value)
-        dpg.configure_item(self.pause_button, label="play" if lab.paused else "pause")
+        """Every control shows the lab's value (after a lesson or a key changed it)."""
+        for item in RENDER_SETTINGS:
+            if item.widget is not None:
+                show(item, self.controls, self.lab)
+        dpg.configure_item(self.controls["pass"], max_value=max(1, len(self.lab.passes_table())))
 
     def resize(self, size: tuple[int, int]) -> None:
         """Lay the panel out for a panel of ``size`` (the window was resized)."""
@@ -234,14 +280,9 @@ class RenderPanel:
         if layout == self.layout:
             return
         self.layout = layout
-        dpg.configure_item(self.controls_window, height=layout.controls_height)
-        dpg.configure_item(self.table_window, height=layout.table_height)
-        width, height = layout.picture
         self._render_at(layout.picture)
-        dpg.configure_item(self.image, width=width, height=height)
-        dpg.configure_item(self.counts, wrap=width)
-        dpg.configure_item(self.notes, wrap=width)
-        dpg.configure_item(self.probe_text, wrap=width)
+        dpg.delete_item(self.root, children_only=True)
+        self._build()
 
     def _new_texture(self, size: tuple[int, int]) -> SharedTexture:
         return SharedTexture(self._registry, size, self._ctx)
@@ -349,32 +390,34 @@ class RenderPanel:
         dpg.set_value(self.series, [list(range(len(history))), history])
         dpg.set_axis_limits(self.x_axis, 0, self.lab.frame_ms.maxlen)
         dpg.set_axis_limits(self.y_axis, 0, max(10.0, 1.2 * max(history)))
+        self._show_passes()
+
+    def _show_passes(self) -> None:
+        """The passes table, rebuilt when its rows change: columns as wide as their longest words need."""
         rows = self.lab.passes_table()
         if self.lab.pass_view:  # the pass shown is marked in its table
             dpg.configure_item(self.controls["pass"], max_value=len(rows))
             rows = [((">> " if i == self.lab.pass_index else "") + row[0], *row[1:]) for i, row in enumerate(rows)]
-        if rows != self._passes_shown:
-            dpg.delete_item(self.table, children_only=True, slot=1)
-            for row, state in zip(rows, self.lab.last_frame.passes):
-                with dpg.table_row(parent=self.table):
-                    for column, cell in enumerate(row):
-                        text = dpg.add_text(cell, wrap=0)  # wraps at the column's edge: no cell is cut
-                        with dpg.tooltip(text, delay=TOOLTIP_DELAY["seconds"]):
-                            dpg.add_text(state.purpose if column == 0 else cell, wrap=480)
-            self._passes_shown = rows
+        if rows == self._passes_shown:
+            return
+        dpg.delete_item(self.table, children_only=True)
+        for column, head in enumerate(PASS_COLUMNS):
+            # A column's share is its longest text's: words wrap between them, never inside one.
+            weight = max(len(head), *(len(row[column]) for row in rows)) if rows else len(head)
+            dpg.add_table_column(label=head, init_width_or_weight=float(weight), parent=self.table)
+        for row, state in zip(rows, self.lab.last_frame.passes):
+            with dpg.table_row(parent=self.table):
+                for column, cell in enumerate(row):
+                    text = dpg.add_text(cell, wrap=0)
+                    with dpg.tooltip(text, delay=TOOLTIP_DELAY["seconds"]):
+                        dpg.add_text(state.purpose if column == 0 else PASS_COLUMN_HELP[column] + ":\n" + cell, wrap=480)
+        self._passes_shown = rows
 
     def _enable_what_applies(self) -> None:
         """Grey out the controls the current technique ignores (their notes say why)."""
-        technique, volumes = self.lab.technique, self.lab.technique in VOLUME_TECHNIQUES
-        shadow_map = technique == "shadowmap" or self.lab.compare == "shadowmap"
-        compared = bool(self.lab.compare)
-        states = {"caps": technique in ("zfail", "auto"), "volumes": volumes or compared, "scissor": volumes,
-                  "show scissor": volumes,
-                  "texels": shadow_map, "bias": shadow_map, "slope": shadow_map, "pcf": shadow_map,
-                  "show silhouettes": technique != "none", "show volumes": volumes or compared,
-                  "show stencil": volumes or compared, "show shadowmap": shadow_map}
-        for name, enabled in states.items():
-            dpg.configure_item(self.controls[name], enabled=enabled)
+        for item in RENDER_SETTINGS:
+            if item.widget is not None:
+                enable(item, self.controls, self.lab)
 
     def image_rect(self) -> list[int]:
         """Where the lab's picture is in the viewport: x, y, width, height."""
@@ -390,10 +433,3 @@ class RenderPanel:
     def _to_rendered(self) -> tuple[float, float]:
         """Rendered pixels per pixel on screen, across and down (1 at full resolution)."""
         return self.lab.size[0] / self.layout.picture[0], self.lab.size[1] / self.layout.picture[1]
-
-
-def _technique_from_label(label: str) -> str:
-    techniques = {v: k for k, v in TECHNIQUE_LABELS.items()}
-    if label not in techniques:
-        raise ValueError(f"unknown technique {label!r}")
-    return techniques[label]

@@ -90,8 +90,13 @@ def fire(item, app_data=None) -> None:
 
 def with_help(item, key: str, texts: dict):
     """Hover help ``texts[key]`` on ``item`` (the concept, not what the widget does); returns ``item``."""
+    return with_tooltip(item, texts[key])
+
+
+def with_tooltip(item, text: str):
+    """Hover help ``text`` on ``item``; returns ``item``."""
     with dpg.tooltip(item, delay=TOOLTIP_DELAY["seconds"]):
-        dpg.add_text(texts[key])  # the texts break their own lines
+        dpg.add_text(text)  # the texts break their own lines
     return item
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 
 from ...renderer.options import OVERLAYS, TECHNIQUES
+from ..errors import CliError
 from . import arguments
 from .render import overlay_list
 
@@ -34,6 +35,11 @@ def add_gui_arguments(parser) -> None:
                              "lowered while the frame rate is under 20 frames/s (1 with --screenshot)")
     parser.add_argument("--lesson", metavar="NAME|FILE",
                         help="open both labs as a lesson left them: a shipped lesson (visilab lessons) or a lesson file")
+    parser.add_argument("--lecture", metavar="NAME|FILE",
+                        help="give a lecture: its lessons in order, Page Down / Page Up (a clicker) to move; a shipped "
+                             "lecture (visilab lectures) or a lecture file")
+    parser.add_argument("--step", type=arguments.positive_int, default=1, metavar="K",
+                        help="with --lecture: open its K-th lesson (from 1)")
     parser.add_argument("--data", metavar="DIR", help="the localisation lab's dataset folder (map/ and query/); "
                                                       "default: the built-in synthetic library")
 
@@ -56,6 +62,10 @@ def register(commands) -> None:
 
 
 def run(args) -> int:
+    if args.lesson and args.lecture:
+        raise CliError("--lesson and --lecture: open one or the other")
+    if args.step != 1 and not args.lecture:
+        raise CliError("--step counts the lessons of a --lecture")
     from ..gui import GuiOptions
     from ..gui import run as run_gui
 
@@ -63,5 +73,6 @@ def run(args) -> int:
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
                               localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
-                              overlays=tuple(sorted(args.overlay)), lesson=args.lesson,
+                              overlays=tuple(sorted(args.overlay)), lesson=args.lesson, lecture=args.lecture,
+                              step=args.step,
                               render_scale=args.render_scale))

@@ -1,4 +1,5 @@
-"""``visilab lessons``: the shipped lessons, each a state of both labs with what to look at."""
+"""``visilab lessons`` and ``visilab lectures``: the shipped lessons (each a state of both labs with what
+to look at) and lectures (lessons in order)."""
 from __future__ import annotations
 
 
@@ -7,6 +8,21 @@ def register(commands) -> None:
                                  description="List the shipped lessons: name, title and what to look at.")
     parser.add_argument("--names", action="store_true", help="only the names, one a line")
     parser.set_defaults(run=run)
+    parser = commands.add_parser("lectures", help="list the shipped lectures (give one with visilab gui --lecture)",
+                                 description="List the shipped lectures: name, title and each lesson's title.")
+    parser.add_argument("--names", action="store_true", help="only the names, one a line")
+    parser.set_defaults(run=run_lectures)
+
+
+def run_lectures(args) -> int:
+    from ..lessons import shipped_lectures
+
+    for lecture in shipped_lectures():
+        print(lecture.name if args.names else f"{lecture.name}: {lecture.title}")
+        if not args.names:
+            for step, lesson in enumerate(lecture.lessons, 1):
+                print(f"  {step:2d}. {lesson.title}")
+    return 0
 
 
 def run(args) -> int:

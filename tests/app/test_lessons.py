@@ -11,8 +11,6 @@ from visilab.app.cli import main
 from visilab.app.lessons import (
     Lesson,
     LessonError,
-    LocalizeState,
-    RenderState,
     lesson_to_dict,
     load_lesson,
     render_arguments,
@@ -20,10 +18,21 @@ from visilab.app.lessons import (
     shipped_lessons,
     shipped_names,
 )
+from visilab.app.settings import SETTINGS, defaults
 from visilab.renderer.dump import load_dump
 from visilab.renderer.raycast import boundary_mask, shadowed, unproject
 
 WANTED = {"zpass-eye-inside", "zfail-needs-caps", "shadow-acne", "fabmap-vs-fabmap-star"}
+# A value other than the default for every setting of both labs (the round trips below).
+OTHER_VALUES = {
+    "render": {"technique": "auto", "caps": False, "depth_clamp": True, "volumes": "gpu", "scissor": True,
+               "beside": "shadowmap", "overlays": ("stencil", "volumes"), "shadowmap_size": 1024, "bias": 0.0,
+               "slope_bias": 1.5, "pcf": 3, "map_room": True, "pass_view": True, "pass": 2, "pass_buffer": "stencil",
+               "paused": True, "speed": 0.5, "time": 4.25, "light": (0.5, 3.0, -0.5), "precision": 12, "mesh": "knot",
+               "camera": {"eye": (1.0, 2.0, 3.5), "target": (0.0, 2.0, 0.0)}},
+    "localize": {"dataset": "DATA", "method": "fabmap", "theta_fabmap": 0.65, "theta_gist": 0.12, "query": 17,
+                 "tab": "evaluation"},
+}
 
 
 def test_the_four_lessons_the_issue_asks_for_are_shipped_and_load():
@@ -32,18 +41,45 @@ def test_the_four_lessons_the_issue_asks_for_are_shipped_and_load():
         assert lesson.title and lesson.look_at and lesson.name in shipped_names()
 
 
-def test_a_saved_lesson_loads_back_equal(tmp_path):
-    lesson = Lesson("A camera of my own", "look at the floor",
-                    RenderState("auto", False, ("stencil", "volumes"), None, (1.0, 2.0, 3.5), (0.0, 2.0, 0.0), 4.25, True,
-                                "knot", 12, (0.5, 3.0, -0.5), bias=0.0, slope_bias=1.5, pcf=3, map_room=True),
-                    LocalizeState("/data/gardens", "fabmap", 0.65, 0.12, 17, "evaluation"))
+def test_every_setting_has_a_value_other_than_its_default_in_the_round_trip():
+    for lab, settings in SETTINGS.items():
+        assert set(OTHER_VALUES[lab]) == {s.key for s in settings}, f"a {lab} setting is missing from the round trip"
+        for setting in settings:
+            assert OTHER_VALUES[lab][setting.key] != setting.default, setting.key
+
+
+def test_a_saved_lesson_loads_back_equal_with_every_setting_changed(tmp_path):
+    (tmp_path / "data").mkdir()
+    localize = dict(OTHER_VALUES["localize"], dataset=str(tmp_path / "data"))
+    lesson = Lesson("A camera of my own", "look at the floor", defaults("render").replace(**OTHER_VALUES["render"]),
+                    defaults("localize").replace(**localize))
     path = tmp_path / "mine.json"
     save_lesson(path, lesson)
     assert load_lesson(path) == replace(lesson, name="mine")
+    assert json.loads(path.read_text())["localize"]["dataset"] == "data"  # relative to the lesson's file
     assert not list(tmp_path.glob(".*tmp"))  # written through a temporary file, none left
     for shipped in shipped_lessons():  # the shipped files are what save_lesson writes
         save_lesson(tmp_path / f"{shipped.name}.json", shipped)
         assert load_lesson(tmp_path / f"{shipped.name}.json") == shipped
+
+
+def test_a_lesson_folder_with_its_mesh_and_data_moves_as_one(tmp_path):
+    folder = tmp_path / "course"
+    (folder / "meshes").mkdir(parents=True)
+    (folder / "data").mkdir()
+    (folder / "meshes" / "mine.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n")
+    lesson = Lesson("Mine", "my own mesh", defaults("render").replace(mesh=str(folder / "meshes" / "mine.obj")),
+                    defaults("localize").replace(dataset=str(folder / "data")))
+    save_lesson(folder / "mine.json", lesson)
+    assert json.loads((folder / "mine.json").read_text())["render"]["mesh"] == "meshes/mine.obj"
+    moved = tmp_path / "elsewhere"
+    folder.rename(moved)
+    reopened = load_lesson(moved / "mine.json")
+    assert reopened.render.mesh == str(moved / "meshes" / "mine.obj")
+    assert reopened.localize.dataset == str(moved / "data")
+    (moved / "meshes" / "mine.obj").unlink()
+    with pytest.raises(LessonError, match=r"mine.json: render.mesh: .*mine.obj is not a file"):
+        load_lesson(moved / "mine.json")
 
 
 def broken(change):
@@ -53,18 +89,27 @@ def broken(change):
 
 
 @pytest.mark.parametrize("change, problem", [
-    (lambda d: d.update(version=2), "lesson version 2, this visilab reads version 1"),
+    (lambda d: d.update(version=3), "lesson version 3, this visilab reads versions 1 to 2"),
+    (lambda d: d.update(version=[2]), "lesson version [2]"),
     (lambda d: d.update(format="other"), "not a visilab lesson"),
     (lambda d: d.pop("look_at"), "the lesson lacks look_at"),
     (lambda d: d["render"].update(technique="zmiddle"), "render.technique must be one of"),
-    (lambda d: d["render"].update(camera={"preset": "top"}), "render.camera.preset must be one of"),
+    (lambda d: d["render"].update(camera={"preset": "top"}), "render.camera must be one of"),
     (lambda d: d["render"].update(camera={"eye": [1, 2]}), "render.camera must be"),
+    (lambda d: d["render"].update(camera={"eye": [1e308, 2, 3], "target": [0, 0, 0]}), "render.camera must be in"),
     (lambda d: d["render"].update(light=[0, "up", 0]), "render.light must be a finite number"),
     (lambda d: d["render"].update(paused="yes"), "render.paused must be true or false"),
+    (lambda d: d["render"].update(precision=100000), "render.precision must be a whole number in 3..1024"),
+    (lambda d: d["render"].update(time=int("9" * 400)), "render.time must be a finite number"),
+    (lambda d: d["render"].update(shadowmap_size=10**6), "render.shadowmap_size must be a whole number"),
+    (lambda d: d["render"].update(volumes="fpga"), "render.volumes must be one of cpu, gpu"),
+    (lambda d: d["render"].update(mesh="teapot"), "render.mesh must be one of"),
     (lambda d: d["render"].update(colour="red"), "render has unknown field(s) colour"),
     (lambda d: d["localize"].update(theta_fabmap=1.5), "localize.theta_fabmap must be in [0, 1]"),
-    (lambda d: d["localize"].update(query=-1), "localize.query must be a whole number >= 0"),
+    (lambda d: d["localize"].update(theta_gist=1e9), "localize.theta_gist must be in [0, 1000]"),
+    (lambda d: d["localize"].update(query=-1), "localize.query must be a whole number in 0..10000000"),
     (lambda d: d["localize"].update(tab="map"), "localize.tab must be one of"),
+    (lambda d: d["localize"].update(dataset="no/such/folder"), "localize.dataset: "),
 ])
 def test_a_bad_lesson_is_one_line_naming_the_file_and_the_problem(tmp_path, change, problem):
     path = tmp_path / "bad.json"
@@ -79,6 +124,11 @@ def test_unreadable_lessons_and_unknown_names(tmp_path):
     (tmp_path / "text.json").write_text("{not json")
     with pytest.raises(LessonError, match=r"text.json: not a JSON lesson file"):
         load_lesson(tmp_path / "text.json")
+    (tmp_path / "deep.json").write_text("[" * 100000 + "]" * 100000)
+    with pytest.raises(LessonError, match=r"deep.json: not a JSON lesson file"):
+        load_lesson(tmp_path / "deep.json")
+    with pytest.raises(LessonError, match=r"/dev/zero: cannot read: not a regular file"):
+        load_lesson("/dev/zero")
     with pytest.raises(LessonError, match=r"missing.json: cannot read"):
         load_lesson(tmp_path / "missing.json")
     with pytest.raises(LessonError, match="no shipped lesson named 'zmiddle': use one of"):
@@ -94,9 +144,9 @@ def test_lessons_command_lists_names_titles_and_lines(capsys):
         assert f"{lesson.name}: {lesson.title}\n    look at: {lesson.look_at}\n" in out
 
 
-def rendered(tmp_path, state: RenderState, **changes) -> dict:
+def rendered(tmp_path, state, **changes) -> dict:
     """The lesson's frame through ``visilab render`` (smaller), as a dump."""
-    state = replace(state, precision=min(state.precision, 16), **changes)
+    state = state.replace(precision=min(state.precision, 16), **changes)
     dump = tmp_path / "frame.npz"
     assert main(["render", *render_arguments(state), "--size", "160x120", "--out", str(tmp_path / "f.png"),
                  "--dump", str(dump)]) == 0
@@ -139,5 +189,5 @@ def test_the_acne_lesson_shadows_lit_surfaces_until_the_bias_is_raised(tmp_path,
     state = load_lesson("shadow-acne").render
     assert state.bias == 0 and state.technique == "shadowmap"
     acne = false_shadow(rendered(tmp_path, state))
-    biased = false_shadow(rendered(tmp_path, state, bias=RenderState.bias, slope_bias=RenderState.slope_bias))
+    biased = false_shadow(rendered(tmp_path, state, bias=defaults("render").bias, slope_bias=defaults("render").slope_bias))
     assert acne > 0.05 and biased < 0.01

@@ -69,9 +69,13 @@ def test_passes_table_names_the_stencil_operations():
     rows = [pass_row(p) for p in frame_passes("zfail", {"zfail"})]
     volume = next(r for r in rows if r[0] == "volumes (zfail)")
     assert volume[2] == "none"  # no colour or depth writes
-    assert "front: depth fail decr_wrap" in volume[4] and "back: depth fail incr_wrap" in volume[4]
+    assert volume[4] == "always; F -1 on z-fail, B +1 on z-fail"  # Carmack's reverse: counted behind the surface
+    zpass = next(r for r in (pass_row(p) for p in frame_passes("zpass", {"zpass"})) if r[0] == "volumes (zpass)")
+    assert zpass[4] == "always; F +1 on z-pass, B -1 on z-pass"
     lit = next(r for r in rows if r[0] == "lit")
-    assert lit[4] == "test equal 0"
+    assert lit[4] == "equal 0"
+    # Short enough for a narrow column: no word longer than the longest head word wraps inside itself.
+    assert max(len(word) for row in rows for cell in row for word in cell.split()) <= len("(shadowmap)")
 
 
 def test_lab_renders_what_it_says(gl_context, renderers):

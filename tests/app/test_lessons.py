@@ -191,3 +191,95 @@ def test_the_acne_lesson_shadows_lit_surfaces_until_the_bias_is_raised(tmp_path,
     acne = false_shadow(rendered(tmp_path, state))
     biased = false_shadow(rendered(tmp_path, state, bias=defaults("render").bias, slope_bias=defaults("render").slope_bias))
     assert acne > 0.05 and biased < 0.01
+
+
+# -- the shipped lectures: each step's claim --------------------------------------------------------
+def lecture_step(lecture: str, name: str):
+    from visilab.app.lessons import load_lecture
+
+    return next(lesson for lesson in load_lecture(lecture).lessons if lesson.name == name)
+
+
+@pytest.mark.parametrize("name, changes, verdict", [
+    ("the-scene", {}, "right"),
+    ("silhouettes", {}, "right"),
+    ("the-volumes", {}, "right"),
+    ("counting-by-z-pass", {}, "right"),
+    ("the-eye-inside", {}, "wrong"),
+    ("the-eye-inside", {"technique": "zfail"}, "right"),  # what the next step switches to
+    ("z-fail", {}, "right"),
+    ("caps", {}, "wrong"),
+    ("caps", {"caps": True}, "right"),
+    ("the-infinite-far-plane", {}, "right"),
+    ("the-infinite-far-plane", {"depth_clamp": True}, "right"),  # D: the same counts
+])
+def test_each_hard_shadows_step_shows_what_it_says_against_the_ray_cast(tmp_path, gl_context, name, changes, verdict):
+    agreed = agreement(rendered(tmp_path, lecture_step("hard-shadows", name).render, **changes))
+    assert agreed >= 0.995 if verdict == "right" else agreed < 0.99, agreed
+
+
+def test_the_shadow_map_beside_the_volumes_differs_only_along_edges_and_acne_goes_with_bias(tmp_path, gl_context):
+    beside = lecture_step("hard-shadows", "shadow-map-beside").render
+    assert beside.beside == "shadowmap" and beside.technique == "zfail"
+    assert agreement(rendered(tmp_path, beside, technique="shadowmap")) >= 0.97
+    acne = lecture_step("hard-shadows", "acne-and-bias").render
+    assert false_shadow(rendered(tmp_path, acne)) > 0.05
+    fixed = false_shadow(rendered(tmp_path, acne, bias=defaults("render").bias, slope_bias=defaults("render").slope_bias))
+    assert fixed < 0.01
+
+
+def test_a_lecture_lists_lesson_files_beside_it_and_names_a_missing_one(tmp_path):
+    from visilab.app.lessons import add_to_lecture, load_lecture
+
+    save_lesson(tmp_path / "one.json", load_lesson("zpass-eye-inside"))
+    (tmp_path / "talk.json").write_text(json.dumps({"format": "visilab-lecture", "version": 1, "title": "My talk",
+                                                    "lessons": ["one.json", "shadow-acne"]}))
+    lecture = load_lecture(tmp_path / "talk.json")
+    assert [lesson.title for lesson in lecture.lessons] == [load_lesson("zpass-eye-inside").title,
+                                                            load_lesson("shadow-acne").title]
+    (tmp_path / "one.json").unlink()
+    with pytest.raises(LessonError, match=r"talk.json: lesson 1: .*one.json: cannot read: no such file"):
+        load_lecture(tmp_path / "talk.json")
+    written = tmp_path / "written.json"
+    assert add_to_lecture(written, load_lesson("shadow-acne")) == 1
+    assert add_to_lecture(written, load_lesson("zfail-needs-caps")) == 2
+    assert [s.render for s in load_lecture(written).lessons] == [load_lesson(n).render
+                                                                 for n in ("shadow-acne", "zfail-needs-caps")]
+
+
+@pytest.mark.parametrize("lecture, problem", [
+    ({"format": "visilab-lesson", "version": 1, "title": "t", "lessons": ["a"]}, "not a visilab lecture"),
+    ({"format": "visilab-lecture", "version": 2, "title": "t", "lessons": ["a"]}, "lecture version 2"),
+    ({"format": "visilab-lecture", "version": 1, "title": "t", "lessons": []}, "lessons must be a list of 1 to 200"),
+    ({"format": "visilab-lecture", "version": 1, "title": "t", "lessons": [{"title": "x"}]}, "lesson 1: lesson 1 lacks look_at"),
+    ({"format": "visilab-lecture", "version": 1, "title": "t",
+      "lessons": [{"title": "x", "look_at": "y", "render": {"precision": 2}}]}, "lesson 1: render.precision must be"),
+])
+def test_a_bad_lecture_is_one_line_naming_the_file_and_the_problem(tmp_path, lecture, problem):
+    from visilab.app.lessons import load_lecture
+
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(lecture))
+    with pytest.raises(LessonError) as error:
+        load_lecture(path)
+    assert str(error.value).startswith(f"{path}: ") and problem in str(error.value) and "\n" not in str(error.value)
+
+
+def test_lectures_command_lists_names_titles_and_steps(capsys):
+    from visilab.app.lessons import shipped_lectures
+
+    assert main(["lectures", "--names"]) == 0
+    assert capsys.readouterr().out.split() == ["appearance-based-localisation", "hard-shadows"]
+    assert main(["lectures"]) == 0
+    out = capsys.readouterr().out
+    for lecture in shipped_lectures():
+        assert f"{lecture.name}: {lecture.title}\n" in out
+        assert all(f". {lesson.title}\n" in out for lesson in lecture.lessons)
+
+
+def test_every_look_at_fits_the_banner():
+    from visilab.app.lessons import shipped_lectures
+
+    for lecture in shipped_lectures():
+        for lesson in lecture.lessons:  # two lines of the banner at 1280 px, font scale 1.5
+            assert len(lesson.look_at) <= 200, lesson.name

@@ -66,6 +66,9 @@ def values_to_try(item):
         return [None, None]  # twice: a toggle (pause, play) ends where it started
     if kind == "mvInputText":
         return ["/nonexistent/dataset"]
+    if kind == "mvTabBar":  # each tab, ending on the one shown
+        tabs = dpg.get_item_children(item, 1)
+        return [t for t in tabs if t != value] + [value]
     raise AssertionError(f"no user input known for a {kind} ({config.get('label')})")
 
 
@@ -154,19 +157,24 @@ def _expect(condition, text):
 EXPECTATIONS = {
     "technique": lambda r, lz, v, b: _expect(r.technique == _technique(v), f"technique is {r.technique}"),
     "caps": lambda r, lz, v, b: _expect(r.caps == v, f"caps is {r.caps}"),
+    "depth clamp": lambda r, lz, v, b: _expect(r.depth_clamp == v, f"depth clamp is {r.depth_clamp}"),
+    "scissor the volumes": lambda r, lz, v, b: _expect(r.scissor == v, f"scissor is {r.scissor}"),
+    "the room in the map": lambda r, lz, v, b: _expect(r.map_room == v, f"map room is {r.map_room}"),
+    "show scissors": lambda r, lz, v, b: _expect(("scissor" in r.overlays) == v, f"overlays {r.overlays}"),
+    "tab": lambda r, lz, v, b: _expect(lz.tab in ("step", "evaluation"), f"tab {lz.tab}"),
     "volumes on the GPU": lambda r, lz, v, b: _expect(r.volumes == ("gpu" if v else "cpu"), f"volumes {r.volumes}"),
     "beside": lambda r, lz, v, b: _expect(r.compare == (None if v == "nothing" else _technique(v)), f"beside {r.compare}"),
-    "stop after a pass": lambda r, lz, v, b: _expect(r.pass_view == v, f"pass view {r.pass_view}"),
+    "stop after pass": lambda r, lz, v, b: _expect(r.pass_view == v, f"pass view {r.pass_view}"),
     "pass": lambda r, lz, v, b: _expect(r.pass_index == v - 1 or not r.pass_view, f"pass {r.pass_index}"),
     "buffer": lambda r, lz, v, b: _expect(r.pass_buffer == v, f"buffer {r.pass_buffer}"),
     "show silhouettes": lambda r, lz, v, b: _expect(("silhouettes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show volumes": lambda r, lz, v, b: _expect(("volumes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show stencil counts": lambda r, lz, v, b: _expect(("stencil" in r.overlays) == v, f"overlays {r.overlays}"),
     "show the shadow map": lambda r, lz, v, b: _expect(("shadowmap" in r.overlays) == v, f"overlays {r.overlays}"),
-    "shadow map texels": lambda r, lz, v, b: _expect(r.shadowmap_size == int(v), f"texels {r.shadowmap_size}"),
-    "shadow map bias": lambda r, lz, v, b: _expect(abs(r.bias - v) < 1e-6, f"bias {r.bias}"),
-    "shadow map slope bias": lambda r, lz, v, b: _expect(abs(r.slope_bias - v) < 1e-6, f"slope {r.slope_bias}"),
-    "shadow map PCF": lambda r, lz, v, b: _expect(r.pcf == int(v), f"pcf {r.pcf}"),
+    "texels": lambda r, lz, v, b: _expect(r.shadowmap_size == int(v), f"texels {r.shadowmap_size}"),
+    "bias": lambda r, lz, v, b: _expect(abs(r.bias - v) < 1e-6, f"bias {r.bias}"),
+    "slope": lambda r, lz, v, b: _expect(abs(r.slope_bias - v) < 1e-6, f"slope {r.slope_bias}"),
+    "PCF": lambda r, lz, v, b: _expect(r.pcf == int(v), f"pcf {r.pcf}"),
     "speed": lambda r, lz, v, b: _expect(abs(r.speed - v) < 1e-6, f"speed {r.speed}"),
     "light y": lambda r, lz, v, b: _expect(abs(r.light[1] - np.clip(v, 0.3, 8.7)) < 1e-6, f"light {r.light}"),
     "precision": lambda r, lz, v, b: _expect(r.precision == v, f"precision {r.precision}"),
@@ -201,7 +209,7 @@ PICTURE_CONTROLS = {
     "step": lambda r, v: True,
     "camera eye inside": lambda r, v: True,
     "beside": lambda r, v: v != "nothing",
-    "stop after a pass": lambda r, v: v,  # the last pass alone differs from the whole frame with its light
+    "stop after pass": lambda r, v: v,  # the last pass alone differs from the whole frame with its light
 }
 
 

@@ -1,0 +1,84 @@
+"""The localisation lecture's claims, checked on the study it is given on: the built-in library
+(rendered and trained once, as the study app's first start does)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from visilab.app.lesson_state import apply_localize
+from visilab.app.lessons import load_lecture
+from visilab.app.localize_lab import LocalizeLab
+
+LECTURE = load_lecture("appearance-based-localisation")
+
+
+@pytest.fixture(scope="module")
+def lab(gl_context):
+    from visilab.localization.synthetic.cache import ensure_default_dataset
+
+    ensure_default_dataset(lambda done, total: None)  # the GL part, on this thread
+    lab = LocalizeLab()
+    lab.load(None)
+    lab.wait()
+    assert lab.ready, lab.error
+    return lab
+
+
+def at_step(lab: LocalizeLab, name: str, **changes):
+    """The lab as the lecture's step ``name`` leaves it (``changes``: what the teacher then does)."""
+    lesson = next(lesson for lesson in LECTURE.lessons if lesson.name == name)
+    apply_localize(lab, lesson.localize.replace(**changes))
+    assert not lab.busy
+    return lab
+
+
+def test_the_map_run_has_a_route_and_each_query_an_answer(lab):
+    at_step(lab, "the-map-run")
+    assert lab.route()["route"].shape[0] == len(lab.study.map.names) > 100
+    assert lab.current().best_name
+
+
+def test_the_distinct_frames_drop_the_robots_stops(lab):
+    at_step(lab, "gist-and-distinct-frames")
+    kept = lab.kept_frames()
+    assert len(kept) < 0.9 * len(lab.study.map.names)
+    dropped = np.setdiff1d(np.arange(len(lab.study.map.names)), kept)
+    runs = np.split(dropped, np.flatnonzero(np.diff(dropped) != 1) + 1)
+    assert max(len(run) for run in runs) >= 3  # a stop: frames in a row that look alike
+
+
+def test_the_query_and_its_place_share_words_of_the_vocabulary(lab):
+    at_step(lab, "visual-words")
+    localizer = lab.view.results.localizer
+    assert localizer.vocabulary_.centers_.shape[0] >= 100
+    explanation, picture = lab.explain()
+    assert explanation.best_name == lab.current().best_name and picture.ndim == 3
+
+
+def test_the_chow_liu_tree_spans_the_vocabulary(lab):
+    at_step(lab, "the-chow-liu-tree")
+    tree = lab.view.results.localizer.tree_
+    words = len(tree.parents_)
+    assert words == lab.view.results.localizer.vocabulary_.centers_.shape[0]
+    assert np.count_nonzero(tree.parents_ < 0) == 1 and len(tree.order_) == words  # one root, every word reached
+
+
+def test_the_stepped_query_puts_most_of_p_on_one_right_place(lab):
+    answer = at_step(lab, "one-query-stepped").current()
+    assert answer.verdict == "TP" and answer.top[0].correct and answer.probability >= 0.5
+
+
+def test_at_the_robots_stop_fabmap_splits_p_and_fabmap_star_does_not(lab):
+    fabmap = at_step(lab, "the-robots-stop").current()
+    assert lab.method == "fabmap"
+    assert not fabmap.accepted and sum(c.correct for c in fabmap.top) >= 2  # p spread over the stop's copies
+    star = at_step(lab, "the-robots-stop", method="fabmap-star").current()
+    assert star.verdict == "TP" and star.probability > fabmap.probability
+
+
+def test_the_papers_table_2_shape_on_the_papers_posterior(lab):
+    at_step(lab, "the-papers-table-2")
+    better = 0
+    for _, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
+        better += star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9
+    assert better >= 7, lab.table()

@@ -62,6 +62,9 @@ def test_wheel_has_one_top_level_package_and_renders_outside_the_checkout(tmp_pa
     where = subprocess.run([sys.executable, "-c", "import visilab.renderer; print(visilab.renderer.__file__)"],
                            capture_output=True, text=True, cwd=outside, env=env).stdout
     assert where.startswith(str(site))  # the wheel's copy ran, not the checkout's
+    lazy = subprocess.run([sys.executable, "-c", "from visilab.localization import FabMap"], capture_output=True,
+                          text=True, cwd=outside, env=env)
+    assert lazy.returncode == 0, lazy.stderr  # the public names come from __init__.pyi, so the wheel ships it
     lessons = subprocess.run([sys.executable, "-m", "visilab", "lessons", "--names"], capture_output=True, text=True,
                              cwd=outside, env=env)
     assert lessons.returncode == 0 and "zpass-eye-inside" in lessons.stdout.split(), lessons.stderr

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from visilab.files import write_bytes
 
-from .. import assets
+from ..assets import path as asset_path
 from ..renderer.camera import PRESETS
 from ..renderer.obj import SHIPPED_MESHES
 from ..renderer.options import OVERLAYS, PCF_KERNELS, TECHNIQUES, RenderOptions
@@ -83,7 +83,7 @@ class Lesson:
 
 
 def lessons_folder():
-    return assets.path("lessons")
+    return asset_path("lessons")
 
 
 def shipped_names() -> list[str]:
@@ -194,7 +194,7 @@ def render_arguments(state: RenderState) -> list[str]:
     if state.overlays:
         args += ["--overlay", ",".join(state.overlays)]
     if state.mesh != "tori":
-        args += ["--mesh", str(assets.path(f"meshes/{state.mesh}.obj"))]
+        args += ["--mesh", str(asset_path(f"meshes/{state.mesh}.obj"))]
     if state.map_room:
         args.append("--map-room")
     return args

@@ -14,7 +14,7 @@ import numpy as np
 
 from visilab.files import write_image
 
-from .. import assets
+from ..assets import read_text
 from ..renderer.annotate import compose, draw_info, line_height
 from ..renderer.context import create_context, set_shared_context
 from ..renderer.gl_stencil import read_screen
@@ -94,8 +94,8 @@ class Window:
         self._drag = None
         glfw.set_key_callback(self.handle, self._on_key)
         glfw.set_scroll_callback(self.handle, lambda w, dx, dy: self.lab.zoom(dy))
-        self._overlay = self.ctx.program(vertex_shader=assets.read_text("shaders/overlay.vert.glsl"),
-                                         fragment_shader=assets.read_text("shaders/overlay.frag.glsl"))
+        self._overlay = self.ctx.program(vertex_shader=read_text("shaders/overlay.vert.glsl"),
+                                         fragment_shader=read_text("shaders/overlay.frag.glsl"))
         corners = self.ctx.buffer(np.array([0, 0, 1, 0, 0, 1, 1, 1], np.float32))
         self._quad = self.ctx.vertex_array(self._overlay, [(corners, "2f", "in_corner")])
         self._textures: dict[str, moderngl.Texture] = {}

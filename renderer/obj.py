@@ -33,11 +33,11 @@ SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made b
 
 def shipped_mesh_path(name: str):
     """Path of one of the lab's own meshes (for a GUI's mesh choice)."""
-    from .. import assets
+    from ..assets import path as asset_path
 
     if name not in SHIPPED_MESHES:
         raise ValueError(f"unknown shipped mesh {name!r}: use {', '.join(SHIPPED_MESHES)}")
-    return assets.path(f"meshes/{name}.obj")
+    return asset_path(f"meshes/{name}.obj")
 
 
 def load_obj(path) -> Mesh:

@@ -8,27 +8,27 @@ from __future__ import annotations
 
 import moderngl
 
-from .. import assets
+from ..assets import read_shader, read_text
 from . import cube_faces
 
 
 def scene_program(ctx: moderngl.Context) -> moderngl.Program:
     """The lit scene (ambient only when ``u_ambient_only``)."""
-    return ctx.program(vertex_shader=assets.read_text("shaders/scene.vert.glsl"),
-                       fragment_shader=assets.read_shader("scene.frag.glsl"))
+    return ctx.program(vertex_shader=read_text("shaders/scene.vert.glsl"),
+                       fragment_shader=read_shader("scene.frag.glsl"))
 
 
 def flat_program(ctx: moderngl.Context) -> moderngl.Program:
     """One colour a face orientation, for volumes, silhouettes and the light's marker."""
-    return ctx.program(vertex_shader=assets.read_text("shaders/flat.vert.glsl"),
-                       fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+    return ctx.program(vertex_shader=read_text("shaders/flat.vert.glsl"),
+                       fragment_shader=read_text("shaders/flat.frag.glsl"))
 
 
 def volume_program(ctx: moderngl.Context) -> moderngl.Program:
     """Shadow volumes extruded by a geometry shader from ``TRIANGLES_ADJACENCY``."""
-    return ctx.program(vertex_shader=assets.read_text("shaders/volume.vert.glsl"),
-                       geometry_shader=assets.read_text("shaders/volume.geom.glsl"),
-                       fragment_shader=assets.read_text("shaders/flat.frag.glsl"))
+    return ctx.program(vertex_shader=read_text("shaders/volume.vert.glsl"),
+                       geometry_shader=read_text("shaders/volume.geom.glsl"),
+                       fragment_shader=read_text("shaders/flat.frag.glsl"))
 
 
 def shadow_map_source(pcf: int, gather: bool) -> str:
@@ -37,7 +37,7 @@ def shadow_map_source(pcf: int, gather: bool) -> str:
                + f"#define PCF_RADIUS {(pcf - 1) // 2}\n#define GATHER {int(gather)}\n"
                f"#define ATLAS_COLUMNS {cube_faces.COLUMNS}\n"
                f"#define MAP_NEAR {cube_faces.NEAR!r}\n#define MAP_FAR {cube_faces.FAR!r}\n{cube_faces.glsl_face_coords()}")
-    return assets.read_shader("scene_shadowmap.frag.glsl").replace("#version 330\n", "#version 330\n" + defines, 1)
+    return read_shader("scene_shadowmap.frag.glsl").replace("#version 330\n", "#version 330\n" + defines, 1)
 
 
 class ShadowMapPrograms:
@@ -58,7 +58,7 @@ class ShadowMapPrograms:
         """The program for a ``pcf`` kernel on a map of ``size`` texels a face."""
         key = pcf, self.uses_gather(pcf, size)
         if key not in self._programs:
-            self._programs[key] = self.ctx.program(vertex_shader=assets.read_text("shaders/scene.vert.glsl"),
+            self._programs[key] = self.ctx.program(vertex_shader=read_text("shaders/scene.vert.glsl"),
                                                    fragment_shader=shadow_map_source(*key))
         return self._programs[key]
 

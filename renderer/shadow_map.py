@@ -14,7 +14,7 @@ from __future__ import annotations
 import moderngl
 import numpy as np
 
-from .. import assets
+from ..assets import read_text
 from . import cube_faces
 
 
@@ -23,8 +23,8 @@ class ShadowMap:
 
     def __init__(self, ctx: moderngl.Context, size: int):
         self.ctx = ctx
-        self.program = ctx.program(vertex_shader=assets.read_text("shaders/shadow_depth.vert.glsl"),
-                                   fragment_shader=assets.read_text("shaders/shadow_depth.frag.glsl"))
+        self.program = ctx.program(vertex_shader=read_text("shaders/shadow_depth.vert.glsl"),
+                                   fragment_shader=read_text("shaders/shadow_depth.frag.glsl"))
         self.size = 0
         self.texture = self.fbo = None
         self.resize(size)

@@ -1,11 +1,14 @@
 """How many of the cross-module imports in app/, renderer/ and localization/ Jedi follows.
 
-Run it with a Python that has Jedi and NOT visilab installed, from anywhere:
-
     python tools/jedi_imports.py
 
-An import counts as followed when Jedi's goto on the imported name lands in a file of this
-checkout. Prints the ratio and the imports it could not follow.
+Jedi is given the checkout alone as its path, so what is installed (visilab's editable
+finder, which no editor reads) does not count. An import counts as followed when Jedi's goto
+on the imported name lands in a file of this checkout. Prints the ratio and the imports it
+could not follow; tests/test_editor_imports.py asserts the ratio.
+
+Jedi does not read an ``__init__.pyi`` beside an ``__init__.py`` (jedi issue 2062), so the
+lazy names of ``visilab.localization`` stay unfollowed here; Pyright and mypy read the stub.
 """
 import ast
 import sys
@@ -19,9 +22,9 @@ FOLDERS = ("app", "renderer", "localization")
 
 def project_imports(path: Path):
     """(line, column, text) of each imported name that comes from this project."""
-    tree = ast.parse(path.read_text())
-    lines = path.read_text().splitlines()
-    for node in ast.walk(tree):
+    source = path.read_text()
+    lines = source.splitlines()
+    for node in ast.walk(ast.parse(source)):
         if not isinstance(node, ast.ImportFrom):
             continue
         module = node.module or ""
@@ -37,19 +40,25 @@ def project_imports(path: Path):
                     break
 
 
-def main() -> int:
-    project = jedi.Project(ROOT, added_sys_path=(), smart_sys_path=True)
-    followed, missed = 0, []
+def unfollowed_imports() -> tuple[int, list[str]]:
+    """The number of imports, and ``path:line: import`` for each one Jedi does not follow."""
+    project = jedi.Project(ROOT, sys_path=[str(ROOT)], smart_sys_path=False)
+    environment = jedi.InterpreterEnvironment()  # in this process: 10 times faster than a subprocess
+    total, missed = 0, []
     for folder in FOLDERS:
         for path in sorted((ROOT / folder).rglob("*.py")):
+            script = jedi.Script(path=str(path), project=project, environment=environment)
             for row, col, text in project_imports(path):
-                script = jedi.Script(path=str(path), project=project)
+                total += 1
                 names = script.goto(row, col, follow_imports=True)
-                if any(n.module_path and ROOT in Path(n.module_path).parents for n in names):
-                    followed += 1
-                else:
+                if not any(n.module_path and ROOT in Path(n.module_path).parents for n in names):
                     missed.append(f"{path.relative_to(ROOT)}:{row}: {text}")
-    total = followed + len(missed)
+    return total, missed
+
+
+def main() -> int:
+    total, missed = unfollowed_imports()
+    followed = total - len(missed)
     print(f"Jedi followed {followed} of {total} cross-module imports ({followed / total:.0%})")
     for line in missed:
         print("  not followed:", line)

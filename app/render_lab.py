@@ -15,13 +15,13 @@ from ..renderer.annotate import compose, depth_image, draw_info, stencil_image
 from ..renderer.camera import Camera, preset_camera
 from ..renderer.compare import compose_comparison, split, technique_label
 from ..renderer.obj import SHIPPED_MESHES, load_obj, shipped_mesh_path
-from ..renderer.options import Overlay, Technique
-from ..renderer.passes import TECHNIQUES, Pass
+from ..renderer.options import Overlay, PassBuffer, Readback, Technique, VolumeBuilder
+from ..renderer.passes import Pass
 from ..renderer.scene import DEFAULT_LIGHT, Scene
 from ..renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
 
 FRAME_HISTORY = 240
-PASS_BUFFERS = ("colour", "depth", "stencil")
+PASS_BUFFERS = tuple(PassBuffer)
 
 
 @dataclass
@@ -51,7 +51,7 @@ class RenderLab:
     """Everything the rendering-lab panel shows and changes."""
 
     size: tuple[int, int] = (640, 480)
-    technique: str = "zfail"
+    technique: Technique = Technique.ZFAIL
     caps: bool = True
     overlays: set = field(default_factory=set)
     precision: int = 24
@@ -63,19 +63,22 @@ class RenderLab:
     bias: float = RenderOptions.bias
     slope_bias: float = RenderOptions.slope_bias
     pcf: int = RenderOptions.pcf
-    volumes: str = "cpu"  # who builds the volumes: numpy on the CPU or a geometry shader
+    volumes: VolumeBuilder = VolumeBuilder.CPU  # who builds the volumes: numpy on the CPU or a geometry shader
     scissor: bool = RenderOptions.scissor  # each volume drawn in its scissor rectangle only
     mesh: str = "tori"  # or one of renderer.obj.SHIPPED_MESHES
     map_room: bool = RenderOptions.map_room  # the shadow map holds the room too, not only the casters
-    compare: str | None = None  # a second technique rendered beside the first (None: one picture)
+    compare: Technique | None = None  # a second technique rendered beside the first (None: one picture)
     pass_view: bool = False  # show the frame as it stood after one of its passes
     pass_index: int = 0  # which pass (0 = the first), clamped to the frame's passes
-    pass_buffer: str = "colour"  # colour, depth or stencil (PASS_BUFFERS)
+    pass_buffer: PassBuffer = PassBuffer.COLOR
     preset: str | None = "overview"  # None once the user has moved the camera
     orbit: Orbit | None = None
     frame_ms: deque = field(default_factory=lambda: deque(maxlen=FRAME_HISTORY))
 
     def __post_init__(self):
+        self.technique = Technique.check(self.technique, "technique")
+        self.volumes = VolumeBuilder.check(self.volumes, "volume builder")
+        self.pass_buffer = PassBuffer.check(self.pass_buffer, "buffer")
         self._scene = self._make_scene()
         self._renderer: ShadowRenderer | None = None
         self.last_frame: Frame | None = None
@@ -96,9 +99,7 @@ class RenderLab:
         self.time += dt * max(self.speed, 0.05)
 
     def set_technique(self, technique: str) -> None:
-        if technique not in TECHNIQUES:
-            raise ValueError(f"unknown technique {technique!r}")
-        self.technique = technique
+        self.technique = Technique.check(technique, "technique")
 
     def toggle_overlay(self, name: str, on: bool) -> None:
         name = Overlay.check(name, "overlay")
@@ -157,7 +158,7 @@ class RenderLab:
         if self.compare:
             return self._render_comparison(ctx)
         self.disagreement = None
-        frame = self.render_frame(ctx, read="stencil" if "stencil" in self.overlays else "color")
+        frame = self.render_frame(ctx, read=Readback.STENCIL if Overlay.STENCIL in self.overlays else Readback.COLOR)
         return compose(frame, self.overlays, info=False)
 
     def _render_pass(self, ctx) -> np.ndarray:
@@ -171,20 +172,18 @@ class RenderLab:
         self.frame_ms.append(frame.stats.frame_ms)
         self.pass_index = int(np.clip(self.pass_index, 0, len(steps) - 1))
         step = steps[self.pass_index]
-        if self.pass_buffer == "depth":
+        if self.pass_buffer == PassBuffer.DEPTH:
             return depth_image(step.depth)
-        if self.pass_buffer == "stencil":
+        if self.pass_buffer == PassBuffer.STENCIL:
             return stencil_image(step.stencil)
         return step.color
 
     def set_pass_buffer(self, name: str) -> None:
-        if name not in PASS_BUFFERS:
-            raise ValueError(f"unknown buffer {name!r}: use {', '.join(PASS_BUFFERS)}")
-        self.pass_buffer = name
+        self.pass_buffer = PassBuffer.check(name, "buffer")
 
     def set_compare(self, technique: str | None) -> None:
         """Render ``technique`` beside the lab's own (None: one picture)."""
-        self.compare = None if technique is None else str(Technique.check(technique, "technique"))
+        self.compare = None if technique is None else Technique.check(technique, "technique")
 
     def _render_comparison(self, ctx) -> np.ndarray:
         """The lab's technique | the compared one, each half as wide, their disagreement in magenta."""
@@ -207,7 +206,7 @@ class RenderLab:
             self._renderer = ShadowRenderer(ctx, size)
         return self._renderer
 
-    def render_frame(self, ctx, read: str) -> Frame:
+    def render_frame(self, ctx, read: Readback) -> Frame:
         """Render the current state into the lab's framebuffer (see ``show_on``)."""
         renderer = self._renderer_of(self.size, ctx)
         frame = renderer.render(self._scene.at(self.time, self.light), self.camera(), self.options(), read=read)

@@ -18,7 +18,7 @@ from ..assets import read_text
 from ..renderer.annotate import compose, draw_info, line_height
 from ..renderer.context import create_context, set_shared_context
 from ..renderer.gl_stencil import read_screen
-from ..renderer.options import TECHNIQUES, Overlay
+from ..renderer.options import TECHNIQUES, Overlay, Readback
 from .capture import Recorder, picture_path
 from .errors import CliError
 from .render_lab import RenderLab
@@ -156,7 +156,7 @@ class Window:
         screen = self.ctx.screen
         # The heat map is drawn from the stencil, read back; a picture to save or record is read back too.
         if Overlay.STENCIL in self.lab.overlays or self.recorder.recording or self._save_next:
-            read = "stencil" if Overlay.STENCIL in self.lab.overlays else "color"
+            read = Readback.STENCIL if Overlay.STENCIL in self.lab.overlays else Readback.COLOR
             image = compose(self.lab.render_frame(self.ctx, read=read), self.lab.overlays, info=False)
             self.recorder.add(image, dt)
             if self._save_next:
@@ -170,7 +170,7 @@ class Window:
             screen.use()
             self._draw_image("frame", np.dstack([image, np.full((height, width), 255, np.uint8)]), (0, 0, width, height))
         else:
-            self.lab.render_frame(self.ctx, read="none")
+            self.lab.render_frame(self.ctx, read=Readback.NONE)
             self.lab.show_on(screen)
             screen.use()
         lines = hud_lines(self.lab, fps) + ([self.message] if self.message else [])

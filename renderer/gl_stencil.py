@@ -14,7 +14,7 @@ import moderngl
 import numpy as np
 from OpenGL.raw.GL.VERSION import GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2
 
-from .passes import Pass
+from .passes import Pass, Target
 
 # PyOpenGL's raw entry points of the GL versions this module needs, as one namespace:
 # importing OpenGL.GL wraps every extension first, 0.3 s of every command's start
@@ -133,7 +133,7 @@ def read_screen(size: tuple[int, int]) -> np.ndarray:
 
 def apply(ctx: moderngl.Context, fbo: moderngl.Framebuffer, state: Pass) -> None:
     """Put the GL into the state ``state`` describes (before drawing its geometry)."""
-    if state.target != "shadow map":  # the map is depth only: its framebuffer refuses a colour mask
+    if state.target != Target.SHADOW_MAP:  # the map is depth only: its framebuffer refuses a colour mask
         fbo.color_mask = (state.color_write,) * 4
     fbo.depth_mask = state.depth_write
     fbo.use()  # ModernGL applies the masks here, not when they are set

@@ -1,4 +1,5 @@
-"""The names a frame is chosen by (technique, volume builder, overlays) and ``RenderOptions``.
+"""The names a frame is chosen by (technique, volume builder, overlays, what is read back and
+which buffer the pass view shows) and ``RenderOptions``.
 
 Each set of names is one ``StrEnum``, defined here only: the command line takes its
 choices from it, and :meth:`Choice.check` is the one place a name is validated.
@@ -52,6 +53,26 @@ class Overlay(Choice):
     STENCIL = "stencil"
     SHADOWMAP = "shadowmap"
     SCISSOR = "scissor"  # each volume's scissor rectangle (renderer.scissor)
+
+
+class Readback(Choice):
+    """What ``ShadowRenderer.render`` copies back from the GPU into the frame.
+
+    Buffers are named as GL, ModernGL and ``Frame`` name them ("color"); the prose says colour.
+    """
+
+    ALL = "all"  # color, depth and stencil
+    COLOR = "color"
+    STENCIL = "stencil"  # color and stencil (the heat map's)
+    NONE = "none"  # nothing: the GPU work is finished, nothing copied (the benchmark)
+
+
+class PassBuffer(Choice):
+    """Which buffer the pass view shows, as the pass left it."""
+
+    COLOR = "color"
+    DEPTH = "depth"
+    STENCIL = "stencil"
 
 
 TECHNIQUES = tuple(Technique)

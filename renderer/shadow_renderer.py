@@ -22,7 +22,7 @@ from . import gl_stencil, shaders
 from .buffers import BufferPool
 from .camera import Camera
 from .mesh import uv_sphere
-from .options import Overlay, RenderOptions, Technique, gets_caps
+from .options import Overlay, Readback, RenderOptions, Technique, gets_caps
 from .passes import Draws, Pass, Target
 from .scene import SceneState
 from .scene_buffer import SceneBuffer
@@ -127,13 +127,14 @@ class ShadowRenderer:
 
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),
-               read: str = "all", after_pass: Callable[[Pass], None] | None = None) -> Frame:
-        """Render one frame and read back ``all`` buffers, the ``color`` only, the colour and
-        ``stencil`` (the heat map's), or ``none`` (the benchmark: the GPU work is finished but
-        nothing is copied back).
+               read: Readback = Readback.ALL, after_pass: Callable[[Pass], None] | None = None) -> Frame:
+        """Render one frame and read back what ``read`` names (a :class:`Readback`): ``all``
+        buffers, the ``color`` only, the colour and ``stencil`` (the heat map's), or ``none``
+        (the benchmark: the GPU work is finished but nothing is copied back).
 
         ``after_pass(pass)`` is called after each pass is drawn, the frame's buffers as that
         pass left them (``visilab.renderer.steps`` reads them there)."""
+        read = Readback.check(read, "read-back")
         started = time.perf_counter()
         # The GUI's or another lab's framebuffer is given back at the end (ModernGL's scopes
         # restore whatever was bound last, so it must never be ours once we are gone).
@@ -173,13 +174,13 @@ class ShadowRenderer:
         # No pass after the volumes writes depth or stencil, so both read back as the
         # volume pass left them. The one flip to top-row-first happens here.
         color = depth = stencil = light_share = None
-        if read == "none":
+        if read == Readback.NONE:
             self.ctx.finish()
         else:
             color, light_share = technique.read_color(self.target)
-        if read == "all":
+        if read == Readback.ALL:
             depth, stencil = self.read_depth_stencil()
-        elif read == "stencil":
+        elif read == Readback.STENCIL:
             stencil = np.flipud(self.target.read_stencil())
         shadow_map = technique.shadow_map_image(work)
         caller_framebuffer.use()

@@ -6,6 +6,7 @@ from visilab.app.render_lab import RenderLab, pass_row
 from visilab.app.window import KEYS, handle_key, hud_lines
 from visilab.renderer.annotate import overlay_stencil
 from visilab.renderer.camera import preset_camera
+from visilab.renderer.options import PassBuffer, Technique, VolumeBuilder
 from visilab.renderer.passes import TECHNIQUES, frame_passes
 
 
@@ -116,3 +117,16 @@ def test_a_clicked_pixel_is_probed_on_the_frame_shown(gl_context):
             lab.probe(96, 10)
     finally:
         lab.release()
+
+
+def test_the_labs_choices_are_checked_names_and_a_misspelt_one_is_refused(renderer):
+    lab = RenderLab(technique="zpass", volumes="gpu", pass_buffer="stencil")
+    assert (lab.technique, lab.volumes, lab.pass_buffer) == (Technique.ZPASS, VolumeBuilder.GPU, PassBuffer.STENCIL)
+    assert type(lab.technique) is Technique and type(lab.pass_buffer) is PassBuffer
+    with pytest.raises(ValueError, match="unknown buffer 'colour': use color, depth, stencil"):
+        lab.set_pass_buffer("colour")
+    with pytest.raises(ValueError, match="unknown technique 'z-pass'"):
+        RenderLab(technique="z-pass")
+    state = lab._scene.at(0.0)
+    with pytest.raises(ValueError, match="unknown read-back 'colour': use all, color, stencil, none"):
+        renderer.render(state, lab.camera(), read="colour")

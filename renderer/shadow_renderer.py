@@ -111,6 +111,9 @@ class ShadowRenderer:
         self.scene_buffer = SceneBuffer(self.pool, self.scene_program)
         self.volume_technique = VolumeTechnique(ctx, self.pool, self.scene_buffer, self.flat_program)
         self.shadow_map_technique = ShadowMapTechnique(ctx, self.pool)
+        # Each technique name to what makes its frame (none: the volume frame without volumes).
+        self._technique_of = {**dict.fromkeys(Technique, self.volume_technique),
+                              Technique.SHADOWMAP: self.shadow_map_technique}
         own = {Draws.SILHOUETTES: self._draw_silhouettes, Draws.LIGHT: self._draw_light}
         self._drawers = {technique: {**own, **technique.drawers}
                          for technique in (self.volume_technique, self.shadow_map_technique)}
@@ -123,7 +126,7 @@ class ShadowRenderer:
         return self.shadow_map_technique.map
 
     def technique_for(self, options: RenderOptions) -> VolumeTechnique | ShadowMapTechnique:
-        return self.shadow_map_technique if options.technique == Technique.SHADOWMAP else self.volume_technique
+        return self._technique_of[options.technique]
 
     # -- the frame -----------------------------------------------------------------------
     def render(self, state: SceneState, camera: Camera, options: RenderOptions = RenderOptions(),

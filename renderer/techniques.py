@@ -3,8 +3,9 @@
 A technique builds what its frame needs (``build``: CPU work, timed as the frame's
 build; ``prepare``: buffers and uniforms), names the frame's passes, and offers a
 drawer per kind of pass it draws (``drawers``, looked up by ``Pass.draws``, as pygfx
-looks up a render function by the kind of object). The renderer never branches on
-the technique or on what a pass draws.
+looks up a render function by the kind of object). ``ShadowRenderer`` looks the
+technique up by its name (``technique_for``) and each pass's drawer by ``Pass.draws``:
+its ``render`` never branches on the technique or on what a pass draws.
 """
 from __future__ import annotations
 

@@ -12,14 +12,16 @@ from types import SimpleNamespace
 
 import moderngl
 import numpy as np
-from OpenGL.raw.GL.VERSION import GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2
+from OpenGL.error import GLError
+from OpenGL.raw.GL.VERSION import GL_1_0, GL_1_1, GL_1_4, GL_2_0, GL_3_0, GL_3_2
 
 from .passes import Pass, Target
 
 # PyOpenGL's raw entry points of the GL versions this module needs, as one namespace:
 # importing OpenGL.GL wraps every extension first, 0.3 s of every command's start
-# (these cost 0.1 s). Raw functions check no errors and fill arrays instead of returning.
-GL = SimpleNamespace(**{name: getattr(version, name) for version in (GL_1_0, GL_1_4, GL_2_0, GL_3_0, GL_3_2)
+# (these cost 0.1 s). Raw functions fill arrays instead of returning; they check errors once
+# OpenGL.GL is loaded, which PyOpenGL's array handling does at the first array filled.
+GL = SimpleNamespace(**{name: getattr(version, name) for version in (GL_1_0, GL_1_1, GL_1_4, GL_2_0, GL_3_0, GL_3_2)
                         for name in dir(version) if name.startswith(("gl", "GL_"))})
 
 _FUNCS = {"always": GL.GL_ALWAYS, "equal": GL.GL_EQUAL, "notequal": GL.GL_NOTEQUAL, "less": GL.GL_LESS,
@@ -116,6 +118,48 @@ class StencilFramebuffer:
         GL.glDeleteFramebuffers(1, np.array([self._glo], np.uint32))
         GL.glDeleteRenderbuffers(1, np.array([self._depth_stencil], np.uint32))
         self.color.release()
+
+
+# -- textures another library made on this context (Dear PyGui's) ------------------------
+def texture_probe() -> int:
+    """A texture name generated and deleted at once: the names made after it lie above it
+    (Mesa counts names up; a driver that hands out freed names gives this one next)."""
+    name = _new_name(GL.glGenTextures)
+    GL.glDeleteTextures(1, np.array([name], np.uint32))
+    return name
+
+
+def live_textures(first: int, stop: int) -> list[int]:
+    """The texture names in use from ``first`` up to ``stop`` (two :func:`texture_probe`)."""
+    return [name for name in range(first, stop) if GL.glIsTexture(name)]
+
+
+def texture_2d_format(name: int) -> tuple[int, int, int] | None:
+    """(width, height, internal format) of texture ``name``, or None if it is not a 2D texture.
+
+    Binding a texture array or a cube map as 2D is a GL error, caught here: PyOpenGL raises
+    it (its array handling, used by the first call that fills an array, imports ``OpenGL.GL``,
+    which checks these entry points too), or, with its checks off, it is read back. The 2D
+    binding of the active unit is restored.
+    """
+    bound = np.zeros(1, np.int32)
+    GL.glGetIntegerv(GL.GL_TEXTURE_BINDING_2D, bound)
+    while GL.glGetError() != GL.GL_NO_ERROR:  # what an earlier call left must not be taken for ours
+        pass
+    try:
+        GL.glBindTexture(GL.GL_TEXTURE_2D, name)
+        if GL.glGetError() != GL.GL_NO_ERROR:  # PyOpenGL's checks off
+            return None
+        values = []
+        for parameter in (GL.GL_TEXTURE_WIDTH, GL.GL_TEXTURE_HEIGHT, GL.GL_TEXTURE_INTERNAL_FORMAT):
+            value = np.zeros(1, np.int32)
+            GL.glGetTexLevelParameteriv(GL.GL_TEXTURE_2D, 0, parameter, value)
+            values.append(int(value[0]))
+        return tuple(values)
+    except GLError:  # PyOpenGL's checks on
+        return None
+    finally:
+        GL.glBindTexture(GL.GL_TEXTURE_2D, int(bound[0]))
 
 
 def default_framebuffer(ctx: moderngl.Context) -> moderngl.Framebuffer:

@@ -5,10 +5,24 @@ from pathlib import Path
 
 import numpy as np
 
+from visilab.renderer.camera import preset_camera
+from visilab.renderer.options import RenderOptions
 from visilab.renderer.raycast import boundary_mask, shadowed, unproject
 
 MAX_MEAN_DIFFERENCE = 1.0  # grey levels, over all pixels and channels
 MAX_CHANGED_SHARE = 0.002  # pixels whose largest channel difference exceeds 24 levels
+
+
+def camera_of(scene, state, camera):
+    """A preset camera by its name (``"overview"``, ``"inside"``), or the camera given."""
+    return preset_camera(camera, scene, state) if isinstance(camera, str) else camera
+
+
+def render(lab, t, camera, technique, **options):
+    """The frame of ``lab`` (a scene and a renderer) at time ``t`` seen by ``camera`` (see :func:`camera_of`)."""
+    scene, renderer = lab
+    state = scene.at(t)
+    return renderer.render(state, camera_of(scene, state, camera), RenderOptions(technique, **options))
 
 
 def image_difference(actual: np.ndarray, expected: np.ndarray) -> tuple[float, float]:

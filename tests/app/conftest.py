@@ -14,6 +14,12 @@ def display():
         yield name
 
 
+@pytest.fixture(scope="session")
+def gui_library(small_library):
+    """The synthetic library the GUI tests open (2 x 30 frames at 160x120, seed 5)."""
+    return small_library(5, 30)
+
+
 @pytest.fixture
 def run_visilab(display):
     """Run ``visilab ARGS`` as a user would, on the test display."""

@@ -3,19 +3,13 @@ a bad data folder is a message in the window, not a crash."""
 import json
 
 import numpy as np
-import pytest
 
 from visilab.files import read_png
 
 
-@pytest.fixture(scope="module")
-def tiny_dataset(small_library):
-    return small_library(5, 30)
-
-
-def test_both_labs_side_by_side_with_the_localisation_data_loaded(tmp_path, run_visilab, tiny_dataset):
+def test_both_labs_side_by_side_with_the_localisation_data_loaded(tmp_path, run_visilab, gui_library):
     shot = tmp_path / "both.png"
-    result = run_visilab("gui", "--size", "1280x800", "--frames", "5", "--data", str(tiny_dataset),
+    result = run_visilab("gui", "--size", "1280x800", "--frames", "5", "--data", str(gui_library),
                          "--screenshot", str(shot))
     assert result.returncode == 0, result.stderr
     state = json.loads(shot.with_suffix(".json").read_text())

@@ -178,13 +178,8 @@ def test_a_teacher_clicks_through_the_rendering_lab(render_app):
     assert app.widget("eye inside", "button")["visible"]
 
 
-@pytest.fixture(scope="module")
-def click_dataset(small_library):
-    return small_library(5, 30)
-
-
-def test_a_teacher_clicks_through_the_localisation_lab(display, tmp_path, click_dataset):
-    app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--data", str(click_dataset))
+def test_a_teacher_clicks_through_the_localisation_lab(display, tmp_path, gui_library):
+    app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--data", str(gui_library))
     try:
         lab = lambda d: d["labs"]["localize"]  # noqa: E731
         app.wait_for(lambda d: lab(d)["ready"] and not lab(d)["busy"], "the data", timeout=600)

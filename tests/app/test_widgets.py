@@ -11,15 +11,10 @@ WALK = Path(__file__).with_name("widget_walk.py")
 
 
 @pytest.fixture(scope="module")
-def small_dataset(small_library):
-    return small_library(5, 30)
-
-
-@pytest.fixture(scope="module")
-def walk_report(tmp_path_factory, display, small_dataset):
+def walk_report(tmp_path_factory, display, gui_library):
     report = tmp_path_factory.mktemp("walk") / "report.json"
     env = dict(os.environ, DISPLAY=display, VISILAB_CACHE_DIR=str(report.parent / "cache"))
-    result = subprocess.run([sys.executable, str(WALK), str(small_dataset), str(report)], capture_output=True,
+    result = subprocess.run([sys.executable, str(WALK), str(gui_library), str(report)], capture_output=True,
                             text=True, env=env, timeout=900, cwd=report.parent)
     assert result.returncode == 0, result.stderr[-3000:]
     return json.loads(report.read_text())

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 from render_helpers import agreement as shadow_agreement
+from render_helpers import camera_of
 
 from visilab import assets
 from visilab.app.cli import main
@@ -163,10 +164,6 @@ def agreement(frame) -> float:
 
 def scene_of(name, single_sided=False):
     return Scene(16, load_obj(MESHES[name]), f"{name}.obj", single_sided=single_sided)
-
-
-def camera_of(scene, state, camera):
-    return preset_camera(camera, scene, state) if isinstance(camera, str) else camera
 
 
 # Every camera and two times for the small meshes; the knot's 7,680 triangles make the

@@ -3,7 +3,7 @@ rays cast to the light on the CPU, and the classic failures made visible."""
 import numpy as np
 import pytest
 from render_helpers import agreement as shadow_agreement
-from render_helpers import shadow_verdicts
+from render_helpers import render, shadow_verdicts
 
 from visilab import assets
 from visilab.app.cli import main
@@ -120,20 +120,13 @@ def agreement(frame) -> float:
     return shadow_agreement(frame, off_truth_edges=True, min_judged=0.7)
 
 
-def render(lab, t, camera, **options):
-    scene, renderer = lab
-    state = scene.at(t)
-    camera = preset_camera(camera, scene, state) if isinstance(camera, str) else camera
-    return renderer.render(state, camera, RenderOptions("shadowmap", **options))
-
-
 # The bar is 99% of the pixels off shadow boundaries (both the map's and the ray
 # cast's), not the volumes' 99.5%: the default map (512 texels a face) resolves the
 # shadow's outline to a texel, and the bias moves it a little (measured: >= 99.9% here).
 @pytest.mark.parametrize("t", (0.0, 2.5, 7.0))
 @pytest.mark.parametrize("camera", ["overview", "inside", LOW, HIGH], ids=["overview", "inside", "low", "high"])
 def test_shadow_map_agrees_with_ray_casting(lab, t, camera):
-    assert agreement(render(lab, t, camera)) >= 0.99
+    assert agreement(render(lab, t, camera, "shadowmap")) >= 0.99
 
 
 def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
@@ -145,26 +138,26 @@ def test_without_bias_the_map_shadows_lit_surfaces_acne(lab):
         shadow, truth, geometry = shadow_verdicts(frame)
         judged = geometry & ~truth & (True if where is None else where)
         return np.mean(shadow[judged])
-    assert false_shadow(render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1, map_room=True)) > 0.05
-    assert false_shadow(render(lab, 2.5, "overview", map_room=True)) < 0.01
-    unbiased = render(lab, 2.5, "overview", bias=0.0, slope_bias=0.0, pcf=1)
+    assert false_shadow(render(lab, 2.5, "overview", "shadowmap", bias=0.0, slope_bias=0.0, pcf=1, map_room=True)) > 0.05
+    assert false_shadow(render(lab, 2.5, "overview", "shadowmap", map_room=True)) < 0.01
+    unbiased = render(lab, 2.5, "overview", "shadowmap", bias=0.0, slope_bias=0.0, pcf=1)
     points = unproject(unbiased.depth, unbiased.view, unbiased.proj)
     room = np.any(np.abs(points - ROOM_LOWER) < 0.02, axis=-1) | np.any(np.abs(points - ROOM_UPPER) < 0.02, axis=-1)
     tori = (unbiased.depth < 1) & ~room
     assert false_shadow(unbiased, tori) > 0.05
-    assert false_shadow(render(lab, 2.5, "overview"), tori) < 0.02
+    assert false_shadow(render(lab, 2.5, "overview", "shadowmap"), tori) < 0.02
 
 
 def test_too_much_bias_detaches_the_shadows_peter_panning(lab):
     def missed_shadow(frame):
         shadow, truth, geometry = shadow_verdicts(frame)
         return np.mean(~shadow[geometry & truth])
-    assert missed_shadow(render(lab, 2.5, LOW)) < 0.03
-    assert missed_shadow(render(lab, 2.5, LOW, bias=0.6)) > 0.1
+    assert missed_shadow(render(lab, 2.5, LOW, "shadowmap")) < 0.03
+    assert missed_shadow(render(lab, 2.5, LOW, "shadowmap", bias=0.6)) > 0.1
 
 
 def test_a_coarse_map_agrees_less_than_a_fine_one(lab):
-    coarse, fine = (render(lab, 2.5, "overview", shadowmap_size=s, pcf=1) for s in (16, 1024))
+    coarse, fine = (render(lab, 2.5, "overview", "shadowmap", shadowmap_size=s, pcf=1) for s in (16, 1024))
     assert agreement(coarse) < agreement(fine)
 
 

@@ -1,28 +1,22 @@
 """The test that matters: the stencil's shadow against rays cast to the light on the CPU."""
 import numpy as np
 import pytest
-from render_helpers import agreement
+from render_helpers import agreement, camera_of, render
 
 from visilab.app.cli import main
-from visilab.renderer.camera import Camera, preset_camera
+from visilab.renderer.camera import Camera
 from visilab.renderer.dump import load_dump
 from visilab.renderer.raycast import shadowed
-from visilab.renderer.shadow_renderer import RenderOptions
 
 TIMES = (0.0, 2.5, 7.0)
 # Low: near the floor, in some shadow at some times. High: above the tori, never in shadow.
-EXTRA_CAMERAS = {"low": Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0)),
-                 "high": Camera(eye=(-6.0, 7.5, -5.0), target=(0.0, 2.0, 0.0))}
+LOW = Camera(eye=(-7.0, 1.2, 3.0), target=(0.0, 2.5, 0.0))
+HIGH = Camera(eye=(-6.0, 7.5, -5.0), target=(0.0, 2.0, 0.0))
 
 
-def render(lab, t, camera_name, technique, caps=True):
-    scene, renderer = lab
-    state = scene.at(t)
-    return renderer.render(state, camera_for(scene, t, camera_name), RenderOptions(technique, caps))
-
-
-def camera_for(scene, t, camera_name):
-    return EXTRA_CAMERAS.get(camera_name) or preset_camera(camera_name, scene, scene.at(t))
+def eye_of(lab, t, camera):
+    scene = lab[0]
+    return camera_of(scene, scene.at(t), camera).eye
 
 
 def eye_in_shadow(frame, camera_eye) -> bool:
@@ -30,23 +24,23 @@ def eye_in_shadow(frame, camera_eye) -> bool:
 
 
 @pytest.mark.parametrize("t", TIMES)
-@pytest.mark.parametrize("camera_name", ["overview", "inside", "low", "high"])
+@pytest.mark.parametrize("camera", ["overview", "inside", LOW, HIGH], ids=["overview", "inside", "low", "high"])
 @pytest.mark.parametrize("technique", ["zfail", "auto"])
-def test_zfail_and_auto_agree_with_ray_casting_everywhere(lab, t, camera_name, technique):
-    assert agreement(render(lab, t, camera_name, technique)) >= 0.995
+def test_zfail_and_auto_agree_with_ray_casting_everywhere(lab, t, camera, technique):
+    assert agreement(render(lab, t, camera, technique)) >= 0.995
 
 
 @pytest.mark.parametrize("t", TIMES)
-@pytest.mark.parametrize("camera_name", ["overview", "high"])
-def test_zpass_agrees_with_ray_casting_with_the_eye_outside_every_volume(lab, t, camera_name):
-    frame = render(lab, t, camera_name, "zpass")
-    assert not eye_in_shadow(frame, camera_for(lab[0], t, camera_name).eye)
+@pytest.mark.parametrize("camera", ["overview", HIGH], ids=["overview", "high"])
+def test_zpass_agrees_with_ray_casting_with_the_eye_outside_every_volume(lab, t, camera):
+    frame = render(lab, t, camera, "zpass")
+    assert not eye_in_shadow(frame, eye_of(lab, t, camera))
     assert agreement(frame) >= 0.995
 
 
 @pytest.mark.parametrize("t", TIMES)
 def test_with_the_eye_inside_a_volume_zpass_goes_wrong_and_zfail_stays_right(lab, t):
-    assert eye_in_shadow(render(lab, t, "inside", "zfail"), camera_for(lab[0], t, "inside").eye)
+    assert eye_in_shadow(render(lab, t, "inside", "zfail"), eye_of(lab, t, "inside"))
     assert agreement(render(lab, t, "inside", "zpass")) < 0.5
     assert agreement(render(lab, t, "inside", "zfail")) >= 0.995
 

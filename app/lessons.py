@@ -29,7 +29,7 @@ from pathlib import Path
 
 from visilab.files import write_bytes
 
-from .. import assets
+from ..assets import path as asset_path
 from .settings import MESH_NAMES, State, checked_state, defaults, json_value, short_repr
 
 LESSON_FORMAT, LESSON_VERSION = "visilab-lesson", 2
@@ -60,7 +60,7 @@ class Lecture:
 
 # -- where the shipped ones are ------------------------------------------------------------------
 def _shipped(folder: str) -> list[str]:
-    return sorted(p.name[:-len(".json")] for p in assets.path(folder).iterdir() if p.name.endswith(".json"))
+    return sorted(p.name[:-len(".json")] for p in asset_path(folder).iterdir() if p.name.endswith(".json"))
 
 
 def shipped_names() -> list[str]:
@@ -86,7 +86,7 @@ def _source(name_or_path, folder: str, names: list[str], what: str) -> tuple[Pat
         return Path(text), Path(text).stem
     if text not in names:
         raise LessonError(f"no shipped {what} named {text!r}: use one of {', '.join(names)}, or a {what} file's path")
-    return Path(str(assets.path(folder).joinpath(f"{text}.json"))), text
+    return Path(str(asset_path(folder).joinpath(f"{text}.json"))), text
 
 
 def _read_json(path: Path, shown: str, what: str):
@@ -263,7 +263,7 @@ def render_arguments(state: State) -> list[str]:
     if state.overlays:
         args += ["--overlay", ",".join(state.overlays)]
     if state.mesh != "tori":
-        args += ["--mesh", state.mesh if state.mesh not in MESH_NAMES else str(assets.path(f"meshes/{state.mesh}.obj"))]
+        args += ["--mesh", state.mesh if state.mesh not in MESH_NAMES else str(asset_path(f"meshes/{state.mesh}.obj"))]
     return args
 
 

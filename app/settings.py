@@ -20,7 +20,7 @@ from ..localization.methods import METHOD_LABELS, METHODS
 from ..renderer import cube_faces
 from ..renderer.camera import PRESETS
 from ..renderer.obj import SHIPPED_MESHES
-from ..renderer.options import PCF_KERNELS, TECHNIQUES, VOLUME_TECHNIQUES, Overlay, RenderOptions, Technique
+from ..renderer.options import PCF_KERNELS, TECHNIQUES, VOLUME_TECHNIQUES, Overlay, PassBuffer, RenderOptions, Technique
 
 MAX_PRECISION = 1024  # as ``visilab render --precision``: 2 x 1024^2 triangles a torus
 ROOM_LIMIT = 100.0  # metres: a camera point further out sees the room as a dot
@@ -30,7 +30,7 @@ MESH_NAMES = ("tori", *SHIPPED_MESHES)
 TABS = ("step", "evaluation")
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
 SHADOWMAP_SIZES = (256, 512, 1024, 2048)
-PASS_BUFFERS = ("colour", "depth", "stencil")  # what "pass by pass" shows of the pass
+PASS_BUFFERS = tuple(PassBuffer)  # what "pass by pass" shows of the pass
 _OPTIONS = RenderOptions()  # the renderer's defaults are the lab's
 
 
@@ -331,8 +331,8 @@ RENDER_SETTINGS: tuple[Setting, ...] = (
             applies=lambda lab: lab.pass_view, keys=((",", "previous pass", lambda v: max(1, v - 1)),
                                                      (";", "next pass", lambda v: min(64, v + 1))),
             section="Pass by pass"),
-    Setting("pass_buffer", "buffer", "pass_view", "radio", "colour", one_of(PASS_BUFFERS), **_method("pass_buffer", str),
-            choices=PASS_BUFFERS, labels={b: b for b in PASS_BUFFERS}, applies=lambda lab: lab.pass_view,
+    Setting("pass_buffer", "buffer", "pass_view", "radio", "color", one_of(PASS_BUFFERS), **_method("pass_buffer", str),
+            choices=PASS_BUFFERS, labels={"color": "colour", "depth": "depth", "stencil": "stencil"}, applies=lambda lab: lab.pass_view,
             section="Pass by pass"),
     Setting("paused", "pause", "pause", "toggle", False, flag, **_attribute("paused"), labels={False: "pause", True: "play"},
             keys=(("Space", "pause / play", lambda v: not v),), section="Animation"),

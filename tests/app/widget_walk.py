@@ -166,7 +166,7 @@ EXPECTATIONS = {
     "beside": lambda r, lz, v, b: _expect(r.compare == (None if v == "nothing" else _technique(v)), f"beside {r.compare}"),
     "stop after pass": lambda r, lz, v, b: _expect(r.pass_view == v, f"pass view {r.pass_view}"),
     "pass": lambda r, lz, v, b: _expect(r.pass_index == v - 1 or not r.pass_view, f"pass {r.pass_index}"),
-    "buffer": lambda r, lz, v, b: _expect(r.pass_buffer == v, f"buffer {r.pass_buffer}"),
+    "buffer": lambda r, lz, v, b: _expect(r.pass_buffer == {"colour": "color"}.get(v, v), f"buffer {r.pass_buffer}"),
     "show silhouettes": lambda r, lz, v, b: _expect(("silhouettes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show volumes": lambda r, lz, v, b: _expect(("volumes" in r.overlays) == v, f"overlays {r.overlays}"),
     "show stencil counts": lambda r, lz, v, b: _expect(("stencil" in r.overlays) == v, f"overlays {r.overlays}"),

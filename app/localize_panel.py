@@ -131,7 +131,8 @@ class LocalizePanel:
         with dpg.group(horizontal=True):
             with_help(dpg.add_button(label="built-in library", callback=on("built-in library", lambda _: self.lab.load(None))),
                       "source", LOCALIZE_HELP)
-            self.folder = dpg.add_input_text(hint="or a dataset folder (map/ and query/)", width=int(260 * self._scale),
+            self.folder = dpg.add_input_text(hint="or a dataset folder (map/ and query/)",
+                                             width=max(120, min(int(420 * self._scale), self.size[0] - int(260 * self._scale))),
                                              on_enter=True, callback=on("dataset folder", lambda v: self.lab.load(v)))
             with_help(dpg.add_button(label="load folder", callback=on("load folder", lambda _: self._load_typed_folder())),
                       "source", LOCALIZE_HELP)

@@ -373,9 +373,9 @@ def test_a_write_that_fails_names_the_file_and_leaves_the_old_one(tmp_path, monk
     assert target.read_bytes() == b"old" and not list(tmp_path.glob(".*.tmp"))
 
 
-def test_readme_has_the_reliability_table():
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
-    section = readme.split("### Reliability\n", 1)[1].split("\n#", 1)[0]
+def test_the_reliability_page_has_its_table():
+    page = (Path(__file__).resolve().parents[1] / "docs" / "reliability.md").read_text(encoding="utf-8")
+    section = page.split("# Reliability\n", 1)[1].split("\n#", 1)[0]
     rows = [line for line in section.splitlines() if line.startswith("| ")][2:]  # past the header and its rule
     assert len(rows) >= 9  # the nine items, at least a row each
 

@@ -10,15 +10,17 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from visilab.files import digest_file
+from visilab.npz import read_npz
 
 from .features import FeatureExtractor
 from .gist import DESCRIPTOR_SIZE, IMAGE_SIZE
-from .synthetic.cache import ensure_cached
+from .synthetic.cache import CacheWarning, ensure_cached, invalidate
 
 FORMAT = 2  # 2: descriptors that are whole numbers in 0..255 stored as bytes
 FILE = "frames.npz"
@@ -41,7 +43,6 @@ def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, 
     """The frames of image files ``paths``: from the cache, or ``extract(paths)`` once and kept.
 
     ``skip_bad`` is part of what is computed (the skipped files' messages are kept too)."""
-    from .pipeline import Frames
 
     paths = [Path(p) for p in paths]
     key = frames_key(paths, extractor, with_gist) | {"skip_bad": bool(skip_bad)}
@@ -57,14 +58,33 @@ def cached_frames(paths, extractor: FeatureExtractor, with_gist: bool, extract, 
                  descriptors=stacked, skipped=np.array(frames.skipped, dtype=str),
                  gist=frames.gist if frames.gist is not None else np.empty((0, DESCRIPTOR_SIZE), np.float32))
 
-    entry = ensure_cached(f"frames-{hashlib.blake2b(repr(sorted(key.items())).encode(), digest_size=12).hexdigest()}",
-                          build, key)
+    name = f"frames-{hashlib.blake2b(repr(sorted(key.items())).encode(), digest_size=12).hexdigest()}"
+    entry = ensure_cached(name, build, key)
     if "frames" in made:
         return made["frames"]
-    with np.load(entry / FILE) as stored:
-        names, counts = [str(n) for n in stored["names"]], stored["counts"]
-        if len(names) != len(counts) or int(counts.sum()) != len(stored["descriptors"]):
-            raise ValueError(f"{entry / FILE}: the cached frames do not add up; delete the folder to recompute them")
-        descriptors = np.split(stored["descriptors"], np.cumsum(counts)[:-1]) if len(counts) else []
-        gist = stored["gist"] if with_gist else None
-        return Frames(names, list(descriptors), gist, [str(s) for s in stored["skipped"]])
+    try:
+        return _stored_frames(entry / FILE, with_gist)
+    except ValueError as exc:  # a file corrupt inside, its size intact: built once more
+        warnings.warn(f"cache entry {entry}: {exc}; rebuilding the entry", CacheWarning, stacklevel=2)
+        invalidate(entry)
+    entry = ensure_cached(name, build, key)
+    return made["frames"] if "frames" in made else _stored_frames(entry / FILE, with_gist)
+
+
+def _stored_frames(path: Path, with_gist: bool):
+    """The frames a cache entry holds, checked (``ValueError`` naming ``path`` when they do not add up)."""
+    from .pipeline import Frames
+
+    try:
+        stored = read_npz(path, ("names", "counts", "descriptors", "skipped", "gist"), what="visilab frame cache")
+    except OSError as exc:
+        raise ValueError(str(exc)) from None
+    names, counts = [str(n) for n in stored["names"].reshape(-1)], stored["counts"]
+    if (counts.ndim != 1 or counts.dtype.kind not in "iu" or len(names) != len(counts) or (counts < 0).any()
+            or int(counts.sum()) != len(stored["descriptors"])):
+        raise ValueError(f"{path}: the cached frames do not add up")
+    descriptors = np.split(stored["descriptors"], np.cumsum(counts)[:-1]) if len(counts) else []
+    gist = stored["gist"] if with_gist else None
+    if gist is not None and len(gist) != len(names):
+        raise ValueError(f"{path}: {len(gist)} GIST rows for {len(names)} frames")
+    return Frames(names, list(descriptors), gist, [str(s) for s in stored["skipped"].reshape(-1)])

@@ -16,11 +16,12 @@ was added load with ``frame_names_ = None``).
 from __future__ import annotations
 
 import json
-import zipfile
+import math
 
 import numpy as np
 
 from visilab.files import atomic_path
+from visilab.npz import read_npz
 
 from .calibration import Calibration
 from .chow_liu import ChowLiuTree
@@ -32,6 +33,8 @@ __all__ = ["FORMAT_VERSION", "save_model", "load_model"]
 
 FORMAT = "visilab-localization"
 FORMAT_VERSION = 1
+REQUIRED = ("format", "version", "params", "vocabulary", "tree_parents", "tree_marginals", "tree_conditionals",
+            "places", "place_names", "place_frames", "place_positions", "samples", "n_training_frames")
 
 
 def save_model(localizer: FabMapLocalizer, path) -> None:
@@ -83,24 +86,23 @@ def load_model(path) -> FabMapLocalizer:
         fh.seek(0)
         if magic != b"PK\x03\x04":
             raise ValueError(f"{path}: not a visilab model file (not an .npz archive)")
-    fh = open(path, "rb")
-    try:
-        with fh, np.load(fh, allow_pickle=False) as data:
-            if not hasattr(data, "files"):
-                raise ValueError("a bare array, not an archive")
-            arrays = {k: data[k] for k in data.files}
-    except (ValueError, OSError, zipfile.BadZipFile, EOFError, KeyError) as exc:
-        raise ValueError(f"{path}: not a readable visilab model file ({exc})") from None
-    if str(arrays.get("format", "")) != FORMAT:
+    arrays = read_npz(path, (), optional=(*REQUIRED, "frame_names"), what="visilab model file")
+    if "format" not in arrays or arrays["format"].shape != () or str(arrays["format"]) != FORMAT:
         raise ValueError(f"{path}: not a visilab localisation model")
-    version = int(arrays["version"]) if "version" in arrays else -1
-    if version != FORMAT_VERSION:
+    missing = [name for name in REQUIRED if name not in arrays]
+    if missing:
+        raise ValueError(f"{path}: corrupt visilab model file (missing {', '.join(missing)})")
+    version = arrays["version"]
+    if version.shape != () or version.dtype.kind not in "iu":
+        raise ValueError(f"{path}: corrupt visilab model file (version {version.tolist()!r} is not a whole number)")
+    if int(version) != FORMAT_VERSION:
         raise ValueError(
-            f"{path}: model file version {version}, this visilab reads version {FORMAT_VERSION}; "
+            f"{path}: model file version {int(version)}, this visilab reads version {FORMAT_VERSION}; "
             "train the model again with this version"
         )
     try:
         params = json.loads(str(arrays["params"]))
+        _check_params(params)
         vocabulary = Vocabulary(arrays["vocabulary"])
         k = vocabulary.n_words
         tree = ChowLiuTree(arrays["tree_parents"], arrays["tree_marginals"], arrays["tree_conditionals"])
@@ -117,6 +119,15 @@ def load_model(path) -> FabMapLocalizer:
         if positions.shape not in ((0, 3), (n, 3)) or not np.isfinite(positions).all():
             raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
         n_frames = int(arrays["n_training_frames"])
+        if frames.dtype.kind not in "iu" or (n > 1 and not np.all(np.diff(frames) > 0)) or (n and frames.min() < 0):
+            raise ValueError("place frame indices must be whole numbers >= 0, increasing")
+        if arrays["n_training_frames"].dtype.kind not in "iu" or n_frames < n:
+            raise ValueError(f"{n_frames} map frames for {n} places")
+        if params["method"] == "fabmap" and n != n_frames:
+            raise ValueError(f"a FAB-MAP model of {n} places from {n_frames} map frames: FAB-MAP keeps every frame")
+        if any(not _is_file_name(name) for name in names):
+            bad = next(name for name in names if not _is_file_name(name))
+            raise ValueError(f"place name {bad!r} is not a file name in the map folder")
         frame_names = [str(f) for f in arrays["frame_names"]] if "frame_names" in arrays else None
         if frame_names is not None and (len(frame_names) != n_frames or not set(names) <= set(frame_names)):
             raise ValueError(f"{len(frame_names)} frame names for {n_frames} map frames, "
@@ -151,6 +162,36 @@ def load_model(path) -> FabMapLocalizer:
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{path}: corrupt visilab model file ({exc})") from None
     return loc
+
+
+def _is_file_name(name: str) -> bool:
+    """A plain file name: place names are read as files of the map folder, never as paths."""
+    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and not name.startswith("~")
+
+
+# Each parameter's type: a file may not smuggle a float seed, a string word count or a NaN.
+_PARAM_TYPES = {"method": str, "features": str, "max_side": int, "max_features": int, "seed": int,
+                "n_samples": int, "alpha": float, "new_place_prior": float, "p_z_given_e": float,
+                "p_z_given_not_e": float, "accept_threshold": float}
+
+_KIND_NAMES = {int: "a whole number", float: "a finite number", str: "text"}
+
+
+def _check_params(params) -> None:
+    if not isinstance(params, dict):
+        raise ValueError("params is not a JSON object")
+    for name, kind in _PARAM_TYPES.items():
+        value = params.get(name)
+        ok = (isinstance(value, int) if kind is int else
+              isinstance(value, (int, float)) and math.isfinite(value) if kind is float else isinstance(value, kind))
+        if isinstance(value, bool) or not ok:
+            raise ValueError(f"parameter {name} = {value!r} is not {_KIND_NAMES[kind]}")
+    threshold = params.get("gist_threshold_")
+    if params["method"] == "fabmap-star" and not (isinstance(threshold, (int, float)) and math.isfinite(threshold)
+                                                  and threshold >= 0):
+        raise ValueError(f"a FAB-MAP* model with theta_GIST {threshold!r}")
+    if params["method"] == "fabmap" and threshold is not None:
+        raise ValueError("a FAB-MAP model with a theta_GIST: FAB-MAP keeps every frame")
 
 
 def _unpack(packed: np.ndarray, k: int, what: str) -> np.ndarray:

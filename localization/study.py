@@ -11,7 +11,6 @@ from __future__ import annotations
 import hashlib
 import json
 import warnings
-import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from visilab.files import atomic_path, digest_file
+from visilab.npz import read_npz
 
 from . import pipeline
 from .dataset import Traversal, load_traversal
@@ -150,13 +150,18 @@ def load_study(folder, dataset) -> Study:
     folder, path = Path(folder), Path(folder) / RESULTS_FILE
     map_traversal, queries = dataset_traversals(dataset)
     try:
-        with np.load(path, allow_pickle=False) as data:
-            fields = {name: data[name] for name in data.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
-        raise ValueError(f"{path}: not a visilab study ({exc or type(exc).__name__})") from None
-    if int(fields.get("version", -1)) != STUDY_VERSION:
-        raise ValueError(f"{path}: study version {fields.get('version')} is not {STUDY_VERSION}; rebuild it")
-    if json.loads(str(fields["queries"])) != queries.names:
+        fields = read_npz(path, ("version", "map_gist", "queries"), [f"posteriors_{m}" for m in METHODS],
+                          what="visilab study")
+    except OSError as exc:  # missing: the entry is rebuilt as for a corrupt one
+        raise ValueError(str(exc)) from None
+    version = fields["version"]
+    if version.shape != () or version.dtype.kind not in "iu" or int(version) != STUDY_VERSION:
+        raise ValueError(f"{path}: study version {version.tolist()!r} is not {STUDY_VERSION}; rebuild it")
+    try:
+        names = json.loads(str(fields["queries"]))
+    except ValueError as exc:
+        raise ValueError(f"{path}: corrupt query names ({exc})") from None
+    if names != queries.names:
         raise ValueError(f"{path}: built for other query images than {dataset}/query")
     if fields["map_gist"].shape != (len(map_traversal), 512):
         raise ValueError(f"{path}: map GIST has shape {fields['map_gist'].shape}, expected ({len(map_traversal)}, 512)")
@@ -229,7 +234,13 @@ def ensure_folder_study(folder, progress: Progress | None = None) -> Study:
         save_study(built["study"], into)
 
     entry = ensure_cached(f"study-{key['content']}", build, key)
-    study = built.get("study") or load_study(entry, folder)
+    try:
+        study = built.get("study") or load_study(entry, folder)
+    except ValueError as exc:  # a file corrupt inside, its size intact: built once more
+        warnings.warn(f"cache entry {entry}: {exc}; rebuilding the entry", CacheWarning, stacklevel=2)
+        invalidate(entry)
+        entry = ensure_cached(f"study-{key['content']}", build, key)
+        study = built.get("study") or load_study(entry, folder)
     progress("done", 1, 1)
     return study
 

@@ -118,6 +118,11 @@ def ensure_cached(name: str, build: Callable[[Path], None], key: dict) -> Path:
             if path.exists() or path.is_symlink():
                 _remove(path, root, name)
             os.replace(tmp, path)
+        except OSError as exc:
+            shutil.rmtree(tmp, ignore_errors=True)
+            if exc.errno and not exc.filename:  # a write that failed inside a library (a full disk): say where
+                raise OSError(f"cannot write the cache entry {path}: {exc.strerror}") from None
+            raise
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
             raise

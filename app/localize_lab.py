@@ -193,12 +193,14 @@ class LocalizeLab:
         def run():
             try:
                 study = job()
+                if study is not None:  # None: handed on (see _load_study)
+                    self._set_study(study)  # scoring it may fail too (truth the map cannot match)
+                    self.source = source
             except Exception as exc:  # a folder without images, a failed training: shown, never a crash
                 self.error = str(exc)
-            else:
-                if study is not None:  # None: handed on (see _load_study)
-                    self.source = source
-                    self._set_study(study)
+                # A lesson's view is dropped with its failed retrain (else it retrains forever), and
+                # theta_GIST is again the one of the FAB-MAP* still shown.
+                self.pending_view, self.theta_gist = None, self._model_theta_gist
             finally:
                 self._worker = None
         self._worker = threading.Thread(target=run, name="localization-training", daemon=True)
@@ -208,12 +210,14 @@ class LocalizeLab:
         self.progress = Progress(stage, done / total if total else 1.0)
 
     def _set_study(self, study: Study) -> None:
-        views = {method: MethodView(study, method, self.tolerance) for method in METHODS}
-        self._views, self.study = views, study
+        # The GUI's thread reads these while this runs in the worker: ``study`` (what ``ready``
+        # tests) is set last, once everything it shows is in place.
+        self._views = {method: MethodView(study, method, self.tolerance) for method in METHODS}
         self.theta_gist = float(study.methods["fabmap-star"].localizer.gist_threshold_)
         self.index = min(self.index, len(study.queries) - 1)
         self._model_theta_gist = self.theta_gist
         self.gist_distances = consecutive_distances(study.map_gist)  # (M - 1,): between consecutive map frames
+        self.study = study
 
     def theta_gist_changed(self) -> bool:
         """Whether theta_GIST was moved from the one FAB-MAP* was trained with."""

@@ -21,13 +21,16 @@ from .mesh import Mesh
 
 IGNORED = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l", "p", "cstype", "deg", "curv", "surf", "parm",
            "end", "bevel", "c_interp", "d_interp", "lod", "shadow_obj", "trace_obj", "mg"}
-WELD_DECIMALS = 6
+WELD_TOLERANCE = 1e-6  # of the mesh's size: positions closer than this are one vertex, at any scale
 # As many as the finest torus the command line allows (--precision 1024: 2 x 1024^2); four
 # copies of such a mesh are 8.4 million triangles, about 14 s and 3.5 GB a frame here.
 MAX_TRIANGLES = 2 * 1024**2
 # Far beyond any real model, and small enough that edge cross products (areas, normals)
 # and the scaling to fit stay finite in float64.
 MAX_EXTENT = 1e100
+# MAX_TRIANGLES faces and half as many vertices at 40 bytes a line, with room to spare: a
+# device (/dev/zero) or a larger file is refused before it is read.
+MAX_OBJ_BYTES = 256 * 1024**2
 SHIPPED_MESHES = ("house", "knot", "open_box")  # assets/meshes/NAME.obj, made by tools/make_meshes.py
 
 
@@ -42,15 +45,17 @@ def shipped_mesh_path(name: str):
 
 def load_obj(path) -> Mesh:
     """Read ``path`` as a triangle mesh with welded positions and area-weighted normals."""
+    from visilab.files import read_limited
+
     path = Path(path)
+    if not path.exists():
+        raise ValueError(f"{path}: no such mesh file")
     try:
-        text = path.read_text(encoding="utf-8-sig", errors="strict")
-    except FileNotFoundError:
-        raise ValueError(f"{path}: no such mesh file") from None
+        text = read_limited(path, MAX_OBJ_BYTES, "a mesh").decode("utf-8-sig", errors="strict")
     except UnicodeDecodeError:
         raise ValueError(f"{path}: not a text OBJ file (not UTF-8)") from None
     except OSError as exc:
-        raise ValueError(f"{path}: cannot read the mesh ({exc.strerror or exc})") from None
+        raise ValueError(str(exc)) from None
     return parse_obj(text, str(path))
 
 
@@ -215,9 +220,12 @@ def _vertex_index(field: str, count: int, where: str) -> int:
 
 
 def mesh_from_triangles(positions: np.ndarray, triangles: np.ndarray, name: str = "mesh") -> Mesh:
-    """Weld equal positions, drop triangles that collapse and vertices no face uses, and
-    compute smooth normals."""
-    unique, inverse = _welded(np.round(positions, WELD_DECIMALS))
+    """Weld positions closer than ``WELD_TOLERANCE`` of the mesh's size, drop triangles that
+    collapse and vertices no face uses, and compute smooth normals."""
+    low = positions.min(axis=0)
+    step = WELD_TOLERANCE * (float(np.ptp(positions, axis=0).max()) or 1.0)
+    cells, inverse = _welded(np.round((positions - low) / step))
+    unique = low + cells * step
     triangles = inverse[triangles]
     degenerate = (triangles[:, 0] == triangles[:, 1]) | (triangles[:, 1] == triangles[:, 2]) | (triangles[:, 0] == triangles[:, 2])
     triangles = triangles[~degenerate]
@@ -227,7 +235,8 @@ def mesh_from_triangles(positions: np.ndarray, triangles: np.ndarray, name: str 
     used[triangles] = True
     triangles = (np.cumsum(used) - 1)[triangles]
     unique = unique[used]
-    return Mesh(unique, vertex_normals(unique, triangles), triangles.astype(np.int64))
+    normals = vertex_normals((unique - low) / step, triangles)  # in weld steps: a tiny mesh's normals do not vanish
+    return Mesh(unique, normals, triangles.astype(np.int64))
 
 
 def _welded(positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -55,7 +55,7 @@ def images(folder: Path, seeds, names=None) -> Path:
 
 
 def huge_png(path: Path, width: int = 40000, height: int = 30000) -> None:
-    """A grey PNG over OpenCV's 2^30-pixel limit: a real header, one row of data (a tiny file)."""
+    """A grey PNG over OpenCV's 2^30-pixel limit (and visilab's 2^26): a real header, one row of data (a tiny file)."""
     def chunk(kind: bytes, data: bytes) -> bytes:
         return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
@@ -264,11 +264,11 @@ ROWS = [
         "mesh.obj:14: more than the limit of 10 triangles", setup=_tiny_mesh_limit),
     # 3. an image over OpenCV's pixel limit: unreadable, named, skippable
     Row("huge-image-train", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", *QUERY], 2,
-        "huge.png: not a readable image (over OpenCV's limit", setup=_huge_in_map),
+        "huge.png: not a readable image (1,200,000,000 pixels, over visilab's limit", setup=_huge_in_map),
     Row("huge-image-train-skip-bad", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", "--skip-bad", *QUERY], 0,
-        "huge.png: not a readable image (over OpenCV's limit", setup=_huge_in_map, changes=("m.npz",)),
+        "huge.png: not a readable image (1,200,000,000 pixels, over visilab's limit", setup=_huge_in_map, changes=("m.npz",)),
     Row("huge-image-localize", ["localize", "{model}", "{tmp}/q", "--out", "{tmp}/r.csv", "--no-progress"], 2,
-        "huge.png: not a readable image (over OpenCV's limit", setup=_huge_in_queries),
+        "huge.png: not a readable image (1,200,000,000 pixels, over visilab's limit", setup=_huge_in_queries),
     # 4. outputs that collide
     Row("out-is-dump", [*RENDER, "--out", "{tmp}/a.png", "--dump", "{tmp}/a.png"], 2, "--out and --dump name the same file"),
     Row("out-is-mesh", [*RENDER, "--mesh", "{tmp}/mesh.obj", "--out", "{tmp}/mesh.obj"], 2,
@@ -344,7 +344,7 @@ def test_the_gui_lab_names_an_image_over_the_pixel_limit(tmp_path):
     lab.load(tmp_path)
     lab._worker.join(60)
     assert lab.error is not None and str(tmp_path / "map" / "huge.png") in lab.error
-    assert "over OpenCV's limit" in lab.error
+    assert "over visilab's limit" in lab.error
 
 
 def test_a_live_writers_temporary_is_not_taken_for_stale(tmp_path):

@@ -14,6 +14,11 @@ from dataclasses import asdict, dataclass, field, fields, replace
 
 import numpy as np
 
+# Building scales with the shelves: here the default 4 x 5 x 5 takes 10 s with 2 frames,
+# 8 x 8 x 6 37 s and 16 x 16 x 8 120 s; these bounds keep any knob's worst within minutes.
+MAX_COUNTS = {"aisles": 12, "bays_per_row": 12, "shelf_levels": 8, "pool_size": 32}
+MAX_METRES = 20.0
+
 
 @dataclass(frozen=True)
 class LibraryParams:
@@ -58,8 +63,11 @@ class LibraryParams:
         _check(self.bays_per_row >= 1, f"bays_per_row must be at least 1, got {self.bays_per_row}")
         _check(self.shelf_levels >= 1, f"shelf_levels must be at least 1, got {self.shelf_levels}")
         _check(self.pool_size >= 1, f"pool_size must be at least 1, got {self.pool_size}")
-        for name in ("bay_width", "aisle_width", "shelf_depth", "shelf_height", "corridor_width"):
-            _check(getattr(self, name) > 0, f"{name} must be positive, got {getattr(self, name)}")
+        # Bounded before anything is built: a billion aisles sat at frame 0 for ever.
+        for name, most in MAX_COUNTS.items():
+            _check(getattr(self, name) <= most, f"{name} must be at most {most}, got {getattr(self, name)}")
+        for name in ("bay_width", "aisle_width", "shelf_depth", "shelf_height", "corridor_width", "ceiling_height"):
+            _check(0 < getattr(self, name) <= MAX_METRES, f"{name} must be in (0, {MAX_METRES}] m, got {getattr(self, name)}")
         _check(self.aisle_width >= 0.8, f"aisle_width must be at least 0.8 m for the robot, got {self.aisle_width}")
         _check(self.corridor_width >= 1.8, f"corridor_width must be at least 1.8 m, got {self.corridor_width}")
         _check(self.ceiling_height > self.shelf_height + 0.4,

@@ -23,7 +23,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from visilab.files import write_bytes, write_text
+from visilab.files import building_folder, temporary_prefix, write_bytes, write_text
 
 from .config import GENERATOR_VERSION, TRAVERSALS, SynthConfig, _traversal
 from .motion import KINDS
@@ -52,17 +52,13 @@ def write_dataset(out, config: SynthConfig, progress: Progress | None = None, *,
     """
     out = check_output(out, overwrite)
     parent = out.absolute().parent
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
-    try:
+    with building_folder(out) as tmp:
         write_dataset_into(tmp, config, progress)
         if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            old = Path(tempfile.mkdtemp(prefix=temporary_prefix(out.name) + "old-", dir=parent))
             os.replace(out, old / out.name)
             shutil.rmtree(old)
         os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return out
 
 

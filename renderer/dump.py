@@ -15,6 +15,11 @@ DUMP_FIELDS = ("color", "depth", "stencil", "shadow", "view", "proj", "light", "
 
 def write_dump(path, frame: Frame, color: np.ndarray | None = None) -> None:
     """Write ``frame`` (and the picture actually saved, if given as ``color``) to ``path``."""
+    write_bytes(path, dump_bytes(frame, color))
+
+
+def dump_bytes(frame: Frame, color: np.ndarray | None = None) -> bytes:
+    """The bytes of the dump file of ``frame`` (see :func:`write_dump`)."""
     buffer = io.BytesIO()
     np.savez_compressed(
         buffer,
@@ -29,7 +34,7 @@ def write_dump(path, frame: Frame, color: np.ndarray | None = None) -> None:
         technique=np.array(frame.technique),
         caps=np.array(bool(frame.caps)),
     )
-    write_bytes(path, buffer.getvalue())
+    return buffer.getvalue()
 
 
 def load_dump(path) -> dict:

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from visilab.files import write_bytes, write_png
+from visilab.files import encode_image
 
 from . import cube_faces
 from .annotate import depth_image, shadow_map_image, stencil_image
@@ -71,17 +71,16 @@ def step_images(step: PassStep) -> dict[str, np.ndarray]:
     return images
 
 
-def write_steps(folder, steps: list[PassStep]) -> dict:
-    """Write every step's pictures into ``folder`` (made if missing) and the manifest; returns it."""
+def steps_files(folder, steps: list[PassStep]) -> tuple[dict, dict]:
+    """The ``{path: bytes}`` of every step's pictures and of the manifest in ``folder``, and the manifest."""
     folder = Path(folder)
-    folder.mkdir(exist_ok=True)
-    manifest = {"passes": []}
+    manifest, files = {"passes": []}, {}
     for index, step in enumerate(steps, 1):
         stem = f"{index:02d}_{re.sub(r'[^a-z0-9]+', '-', step.state.name.lower()).strip('-')}"
         names = []
         for kind, image in step_images(step).items():
             names.append(f"{stem}_{kind}.png")
-            write_png(folder / names[-1], image)
+            files[folder / names[-1]] = encode_image(folder / names[-1], image)
         manifest["passes"].append({"name": step.state.name, "images": names})
-    write_bytes(folder / MANIFEST, (json.dumps(manifest, indent=2) + "\n").encode())
-    return manifest
+    files[folder / MANIFEST] = (json.dumps(manifest, indent=2) + "\n").encode()
+    return files, manifest

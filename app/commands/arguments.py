@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 
 def size(text: str) -> tuple[int, int]:
@@ -82,6 +83,16 @@ def bounded_int(low: int, high: int):
     return parse
 
 
+def bounded_float(low: float, high: float):
+    """A number in ``low..high``; the message names the limits."""
+    def parse(text: str) -> float:
+        value = finite_float(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"must be in {low:g}..{high:g}, got {value:g}")
+        return value
+    return parse
+
+
 def writable_file(text: str) -> str:
     """A path that can be written as a file (checked before long work starts; the rules are
     ``visilab.files``': a read-only file is refused, a device or a link's target written through)."""
@@ -92,3 +103,39 @@ def writable_file(text: str) -> str:
     except OSError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     return text
+
+
+def check_outputs(outputs: dict, inputs=(), folders: dict | None = None) -> None:
+    """Refuse, before any work is done, an output that would replace an input or another output.
+
+    ``outputs`` maps a label (``--out``, or ``--screenshot's JSON`` for a file written beside
+    one) to a path or None; ``inputs`` is ``(path, what)`` pairs, every file the command
+    reads; ``folders`` maps a label to an output folder, which claims every path inside it.
+    Paths are compared as given and as their links resolve (a replaced link loses the input).
+    """
+    def same_file(path):
+        return {os.path.abspath(path), os.path.realpath(path)}
+
+    taken = {}  # a resolved path -> what it is, an input or the output that claimed it
+    for path, what in inputs:
+        taken |= dict.fromkeys(same_file(path), what)
+    claimed_folders = {label: os.path.realpath(path) for label, path in (folders or {}).items() if path}
+    for label, path in outputs.items():
+        if path is None:
+            continue
+        keys = same_file(path)
+        for folder_label, folder in claimed_folders.items():
+            if any(os.path.commonpath([key, folder]) == folder for key in keys):
+                raise ValueError(f"{label} {path} is inside {folder_label} {folder}, which is written into; "
+                                 "write it elsewhere")
+        clash = next((taken[key] for key in keys if key in taken), None)
+        if clash in outputs:
+            raise ValueError(f"{clash} and {label} name the same file {path}; write them to two files")
+        if clash is not None:
+            raise ValueError(f"{label} {path} would replace {clash}; write it elsewhere")
+        taken |= dict.fromkeys(keys, label)
+    for path, what in inputs:
+        for folder_label, folder in claimed_folders.items():
+            if os.path.commonpath([os.path.realpath(path), folder]) == folder:
+                raise ValueError(f"{folder_label} {folder} holds {what}, which it could replace; "
+                                 "write into another folder")

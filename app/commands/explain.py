@@ -28,10 +28,14 @@ def register(commands) -> None:
     parser.set_defaults(run=run)
 
 
+def map_folder(map_dir, image: str) -> Path:
+    """The folder of the map images: ``map_dir``, or map/ beside the query's folder."""
+    return Path(map_dir) if map_dir else Path(os.path.abspath(image)).parent.parent / "map"
+
+
 def place_image_path(map_dir, image: str, name: str) -> Path:
     """The map image of a place: in ``map_dir``, or map/ beside the query's folder."""
-    folder = Path(map_dir) if map_dir else Path(os.path.abspath(image)).parent.parent / "map"
-    path = folder / name
+    path = map_folder(map_dir, image) / name
     if not path.is_file():
         hint = "" if map_dir else "; give --map-dir, the folder of the map images the model was trained on"
         raise ValueError(f"{path}: the chosen place's map image is not there{hint}")
@@ -45,14 +49,19 @@ def run(args) -> int:
     from ...localization.explain import explain_image, image_words
     from ...localization.explain_plot import plot_explanation
     from ...localization.figures import plot_format
-    from .localization import _check_outputs
+    from .arguments import check_outputs
 
     if args.out:
         plot_format(args.out)
-    _check_outputs({"--out": args.out, "--json": args.json}, args.model)
     localizer = load_model(args.model)
+    folder = map_folder(args.map_dir, args.image)
+    inputs = [(args.model, f"the model {args.model}"), (args.image, f"the query {args.image}"),
+              *((folder / name, f"the map image {folder / name}") for name in localizer.place_names_)]
+    check_outputs({"--out": args.out, "--json": args.json}, inputs)
     query = read_image(args.image)
     explanation, (points, words) = explain_image(localizer, query, args.reference)
+    if not len(words):  # as localize: a new place, p_new = 1, and no best place to explain
+        raise ValueError(f"{args.image}: no local features, so a new place (p_new = 1): there is no match to explain")
     place = read_image(place_image_path(args.map_dir, args.image, explanation.best_name)) if args.out else None
     if args.json:  # after the place image is found: a refused run writes nothing
         write_text(args.json, json.dumps(explanation.as_dict(), indent=1) + "\n")

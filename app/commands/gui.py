@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from ...renderer.options import OVERLAYS, TECHNIQUES
 from . import arguments
@@ -13,7 +14,8 @@ LABS = ("render", "localize")
 def add_gui_arguments(parser) -> None:
     parser.add_argument("--lab", choices=LABS, help="open one lab full-window (for a projector)")
     parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
-    parser.add_argument("--font-scale", type=arguments.positive_float, default=1.0, help="larger text for a projector")
+    parser.add_argument("--font-scale", type=arguments.bounded_float(0.5, 4), default=1.0,
+                        help="larger text for a projector (0.5..4)")
     parser.add_argument("--screenshot", type=arguments.writable_file, metavar="FILE",
                         help="run --frames frames, save what the window shows as PNG or JPEG (by the extension), "
                              "and a .json of its state beside it, and exit")
@@ -55,10 +57,29 @@ def register(commands) -> None:
     parser.set_defaults(run=run)
 
 
+def check_gui_outputs(args) -> None:
+    """Refuse a screenshot, its JSON or a description that would replace the lesson or a dataset image."""
+    from ..lessons import load_lesson
+
+    inputs, datasets = [], [args.data]
+    if args.lesson:
+        lesson = load_lesson(args.lesson)
+        if "/" in args.lesson or "\\" in args.lesson or args.lesson.endswith(".json"):  # a file, not a shipped name
+            inputs.append((args.lesson, f"the lesson {args.lesson}"))
+        datasets.append(lesson.localize.dataset)
+    inputs += [(path, f"the dataset file {path}") for dataset in datasets if dataset for part in ("map", "query")
+               for path in sorted(Path(dataset, part).glob("*")) if path.is_file()]
+    outputs = {"--screenshot": args.screenshot, "--describe": args.describe}
+    if args.screenshot:
+        outputs["--screenshot's JSON"] = str(Path(args.screenshot).with_suffix(".json"))
+    arguments.check_outputs(outputs, inputs)
+
+
 def run(args) -> int:
     from ..gui import GuiOptions
     from ..gui import run as run_gui
 
+    check_gui_outputs(args)
     labs = (args.lab,) if args.lab else LABS
     return run_gui(GuiOptions(labs=labs, size=args.size, screenshot=args.screenshot, frames=args.frames,
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,

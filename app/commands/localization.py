@@ -10,9 +10,10 @@ import os
 import sys
 import warnings
 
-from .arguments import finite_float, positive_int, seed, writable_file
+from .arguments import bounded_int, check_outputs, finite_float, positive_int, seed, writable_file
 
 DEFAULT_TOLERANCE = 0.4
+MAX_FEATURES = 100_000  # keypoints an image: OpenCV takes an int32, and no image has more worth keeping
 
 
 def _gist_threshold(text: str):
@@ -72,10 +73,10 @@ def register(subparsers) -> None:
     train.add_argument("--words", type=_words, default=None, metavar="K",
                        help="vocabulary size (default 3000, or one word per 5 descriptors for a small map)")
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
-    train.add_argument("--max-features", type=positive_int, default=600, metavar="N",
-                       help="keypoints per image at most, the strongest (default 600)")
-    train.add_argument("--max-side", type=positive_int, default=640, metavar="PX",
-                       help="shrink images to this longer side before feature detection (default 640)")
+    train.add_argument("--max-features", type=bounded_int(1, MAX_FEATURES), default=600, metavar="N",
+                       help=f"keypoints per image at most, the strongest (1..{MAX_FEATURES}, default 600)")
+    train.add_argument("--max-side", type=bounded_int(1, 16384), default=640, metavar="PX",
+                       help="shrink images to this longer side before feature detection (1..16384, default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
     train.add_argument("--calibration", choices=("map", "none"), default="map",
@@ -133,25 +134,11 @@ def _warn(command: str, text: str) -> None:
 def _check_outputs(outputs: dict, model=None, traversal=None) -> None:
     """Refuse an output that would replace an input (the model, an image or the truth
     file of the folder) or another output, before any work is done."""
-    inputs = {}
-    named = [(model, f"the model {model}")] if model else []
+    inputs = [(model, f"the model {model}")] if model else []
     if traversal is not None:
-        named += [(traversal.folder / name, f"{name} of {traversal.folder}")
-                  for name in [*traversal.names, "poses.csv", "matches.csv"]]
-    for path, what in named:
-        # Both the path and what a link resolves to: a replaced link loses the input's name.
-        inputs[os.path.abspath(path)] = inputs[os.path.realpath(path)] = what
-    used = {}
-    for option, path in outputs.items():
-        if path is None:
-            continue
-        for key in (os.path.abspath(path), os.path.realpath(path)):
-            if key in inputs:
-                raise ValueError(f"{option} {path} would replace {inputs[key]}; write it elsewhere")
-        key = os.path.realpath(path)
-        if key in used:
-            raise ValueError(f"{used[key]} and {option} name the same file {path}")
-        used[key] = option
+        inputs += [(traversal.folder / name, f"{name} of {traversal.folder}")
+                   for name in [*traversal.names, "poses.csv", "matches.csv"]]
+    check_outputs(outputs, inputs)
 
 
 def _report_skipped(command: str, skipped: list[str]) -> None:

@@ -113,22 +113,17 @@ def scene_and_camera(args):
 
 
 def check_outputs(args) -> None:
-    """Refuse outputs that name one file, or the mesh read, before any work is done."""
-    out = os.path.realpath(args.out)
-    if args.dump and os.path.realpath(args.dump) == out:
-        raise ValueError(f"--out and --dump name the same file {args.out}; write them to two files")
-    mesh = args.mesh and os.path.realpath(args.mesh)
-    for option, path in (("--out", args.out), ("--dump", args.dump)):
-        if path and os.path.realpath(path) == mesh:
-            raise ValueError(f"{option} {path} would replace the mesh {args.mesh}; write it elsewhere")
+    """Refuse outputs that name one file, the mesh read, or a file in the --passes folder, before any work."""
+    arguments.check_outputs({"--out": args.out, "--dump": args.dump}, [(args.mesh, f"the mesh {args.mesh}")] if args.mesh else [],
+                            folders={"--passes": args.passes})
 
 
 def run(args) -> int:
-    from visilab.files import write_png
+    from visilab.files import encode_image, write_files, write_png
 
     from ...renderer.annotate import compose
     from ...renderer.context import shared_context
-    from ...renderer.dump import write_dump
+    from ...renderer.dump import dump_bytes
     from ...renderer.shadow_renderer import ShadowRenderer
 
     if args.compare and args.dump:
@@ -150,13 +145,16 @@ def run(args) -> int:
         print(f"shadow volumes and shadow map disagree on {comparison.disagreement:.2%} of the geometry pixels")
         renderer.release()
         return 0
+    files = {}
     if args.passes:
-        frame = render_instruments.render_with_passes(args, renderer, state, camera, options)
+        frame, files = render_instruments.render_with_passes(args, renderer, state, camera, options)
+        os.makedirs(args.passes, exist_ok=True)
     else:
         frame = renderer.render(state, camera, options)
-    image = compose(frame, args.overlay, info=args.info)
-    write_png(args.out, image)
-    if args.dump:
-        write_dump(args.dump, frame, color=image)
     renderer.release()
+    image = compose(frame, args.overlay, info=args.info)
+    files[args.out] = encode_image(args.out, image)
+    if args.dump:
+        files[args.dump] = dump_bytes(frame, color=image)
+    write_files(files)  # together: a failed dump (a full disk) leaves the old --out too
     return 0

@@ -59,9 +59,8 @@ def run_split(args, renderer, state, camera, options) -> None:
 
 
 def render_with_passes(args, renderer, state, camera, options):
-    """The frame, its pass-by-pass pictures written into ``args.passes``."""
-    from ...renderer.steps import render_steps, write_steps
+    """The frame, and the ``{path: bytes}`` of its pass-by-pass pictures in ``args.passes``."""
+    from ...renderer.steps import render_steps, steps_files
 
     frame, steps = render_steps(renderer, state, camera, options)
-    write_steps(args.passes, steps)
-    return frame
+    return frame, steps_files(args.passes, steps)[0]

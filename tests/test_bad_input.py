@@ -1,4 +1,4 @@
-"""The bad input a hostile try found (issue 15), one case a row: the command, the exit status,
+"""The bad input a hostile try found (issues 15 and 27), one case a row: the command, the exit status,
 the line it must print, and that no file it was not asked to write has changed.
 
 Devices are private copies made with ``mknod`` when the tests run as root, so that a
@@ -7,11 +7,14 @@ regression replaces a copy, never the machine's own ``/dev/full`` or ``/dev/null
 from __future__ import annotations
 
 import hashlib
+import io
+import json
 import os
 import stat
 import struct
 import threading
 import warnings
+import zipfile
 import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -80,6 +83,9 @@ def snapshot(root: Path) -> dict:
     return state
 
 
+SHARED = {}  # the shared fixture's paths, for the setups that craft a model from it
+
+
 @pytest.fixture(scope="module")
 def shared(tmp_path_factory):
     """A map folder and a model trained on it, for the localisation rows."""
@@ -87,7 +93,8 @@ def shared(tmp_path_factory):
     map_dir = images(root / "map", range(8))
     model = root / "model.npz"
     assert main(["train", str(map_dir), "--out", str(model), "--method", "fabmap", "--words", "40", "--no-progress"]) == 0
-    return {"map": str(map_dir), "model": str(model), "root": root}
+    SHARED.update(map=str(map_dir), model=str(model), root=root)
+    return SHARED
 
 
 @dataclass
@@ -244,6 +251,165 @@ def _study_model_rebuilt(tmp):
     assert load_model(tmp / "cache" / "default-study" / "fabmap.npz").method == "fabmap"
 
 
+# -- issue 27: crafted models, meshes, folders ---------------------------------------------
+
+def _model_arrays() -> dict:
+    with np.load(SHARED["model"]) as data:
+        return {name: data[name] for name in data.files}
+
+
+def _model_with(**changes):
+    """A setup writing tmp/m.npz: the shared model with arrays replaced (``params`` as a dict of changes)."""
+    def setup(tmp, mp):
+        arrays = _model_arrays()
+        if "params" in changes:
+            arrays["params"] = np.array(json.dumps(json.loads(str(arrays["params"])) | changes["params"]))
+        arrays |= {name: np.asarray(value) for name, value in changes.items() if name != "params"}
+        np.savez_compressed(tmp / "m.npz", **arrays)
+    return setup
+
+
+def _place_named(name):
+    def setup(tmp, mp):
+        arrays = _model_arrays()
+        names = [str(n) for n in arrays["place_names"]]
+        names[0] = name
+        _model_with(place_names=np.array(names), frame_names=np.array(names))(tmp, mp)
+    return setup
+
+
+def _npy(array=None, header=None, data=b"") -> bytes:
+    """An .npy member: ``array``'s bytes, or a ``header`` dict with ``data`` after it."""
+    buffer = io.BytesIO()
+    if array is not None:
+        np.lib.format.write_array(buffer, array, allow_pickle=False)
+    else:
+        np.lib.format.write_array_header_1_0(buffer, header)
+        buffer.write(data)
+    return buffer.getvalue()
+
+
+def _zipped_model(**members):
+    """A setup writing tmp/m.npz: the shared model's members with some replaced or added (``name: bytes``)."""
+    def setup(tmp, mp):
+        with zipfile.ZipFile(SHARED["model"]) as source, zipfile.ZipFile(tmp / "m.npz", "w", zipfile.ZIP_DEFLATED) as out:
+            for info in source.infolist():
+                if info.filename[:-4] not in members:
+                    out.writestr(info.filename, source.read(info))
+            for name, data in members.items():
+                out.writestr(f"{name}.npy", data)
+    return setup
+
+
+def _inflating_vocabulary(tmp, mp):
+    from visilab import npz
+
+    mp.setattr(npz, "MAX_ARCHIVE_BYTES", 4 << 20)  # a 16 MB member stands for one of gigabytes
+    _zipped_model(vocabulary=_npy(np.zeros((1, 1 << 22), np.float32)))(tmp, mp)
+
+
+def _model_as_png(tmp, mp):
+    (tmp / "m.png").write_bytes(Path(SHARED["model"]).read_bytes())
+
+
+def _lesson(tmp, mp):
+    from visilab import assets
+
+    (tmp / "L.json").write_bytes(assets.path("lessons/shadow-acne.json").read_bytes())
+
+
+def _passes_folder(tmp, mp):
+    (tmp / "p").mkdir()
+    (tmp / "p" / "passes.json").write_text("mine")
+
+
+def _old_picture_and_full(tmp, mp):
+    (tmp / "f.png").write_bytes(b"old picture")
+    return _full(tmp, mp)
+
+
+def _query(name, image):
+    def setup(tmp, mp):
+        (tmp / "q").mkdir()
+        cv2.imwrite(str(tmp / "q" / name), image)
+    return setup
+
+
+def _blank_huge_query(tmp, mp):
+    images(tmp / "q", [2])
+    huge_png(tmp / "q" / "blank.png", 9000, 8000)  # 72 M pixels: over 2^26, under OpenCV's 2^30
+
+
+def _fifo_mesh(tmp, mp):
+    os.mkfifo(tmp / "mesh.obj")
+
+
+def _scaled_mesh(source: str, scale: float):
+    def setup(tmp, mp):
+        lines = [" ".join(["v", *(repr(float(x) * scale) for x in line.split()[1:4])]) if line.startswith("v ") else line
+                 for line in source.splitlines()]
+        (tmp / "mesh.obj").write_text("\n".join(lines) + "\n")
+    return setup
+
+
+def _knot_text() -> str:
+    from visilab.renderer.obj import shipped_mesh_path
+
+    return shipped_mesh_path("knot").read_text()
+
+
+def _all_triangles(count):
+    def check(tmp):
+        from visilab.renderer.obj import load_obj
+
+        assert len(load_obj(tmp / "mesh.obj").triangles) == count
+    return check
+
+
+TETRAHEDRON = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"
+
+
+def _stale_partial(tmp, mp):
+    (tmp / ".d.partial-k1ll3d").mkdir()
+    (tmp / ".d.partial-k1ll3d" / "000000.png").write_bytes(b"left by a SIGKILL")
+
+
+def _dataset_complete_and_shared(tmp):
+    assert not list(tmp.glob(".d.*")), "a killed run's partial folder is still there"
+    assert stat.S_IMODE(os.stat(tmp / "d").st_mode) == 0o777 & ~UMASK
+    assert (tmp / "d" / "metadata.json").is_file()
+
+
+def _full_disk_in_the_cache(tmp, mp):
+    mp.setenv("VISILAB_CACHE_DIR", str(tmp / "cache"))
+
+    def full(*args, **kwargs):
+        raise OSError(28, "No space left on device")  # as a write deep in zipfile raises it: no file name
+    mp.setattr(np, "savez", full)
+    images(tmp / "map", range(4))
+
+
+def _corrupt_frame_cache(tmp, mp):
+    mp.setenv("VISILAB_CACHE_DIR", str(tmp / "cache"))
+    images(tmp / "map", range(6))
+    assert main(["train", str(tmp / "map"), "--out", str(tmp / "first.npz"), *QUERY]) == 0
+    (entry,) = (tmp / "cache").glob("frames-*/frames.npz")
+    data = entry.read_bytes()
+    at = data.index(b"{'descr'")
+    entry.write_bytes(data[:at] + b"(" + data[at + 1:])  # an .npy header that no longer parses, size kept
+
+
+def _frames_rebuilt(tmp):
+    from visilab.localization import load_model
+
+    assert load_model(tmp / "m.npz").method == "fabmap"
+
+
+UMASK = os.umask(0)
+os.umask(UMASK)
+LONG = "d" * 240
+
+
 RENDER = ["render", "--size", "64x48", "--no-info"]
 QUERY = ["--method", "fabmap", "--words", "40", "--no-progress"]
 ROWS = [
@@ -301,6 +467,82 @@ ROWS = [
     # 9. temporaries a killed run left behind are cleaned at the next write
     Row("stale-temporary", [*RENDER, "--out", "{tmp}/out.png"], 0, "", setup=_stale_temporary,
         changes=("out.png", ".out.png.k1ll3d.tmp"), check=_no_stale_temporary),
+    # -- issue 27 ------------------------------------------------------------------------
+    # 1. an output that names an input (or a file written beside an output) is refused first
+    Row("explain-json-is-query", ["explain", "{model}", "{tmp}/q/a.png", "--map-dir", "{map}", "--json", "{tmp}/q/a.png"],
+        2, "--json {tmp}/q/a.png would replace the query", setup=_query("a.png", textured(2))),
+    Row("explain-out-is-map-image", ["explain", "{model}", "{tmp}/q/a.png", "--map-dir", "{map}", "--out", "{map}/3.png"],
+        2, "--out {map}/3.png would replace the map image", setup=_query("a.png", textured(2))),
+    Row("tree-out-is-map-image", ["tree", "{model}", "--map-dir", "{map}", "--out", "{map}/0.png"], 2,
+        "--out {map}/0.png would replace the map image"),
+    Row("tree-out-is-model", ["tree", "{tmp}/m.png", "--map-dir", "{map}", "--out", "{tmp}/m.png"], 2,
+        "would replace the model", setup=_model_as_png),
+    Row("gui-screenshot-json-is-lesson", ["gui", "--lesson", "{tmp}/L.json", "--screenshot", "{tmp}/L.png"], 2,
+        "--screenshot's JSON {tmp}/L.json would replace the lesson", setup=_lesson),
+    Row("gui-describe-is-lesson", ["gui", "--lesson", "{tmp}/L.json", "--describe", "{tmp}/L.json"], 2,
+        "--describe {tmp}/L.json would replace the lesson", setup=_lesson),
+    Row("render-dump-in-passes", [*RENDER, "--passes", "{tmp}/p", "--out", "{tmp}/o.png", "--dump", "{tmp}/p/passes.json"],
+        2, "--dump {tmp}/p/passes.json is inside --passes", setup=_passes_folder),
+    # 2. a command's outputs are written together, or none are
+    Row("render-dump-fails-keeps-out", [*RENDER, "--out", "{tmp}/f.png", "--dump", "{full}"], 2,
+        "cannot write {full}: No space left on device", setup=_old_picture_and_full),
+    # 3. a place name is a file name in the map folder, never a path
+    Row("place-name-absolute", ["tree", "{tmp}/m.npz", "--map-dir", "{map}", "--out", "{tmp}/t.png"], 2,
+        "place name '/etc/hostname' is not a file name in the map folder", setup=_place_named("/etc/hostname")),
+    Row("place-name-upwards", ["explain", "{tmp}/m.npz", "{map}/1.png", "--map-dir", "{map}", "--out", "{tmp}/e.png"], 2,
+        "place name '../../x.png' is not a file name", setup=_place_named("../../x.png")),
+    # 4. model and cache files: sizes from the headers, values checked
+    Row("model-member-inflates", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "over the limit of 4,194,304", setup=_inflating_vocabulary),
+    Row("model-unknown-member-ignored", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 0,
+        "", setup=_zipped_model(extra=b"not an array"), changes=("r.csv",)),
+    Row("model-huge-shape", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "places claims shape (1099511627776, 5)", setup=_zipped_model(places=_npy(header={
+            "descr": "|u1", "fortran_order": False, "shape": (1 << 40, 5)}, data=b"\0" * 40))),
+    Row("model-version-array", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "version [1, 1] is not a whole number", setup=_model_with(version=[1, 1])),
+    Row("model-version-fraction", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "version 1.9 is not a whole number", setup=_model_with(version=1.9)),
+    Row("model-negative-frames", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "place frame indices must be whole numbers >= 0", setup=_model_with(place_frames=np.arange(8) - 3)),
+    Row("model-fraction-seed", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "parameter seed = 0.5 is not a whole number", setup=_model_with(params={"seed": 0.5})),
+    Row("model-method-mismatch", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "a FAB-MAP* model with theta_GIST None", setup=_model_with(params={"method": "fabmap-star"})),
+    Row("cache-frames-header-corrupt", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", *QUERY], 0,
+        "frames.npz: not a readable visilab frame cache", setup=_corrupt_frame_cache, changes=("cache", "m.npz"),
+        check=_frames_rebuilt),
+    # 7. what is read and made is bounded before it is read or made
+    Row("query-72-megapixels", ["localize", "{model}", "{tmp}/q", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "blank.png: not a readable image (72,000,000 pixels, over visilab's limit", setup=_blank_huge_query),
+    Row("mesh-dev-zero", [*RENDER, "--mesh", "/dev/zero", "--out", "{tmp}/o.png"], 2,
+        "/dev/zero: not a regular file (a device or a pipe)"),
+    Row("mesh-fifo", [*RENDER, "--mesh", "{tmp}/mesh.obj", "--out", "{tmp}/o.png"], 2,
+        "mesh.obj: not a regular file (a device or a pipe)", setup=_fifo_mesh),
+    Row("tree-edges-huge", ["tree", "{model}", "--map-dir", "{map}", "--edges", "100000", "--out", "{tmp}/t.png"], 2,
+        "--edges: must be in 1..200"),
+    Row("synth-aisles-huge", ["dataset", "synth", "--out", "{tmp}/d", "--frames", "2", "--size", "32x24",
+                              "--set", "library.aisles=1000000000"], 2, "aisles must be at most 12"),
+    Row("gui-font-scale-huge", ["gui", "--font-scale", "1e308"], 2, "--font-scale: must be in 0.5..4"),
+    Row("train-max-features-huge", ["train", "{map}", "--out", "{tmp}/m.npz", "--max-features", "2147483648"], 2,
+        "--max-features: must be in 1..100000"),
+    # 8. answers that were silently wrong
+    Row("tiny-knot-keeps-its-triangles", [*RENDER, "--mesh", "{tmp}/mesh.obj", "--out", "{tmp}/o.png"], 0, "",
+        setup=_scaled_mesh(_knot_text(), 1e-5), changes=("o.png",), check=_all_triangles(1920)),
+    Row("tiny-tetrahedron", [*RENDER, "--mesh", "{tmp}/mesh.obj", "--out", "{tmp}/o.png"], 0, "",
+        setup=_scaled_mesh(TETRAHEDRON, 1e-7), changes=("o.png",), check=_all_triangles(4)),
+    Row("explain-blank-query", ["explain", "{model}", "{tmp}/q/blank.png", "--map-dir", "{map}", "--json", "{tmp}/e.json"],
+        2, "blank.png: no local features, so a new place (p_new = 1)",
+        setup=_query("blank.png", np.full((120, 160, 3), 128, np.uint8))),
+    # 9. leftovers
+    Row("synth-removes-stale-partial", ["dataset", "synth", "--out", "{tmp}/d", "--frames", "2", "--size", "32x24"], 0,
+        "wrote {tmp}/d (2 x 2 frames", setup=_stale_partial, changes=("d", ".d.partial-k1ll3d"), check=_dataset_complete_and_shared),
+    Row("synth-240-character-name", ["dataset", "synth", "--out", f"{{tmp}}/{LONG}", "--frames", "2", "--size", "32x24"],
+        0, f"wrote {{tmp}}/{LONG} (2 x 2 frames", changes=(LONG,)),
+    Row("render-250-character-name", [*RENDER, "--out", "{tmp}/" + "o" * 246 + ".png"], 0, "",
+        changes=("o" * 246 + ".png",)),
+    Row("full-disk-names-the-cache-entry", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", *QUERY], 2,
+        "cannot write the cache entry {tmp}/cache/frames-", setup=_full_disk_in_the_cache, changes=("cache",)),
 ]
 
 
@@ -398,3 +640,45 @@ def test_the_temporary_of_a_killed_writer_is_removed_at_the_next_write(tmp_path)
 
     write_bytes(target, b"whole")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["model.npz"] and target.read_bytes() == b"whole"
+
+
+@pytest.fixture(scope="module")
+def folder_lab(tmp_path_factory):
+    """The localisation lab, trained on a small dataset folder."""
+    from visilab.app.localize_lab import LocalizeLab
+
+    folder = tmp_path_factory.mktemp("lab") / "d"
+    images(folder / "map", range(6))
+    (folder / "map" / "poses.csv").write_text("image,x,y\n" + "".join(f"{i}.png,{i},0\n" for i in range(6)))
+    images(folder / "query", [1, 4], names=["a.png", "b.png"])
+    (folder / "query" / "poses.csv").write_text("image,x,y\na.png,1,0\nb.png,4,0\n")
+    lab = LocalizeLab()
+    lab.load(folder)
+    lab.wait(600)
+    assert lab.ready, lab.error
+    return lab
+
+
+def test_a_lesson_theta_gist_that_no_retrain_meets_is_tried_once(folder_lab):
+    from visilab.app.lessons import LocalizeState
+
+    lab, trained = folder_lab, folder_lab.theta_gist
+    lab.pending_view = LocalizeState(str(lab.source), theta_gist=1e6)  # above every GIST distance
+    lab.advance(0.0)  # applies the view: FAB-MAP* retrains, keeps one frame, fails
+    lab.wait(600)
+    assert "keeps only 1 frame" in lab.error
+    lab.advance(0.0)
+    assert not lab.busy and lab.pending_view is None and lab.theta_gist == trained
+
+
+def test_the_lab_is_ready_only_once_everything_it_shows_is_in(folder_lab, monkeypatch):
+    from visilab.app import localize_lab
+
+    fresh, ready_while_setting = localize_lab.LocalizeLab(), []
+
+    def distances(gist):
+        ready_while_setting.append(fresh.ready)  # what the GUI's thread would see at this moment
+        return np.linalg.norm(np.diff(gist, axis=0), axis=1)
+    monkeypatch.setattr(localize_lab, "consecutive_distances", distances)
+    fresh._set_study(folder_lab.study)
+    assert ready_while_setting == [False] and fresh.ready and fresh.gist_distances is not None

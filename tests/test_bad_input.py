@@ -318,6 +318,30 @@ def _lesson(tmp, mp):
     (tmp / "L.json").write_bytes(assets.path("lessons/shadow-acne.json").read_bytes())
 
 
+def _lesson_with(change):
+    """A lesson file L.json: the shipped shadow-acne lesson with ``change(data)`` made to its JSON."""
+    def setup(tmp, mp):
+        from visilab import assets
+
+        data = json.loads(assets.path("lessons/shadow-acne.json").read_text())
+        change(data)
+        (tmp / "L.json").write_text(json.dumps(data))
+    return setup
+
+
+def _deep_lesson(tmp, mp):
+    (tmp / "L.json").write_text("[" * 100000 + "]" * 100000)
+
+
+def _fifo_lesson(tmp, mp):
+    os.mkfifo(tmp / "L.json")
+
+
+def _lecture_without_its_lesson(tmp, mp):
+    (tmp / "talk.json").write_text(json.dumps({"format": "visilab-lecture", "version": 1, "title": "t",
+                                               "lessons": ["gone.json"]}))
+
+
 def _passes_folder(tmp, mp):
     (tmp / "p").mkdir()
     (tmp / "p" / "passes.json").write_text("mine")
@@ -481,6 +505,26 @@ ROWS = [
         "--screenshot's JSON {tmp}/L.json would replace the lesson", setup=_lesson),
     Row("gui-describe-is-lesson", ["gui", "--lesson", "{tmp}/L.json", "--describe", "{tmp}/L.json"], 2,
         "--describe {tmp}/L.json would replace the lesson", setup=_lesson),
+    # 5. lessons and lectures are checked as the command line checks
+    Row("lesson-precision-unbounded", ["gui", "--lesson", "{tmp}/L.json"], 2,
+        "L.json: render.precision must be a whole number in 3..1024, got 100000",
+        setup=_lesson_with(lambda d: d["render"].update(precision=100000))),
+    Row("lesson-time-of-400-digits", ["gui", "--lesson", "{tmp}/L.json"], 2, "L.json: render.time must be a finite number",
+        setup=_lesson_with(lambda d: d["render"].update(time=10 ** 400))),
+    Row("lesson-eye-at-1e308", ["gui", "--lesson", "{tmp}/L.json"], 2, "L.json: render.camera must be in [-100, 100]",
+        setup=_lesson_with(lambda d: d["render"].update(camera={"eye": [1e308, 1, 1], "target": [0, 0, 0]}))),
+    Row("lesson-theta-gist-unbounded", ["gui", "--lesson", "{tmp}/L.json"], 2,
+        "L.json: localize.theta_gist must be in [0, 1000]",
+        setup=_lesson_with(lambda d: d["localize"].update(theta_gist=1e300))),
+    Row("lesson-nested-deeply", ["gui", "--lesson", "{tmp}/L.json"], 2, "L.json: not a JSON lesson file",
+        setup=_deep_lesson),
+    Row("lesson-is-dev-zero", ["gui", "--lesson", "/dev/zero"], 2, "/dev/zero: cannot read: not a regular file"),
+    Row("lesson-is-a-fifo", ["gui", "--lesson", "{tmp}/L.json"], 2, "L.json: cannot read: not a regular file",
+        setup=_fifo_lesson),
+    Row("lecture-lesson-missing", ["gui", "--lecture", "{tmp}/talk.json"], 2,
+        "talk.json: lesson 1: {tmp}/gone.json: cannot read: no such file", setup=_lecture_without_its_lesson),
+    Row("lecture-step-past-the-end", ["gui", "--lecture", "hard-shadows", "--step", "11"], 2,
+        "--step 11: the lecture has steps 1 to 10"),
     Row("render-dump-in-passes", [*RENDER, "--passes", "{tmp}/p", "--out", "{tmp}/o.png", "--dump", "{tmp}/p/passes.json"],
         2, "--dump {tmp}/p/passes.json is inside --passes", setup=_passes_folder),
     # 2. a command's outputs are written together, or none are
@@ -660,10 +704,10 @@ def folder_lab(tmp_path_factory):
 
 
 def test_a_lesson_theta_gist_that_no_retrain_meets_is_tried_once(folder_lab):
-    from visilab.app.lessons import LocalizeState
+    from visilab.app.settings import defaults
 
     lab, trained = folder_lab, folder_lab.theta_gist
-    lab.pending_view = LocalizeState(str(lab.source), theta_gist=1e6)  # above every GIST distance
+    lab.pending_view = defaults("localize").replace(dataset=str(lab.source), theta_gist=1e6)  # above every distance
     lab.advance(0.0)  # applies the view: FAB-MAP* retrains, keeps one frame, fails
     lab.wait(600)
     assert "keeps only 1 frame" in lab.error

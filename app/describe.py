@@ -15,8 +15,8 @@ KINDS = {
     "mvTreeNode": "tree node",
 }
 _CLOSED: dict[int, dict] = {}  # combo -> its rect while closed
-# Dear ImGui's default style, in pixels at font scale 1.
-FONT_SIZE, FRAME_PADDING_Y, ITEM_SPACING, INNER_SPACING, POPUP_PADDING_Y = 13, 3, (8, 4), 4, 8
+# Dear ImGui's default style, in pixels (the font scale scales the font alone: its size is the loaded font's).
+FRAME_PADDING_Y, ITEM_SPACING, INNER_SPACING, POPUP_PADDING_Y = 3, (8, 4), 4, 8
 
 
 def describe_window(app) -> dict:
@@ -25,9 +25,9 @@ def describe_window(app) -> dict:
     widgets = []
     for lab, area in app.areas.items():
         for item in _items_under(area):
-            widgets.extend(_entries(item, lab, app.options.font_scale))
+            widgets.extend(_entries(item, lab, app.fonts))
     for item in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab
-        widgets.extend(_entries(item, None, app.options.font_scale))
+        widgets.extend(_entries(item, None, app.fonts))
     return {"window": {"x": int(x), "y": int(y), "width": dpg.get_viewport_client_width(),
                        "height": dpg.get_viewport_client_height()},
             "widgets": widgets, "labs": app.state(moving=False)}
@@ -44,7 +44,7 @@ def _kind(item) -> str | None:
     return KINDS.get(dpg.get_item_info(item)["type"].split("::")[-1])
 
 
-def _entries(item, lab, scale: float) -> list[dict]:
+def _entries(item, lab, fonts) -> list[dict]:
     kind = _kind(item)
     if kind is None:
         return []
@@ -61,7 +61,7 @@ def _entries(item, lab, scale: float) -> list[dict]:
         if kind == "slider":
             base["range"] = [config.get("min_value"), config.get("max_value")]
     if kind == "radio":
-        return [base | {"kind": "radio", "label": label}] + _radio_choices(item, base, config, scale)
+        return [base | {"kind": "radio", "label": label}] + _radio_choices(item, base, config, fonts)
     if kind == "combo":
         # While its list is open, Dear PyGui (2.3) reports the list's state for a combo: not visible,
         # a rect of height 0 under it. Its own place is the one seen while it was closed.
@@ -70,22 +70,22 @@ def _entries(item, lab, scale: float) -> list[dict]:
             base |= _CLOSED[item] | {"open": True}
         elif shown:
             _CLOSED[item] = {"rect": base["rect"], "frame": base.get("frame"), "visible": True}
-        return [base] + _combo_items(item, base, config, scale)
+        return [base] + _combo_items(item, base, config, fonts.size)
     if kind == "checkbox":
-        box = int(FONT_SIZE * scale + 2 * FRAME_PADDING_Y)
+        box = fonts.size + 2 * FRAME_PADDING_Y
         base["click"] = [x + box // 2, y + h // 2]
     return [base]
 
 
-def _radio_choices(item, base, config, scale) -> list[dict]:
+def _radio_choices(item, base, config, fonts) -> list[dict]:
     x, y, w, h = base["rect"]
     items = config.get("items") or []
     if not items:
         return []
-    box = FONT_SIZE * scale + 2 * FRAME_PADDING_Y
+    box = fonts.size + 2 * FRAME_PADDING_Y
     entries = []
     if config.get("horizontal"):
-        widths = [box + INNER_SPACING + dpg.get_text_size(str(choice))[0] * scale for choice in items]
+        widths = [box + INNER_SPACING + dpg.get_text_size(str(choice), font=fonts.sans)[0] for choice in items]
         stretch = (w - ITEM_SPACING[0] * (len(items) - 1)) / sum(widths)  # calibrated on the measured width
         left = x
         for choice, width in zip(items, widths):
@@ -105,14 +105,14 @@ def _choice(base, choice, rect, box) -> dict:
                      "click": [int(rect[0] + box / 2), int(rect[1] + rect[3] / 2)]}
 
 
-def _combo_items(item, base, config, scale) -> list[dict]:
+def _combo_items(item, base, config, font_px: int) -> list[dict]:
     """Where the items of the combo's list lie once it is open (under the combo, one a line)."""
     x, y, w, h = base.get("frame", base["rect"])
-    pitch = FONT_SIZE * scale + ITEM_SPACING[1]
+    pitch = font_px + ITEM_SPACING[1]
     top = y + h + POPUP_PADDING_Y
     common = {key: base[key] for key in ("lab", "enabled")}
     return [common | {"label": str(choice), "kind": "combo item", "value": base["value"] == choice,
-                      "rect": [x, int(top + i * pitch), w, int(FONT_SIZE * scale)], "visible": base["open"]}
+                      "rect": [x, int(top + i * pitch), w, font_px], "visible": base["open"]}
             for i, choice in enumerate(config.get("items") or [])]
 
 

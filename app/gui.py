@@ -24,6 +24,7 @@ from ..renderer.context import create_context, set_shared_context
 from .capture import picture_path
 from .describe import describe_window
 from .errors import CliError
+from .fonts import load_fonts
 from .help_text import LESSON_HELP
 from .lesson_state import apply_localize, apply_render, current_lesson
 from .lessons import Lesson, LessonError, load_lesson, save_lesson
@@ -121,6 +122,7 @@ class StudyApp:
     def __init__(self, options: GuiOptions, started: float | None = None):
         self.options = options
         self.started = time.perf_counter() if started is None else started
+        self.fonts = load_fonts(options.font_scale)
         width, height = options.size
         # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
         dpg.create_viewport(title="visilab", width=width, height=height, vsync=options.screenshot is None)
@@ -129,7 +131,6 @@ class StudyApp:
         dpg.render_dearpygui_frame()  # the viewport's GL context exists from here on
         self.ctx = create_context("attach")
         set_shared_context(self.ctx)
-        dpg.set_global_font_scale(options.font_scale)
         self.step = SCREENSHOT_STEP if options.screenshot else None
         self.lesson: Lesson | None = None
         self.first_frame_s = self.first_frame_at = None

@@ -49,6 +49,8 @@ def test_wheel_has_one_top_level_package_and_renders_outside_the_checkout(tmp_pa
     assert {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")} == {"visilab"}
     assert "visilab/assets/shaders/scene.vert.glsl" in names and "visilab/assets/meshes/knot.obj" in names
     assert "visilab/assets/lessons/zpass-eye-inside.json" in names
+    for font in ("NotoSans-Regular.ttf", "NotoSansMono-Regular.ttf", "OFL.txt"):  # the window's fonts, and their licence
+        assert f"visilab/assets/fonts/{font}" in names
     site = tmp_path / "site"
     subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(site), str(wheel)],
                    check=True, capture_output=True)

@@ -26,6 +26,7 @@ from .describe import describe_window
 from .errors import CliError
 from .fonts import load_fonts
 from .help_text import LESSON_HELP
+from .i18n import set_language, tr
 from .lesson_state import apply_localize, apply_render, current_lesson
 from .lessons import Lesson, LessonError, load_lesson, save_lesson
 from .live_scale import LiveScale
@@ -62,6 +63,7 @@ class GuiOptions:
     overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
     render_scale: float | str | None = None  # the moving picture's resolution: "auto" adapts; None: auto,
     # but 1 in a screenshot run (its pictures must not depend on the machine's speed)
+    language: str | None = None  # "en" or "vi" (app/i18n.py); None: from the locale
 
 
 def check_display() -> Callable[[], None]:
@@ -122,6 +124,8 @@ class StudyApp:
     def __init__(self, options: GuiOptions, started: float | None = None):
         self.options = options
         self.started = time.perf_counter() if started is None else started
+        if options.language:
+            set_language(options.language)
         self.fonts = load_fonts(options.font_scale)
         width, height = options.size
         # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
@@ -182,14 +186,14 @@ class StudyApp:
                 self.areas = {}
                 if "render" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False, no_scrollbar=True) as area:
-                        dpg.add_text("Rendering lab: stencil shadow volumes")
+                        dpg.add_text(tr("Rendering lab: stencil shadow volumes"))
                     self.areas["render"] = area
                     lab = RenderLab(technique=options.technique, overlays=set(options.overlays))
                     self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
                                                     LiveScale(self._render_scale()), self.ctx)
                 if "localize" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False) as area:
-                        dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
+                        dpg.add_text(tr("Localisation lab: FAB-MAP and FAB-MAP*"))
                     self.areas["localize"] = area
                     lab = LocalizeLab()
                     lab.playing = options.play
@@ -263,7 +267,8 @@ class StudyApp:
 
     def _show_error(self) -> None:
         error = ERRORS.latest()
-        dpg.set_value(self.error_text, f"error in {error.control}: {error.message}" if error else "")
+        dpg.set_value(self.error_text, tr("error in {control}: {message}").format(control=tr(error.control),
+                                                                                  message=error.message) if error else "")
         dpg.configure_item(self.dismiss, show=error is not None)
 
     def _on_resize(self) -> None:

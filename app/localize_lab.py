@@ -19,6 +19,7 @@ from ..localization.distinct import consecutive_distances, select_distinct
 from ..localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
 from ..localization.match_plot import MatchPanel, match_panel
 from ..localization.methods import METHOD_LABELS, METHODS
+from .i18n import N_, tr
 
 if TYPE_CHECKING:
     from ..localization.study import Study
@@ -33,12 +34,24 @@ class Progress:
     fraction: float = 0.0
 
 
-VERDICTS = {
-    "TP": "true positive: accepted, and the chosen place is right",
-    "FP": "false positive: accepted, but the chosen place is wrong",
-    "FN": "false negative: rejected (below theta_FABMAP), though the query's place is in the map",
-    "TN": "true negative: rejected, and the query's place is not in the map",
+VERDICTS = {  # msgids: translated where shown
+    "TP": N_("true positive: accepted, and the chosen place is right"),
+    "FP": N_("false positive: accepted, but the chosen place is wrong"),
+    "FN": N_("false negative: rejected (below theta_FABMAP), though the query's place is in the map"),
+    "TN": N_("true negative: rejected, and the query's place is not in the map"),
 }
+# The localisation stack's progress stages: English there (the command line prints them),
+# listed here as msgids so that the window shows them translated.
+STAGES = (N_("rendering the built-in library"), N_("checking the folder against the cache"),
+          N_("map features and GIST"), N_("query features"), N_("done"),
+          N_("training FAB-MAP: vocabulary, Chow-Liu tree, places"),
+          N_("training FAB-MAP*: vocabulary, Chow-Liu tree, places"),
+          N_("FAB-MAP: localising the queries"), N_("FAB-MAP*: localising the queries"))
+
+
+def stage_text(stage: str) -> str:
+    """A progress stage in the language shown (an unlisted one stays as the stack said it)."""
+    return tr(stage) if stage in STAGES else stage
 
 
 @dataclass(frozen=True)
@@ -71,12 +84,13 @@ class QueryAnswer:
     def context(self) -> str:
         """Why the verdict: the distance against the tolerance, or the frames that were right."""
         if self.distance is not None:
-            relation = "within" if self.correct else "outside"
-            return f"{self.distance:.2f} m from the truth, {relation} the {self.tolerance:g} m tolerance"
+            text = (tr("{distance:.2f} m from the truth, within the {tolerance:g} m tolerance") if self.correct
+                    else tr("{distance:.2f} m from the truth, outside the {tolerance:g} m tolerance"))
+            return text.format(distance=self.distance, tolerance=self.tolerance)
         if not self.correct_names:
-            return "no map frame is listed for this query: it is not in the map"
+            return tr("no map frame is listed for this query: it is not in the map")
         shown = ", ".join(self.correct_names[:4]) + (" ..." if len(self.correct_names) > 4 else "")
-        return ("listed in matches.csv" if self.correct else "matches.csv lists") + f" {shown}"
+        return (tr("listed in matches.csv {frames}") if self.correct else tr("matches.csv lists {frames}")).format(frames=shown)
 
 
 class MethodView:
@@ -184,7 +198,7 @@ class LocalizeLab:
         try:
             ensure_default_dataset(progress)
         except Exception as exc:  # shown in the window; the app goes on
-            self.error = f"could not render the built-in library: {exc}"
+            self.error = tr("could not render the built-in library: {message}").format(message=exc)
             return
         self._start_worker(lambda: ensure_default_study(self._report)[0], None)
 
@@ -321,7 +335,8 @@ class LocalizeLab:
         localizer = self.view.results.localizer
         edges = strongest_edges(localizer, count)
         patches = word_patches(localizer, self.study.map.folder, {w for e in edges for w in (e.word, e.parent)})
-        return figure_rgb(tree_figure(edges, patches, title=f"{METHOD_LABELS[self.method]}: the Chow-Liu tree's strongest edges"))
+        title = tr("{method}: the Chow-Liu tree's strongest edges").format(method=METHOD_LABELS[self.method])
+        return figure_rgb(tree_figure(edges, patches, title=title))
 
     def route(self) -> dict:
         """Map-frame positions (the route), and the current query's truth and chosen place (x, y)."""

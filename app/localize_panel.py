@@ -17,25 +17,27 @@ from visilab.files import write_image
 from ..localization.dataset import read_image
 from ..localization.methods import METHOD_LABELS, METHODS
 from .capture import Recorder, picture_path
+from .fonts import bind_mono
 from .help_text import LOCALIZE_HELP
-from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
+from .i18n import N_, tr
+from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab, stage_text
 from .shared_texture import SharedTexture
-from .widgets import on, rgba_float, with_help
+from .widgets import help_text, on, rgba_float, with_help
 
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
-# The match plot's series: (marker, size, fill, outline)
+# The match plot's series, by their msgids: (marker, size, fill, outline)
 MATCH_STYLES = {
-    "correct places": (dpg.mvPlotMarker_Square, 2, rgba(colours.TRUTH, 120), rgba(colours.TRUTH, 120)),
-    "accepted, right": (dpg.mvPlotMarker_Circle, 3, rgba(colours.RIGHT), rgba(colours.RIGHT)),
-    "accepted, wrong": (dpg.mvPlotMarker_Cross, 4, rgba(colours.WRONG), rgba(colours.WRONG)),
-    "rejected, was right": (dpg.mvPlotMarker_Circle, 3, (0, 0, 0, 0), rgba(colours.MISSED)),
-    "rejected, was wrong": (dpg.mvPlotMarker_Cross, 2.5, rgba(colours.WRONG, 110), rgba(colours.WRONG, 110)),
+    N_("correct places"): (dpg.mvPlotMarker_Square, 2, rgba(colours.TRUTH, 120), rgba(colours.TRUTH, 120)),
+    N_("accepted, right"): (dpg.mvPlotMarker_Circle, 3, rgba(colours.RIGHT), rgba(colours.RIGHT)),
+    N_("accepted, wrong"): (dpg.mvPlotMarker_Cross, 4, rgba(colours.WRONG), rgba(colours.WRONG)),
+    N_("rejected, was right"): (dpg.mvPlotMarker_Circle, 3, (0, 0, 0, 0), rgba(colours.MISSED)),
+    N_("rejected, was wrong"): (dpg.mvPlotMarker_Cross, 2.5, rgba(colours.WRONG, 110), rgba(colours.WRONG, 110)),
 }
 ROUTE_STYLES = {  # series label -> (marker or None for a line, size, colour)
-    "map route": (None, 2, colours.ROUTE),
-    "truth": (dpg.mvPlotMarker_Square, 5, colours.TRUTH),
-    "chosen, right": (dpg.mvPlotMarker_Circle, 6, colours.RIGHT),
-    "chosen, wrong": (dpg.mvPlotMarker_Cross, 7, colours.WRONG),
+    N_("map route"): (None, 2, colours.ROUTE),
+    N_("truth"): (dpg.mvPlotMarker_Square, 5, colours.TRUTH),
+    N_("chosen, right"): (dpg.mvPlotMarker_Circle, 6, colours.RIGHT),
+    N_("chosen, wrong"): (dpg.mvPlotMarker_Cross, 7, colours.WRONG),
 }
 
 
@@ -102,9 +104,9 @@ class LocalizePanel:
                                                default_value=lab.theta_fabmap, min_value=0.0, max_value=1.0,
                                                callback=on("theta_FABMAP", self._on_theta)), "theta_fabmap", LOCALIZE_HELP)
             with dpg.tab_bar() as self.tab_bar:
-                with dpg.tab(label="step through") as step_tab:
+                with dpg.tab(label=tr("step through")) as step_tab:
                     self._step_tab(width)
-                with dpg.tab(label="evaluation") as evaluation_tab:
+                with dpg.tab(label=tr("evaluation")) as evaluation_tab:
                     self._evaluation_tab(width)
         self.tabs = {"step": step_tab, "evaluation": evaluation_tab}
         self.resize(size, force=True)
@@ -124,33 +126,33 @@ class LocalizePanel:
     # -- layout ----------------------------------------------------------------------
     def _source_row(self) -> None:
         with dpg.group(horizontal=True):
-            with_help(dpg.add_button(label="built-in library", callback=on("built-in library", lambda _: self.lab.load(None))),
+            with_help(dpg.add_button(label=tr("built-in library"), callback=on("built-in library", lambda _: self.lab.load(None))),
                       "source", LOCALIZE_HELP)
-            self.folder = dpg.add_input_text(hint="or a dataset folder (map/ and query/)", width=int(260 * self._scale),
+            self.folder = dpg.add_input_text(hint=tr("or a dataset folder (map/ and query/)"), width=int(260 * self._scale),
                                              on_enter=True, callback=on("dataset folder", lambda v: self.lab.load(v)))
-            with_help(dpg.add_button(label="load folder", callback=on("load folder", lambda _: self._load_typed_folder())),
+            with_help(dpg.add_button(label=tr("load folder"), callback=on("load folder", lambda _: self._load_typed_folder())),
                       "source", LOCALIZE_HELP)
 
     def _step_tab(self, width: int) -> None:
         with dpg.group(horizontal=True):
-            for label, delta in (("<", -1), (">", 1)):
-                with_help(dpg.add_button(label=label, callback=on(f"step {label}", lambda _, d=delta: self.lab.step(d))),
+            for label, control, delta in (("<", N_("step <"), -1), (">", N_("step >"), 1)):
+                with_help(dpg.add_button(label=label, callback=on(control, lambda _, d=delta: self.lab.step(d))),
                           "step", LOCALIZE_HELP)
-            self.play = with_help(dpg.add_button(label="play", callback=on("play", lambda _: self._toggle_play())),
+            self.play = with_help(dpg.add_button(label=tr("play"), callback=on("play", lambda _: self._toggle_play())),
                                   "step", LOCALIZE_HELP)
-            with_help(dpg.add_slider_float(label="/s", width=int(70 * self._scale), min_value=1.0, max_value=MAX_PLAY_RATE,
+            with_help(dpg.add_slider_float(label=tr("/s"), width=int(70 * self._scale), min_value=1.0, max_value=MAX_PLAY_RATE,
                                            default_value=self.lab.play_rate, format="%.0f",
                                            callback=on("queries a second", lambda v: setattr(self.lab, "play_rate", float(v)))),
                       "play_rate", LOCALIZE_HELP)
-            with_help(dpg.add_button(label="explain", callback=on("explain this match", lambda _: self.show_explanation())),
+            with_help(dpg.add_button(label=tr("explain"), callback=on("explain this match", lambda _: self.show_explanation())),
                       "explain", LOCALIZE_HELP)
-            with_help(dpg.add_button(label="save picture", callback=on("save query picture", lambda _: self.save_picture())),
+            with_help(dpg.add_button(label=tr("save picture"), callback=on("save query picture", lambda _: self.save_picture())),
                       "save_picture", LOCALIZE_HELP)
-            self.record_button = with_help(dpg.add_button(label="record", callback=on("record queries",
+            self.record_button = with_help(dpg.add_button(label=tr("record"), callback=on("record queries",
                                                                                        lambda _: self.toggle_record())),
                                            "record", LOCALIZE_HELP)
         with dpg.group(horizontal=True):
-            self.slider = with_help(dpg.add_slider_int(label="query", width=width - int(290 * self._scale), min_value=0,
+            self.slider = with_help(dpg.add_slider_int(label=tr("query"), width=width - int(290 * self._scale), min_value=0,
                                                        max_value=1, callback=on("query", lambda v: setattr(self.lab, "index", int(v)))),
                                     "step", LOCALIZE_HELP)
         with dpg.group(horizontal=True) as images:
@@ -170,9 +172,9 @@ class LocalizePanel:
                     self.bars_x = dpg.add_plot_axis(dpg.mvXAxis)
                     dpg.set_axis_limits(self.bars_x, -0.6, 5.6)
                     with dpg.plot_axis(dpg.mvYAxis, label="p") as self.bars_y:
-                        self.right_bars = _styled_bars("right place", colours.RIGHT)
-                        self.wrong_bars = _styled_bars("wrong place", colours.WRONG)
-                        self.new_bar = _styled_bars("new place", colours.NEW_PLACE)
+                        self.right_bars = _styled_bars(tr("right place"), colours.RIGHT)
+                        self.wrong_bars = _styled_bars(tr("wrong place"), colours.WRONG)
+                        self.new_bar = _styled_bars(tr("new place"), colours.NEW_PLACE)
                     dpg.set_axis_limits(self.bars_y, 0, 1.05)
             with_help(bars, "bars", LOCALIZE_HELP)
             with dpg.group() as route:
@@ -180,9 +182,9 @@ class LocalizePanel:
                     dpg.add_plot_legend(location=dpg.mvPlot_Location_NorthEast, outside=True)
                     self.route_x = dpg.add_plot_axis(dpg.mvXAxis, label="x (m)")
                     with dpg.plot_axis(dpg.mvYAxis, label="y (m)") as self.route_y:
-                        self.route_series = {label: _styled_series(label, *style) for label, style in ROUTE_STYLES.items()}
-                self.no_route = dpg.add_text("This dataset has no poses.csv: no route to draw "
-                                             "(correctness comes from matches.csv).", show=False, wrap=300)
+                        self.route_series = {label: _styled_series(tr(label), *style) for label, style in ROUTE_STYLES.items()}
+                self.no_route = dpg.add_text(tr("This dataset has no poses.csv: no route to draw "
+                                                "(correctness comes from matches.csv)."), show=False, wrap=300)
             with_help(route, "route", LOCALIZE_HELP)
 
     def _evaluation_tab(self, width: int) -> None:
@@ -190,49 +192,51 @@ class LocalizePanel:
             self.gist_slider = with_help(dpg.add_slider_float(label="theta_GIST", width=int(170 * self._scale), min_value=0.0,
                                                               max_value=1.0, callback=on("theta_GIST", self._on_theta_gist)),
                                          "theta_gist", LOCALIZE_HELP)
-            with_help(dpg.add_button(label="retrain FAB-MAP*", callback=on("retrain", lambda _: self.lab.retrain())),
+            with_help(dpg.add_button(label=tr("retrain FAB-MAP*"), callback=on("retrain", lambda _: self.lab.retrain())),
                       "retrain", LOCALIZE_HELP)
-            with_help(dpg.add_button(label="Chow-Liu tree", callback=on("Chow-Liu tree", lambda _: self.show_tree())),
+            with_help(dpg.add_button(label=tr("Chow-Liu tree"), callback=on("Chow-Liu tree", lambda _: self.show_tree())),
                       "tree", LOCALIZE_HELP)
             self.kept = dpg.add_text("")
         with dpg.group() as gist:
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.gist_plot:
                 dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)
-                self.gist_x = dpg.add_plot_axis(dpg.mvXAxis, label="map frame")
-                with dpg.plot_axis(dpg.mvYAxis, label="GIST distance") as self.gist_y:
-                    self.gist_line = _styled_series("to previous frame", None, 1, colours.ROUTE)
-                    self.gist_dropped = _styled_series("dropped (a repeat)", dpg.mvPlotMarker_Cross, 3, colours.DROPPED)
-                    self.gist_kept = _styled_series("kept", dpg.mvPlotMarker_Circle, 2, colours.KEPT)
+                self.gist_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("map frame"))
+                with dpg.plot_axis(dpg.mvYAxis, label=tr("GIST distance")) as self.gist_y:
+                    self.gist_line = _styled_series(tr("to previous frame"), None, 1, colours.ROUTE)
+                    self.gist_dropped = _styled_series(tr("dropped (a repeat)"), dpg.mvPlotMarker_Cross, 3, colours.DROPPED)
+                    self.gist_kept = _styled_series(tr("kept"), dpg.mvPlotMarker_Circle, 2, colours.KEPT)
                     self.gist_threshold = _styled_series("theta_GIST", None, 2, colours.THRESHOLD)
         with_help(gist, "gist", LOCALIZE_HELP)
         with dpg.group(horizontal=True):
             with dpg.group() as pr:
                 with dpg.plot(no_menus=True, no_mouse_pos=True) as self.pr_plot:
                     dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
-                    pr_x = dpg.add_plot_axis(dpg.mvXAxis, label="recall")
+                    pr_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("recall"))
                     dpg.set_axis_limits(pr_x, 0, 1.02)
-                    with dpg.plot_axis(dpg.mvYAxis, label="precision") as self.pr_y:
+                    with dpg.plot_axis(dpg.mvYAxis, label=tr("precision")) as self.pr_y:
                         self.pr_lines = {m: _styled_series(METHOD_LABELS[m], None, 2, colours.METHODS[m]) for m in METHODS}
-                        self.pr_points = {m: _styled_series(f"{METHOD_LABELS[m]} at theta_FABMAP", dpg.mvPlotMarker_Circle, 6,
+                        at_theta = tr("{method} at theta_FABMAP")
+                        self.pr_points = {m: _styled_series(at_theta.format(method=METHOD_LABELS[m]), dpg.mvPlotMarker_Circle, 6,
                                                             colours.METHODS[m]) for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.tab_bar():
-                with dpg.tab(label="table") as table_tab:
+                with dpg.tab(label=tr("table")) as table_tab:
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
+                        bind_mono(self.table)
                         dpg.add_table_column(label="theta", init_width_or_weight=0.6)
                         for method in METHODS:
-                            dpg.add_table_column(label=f"{METHOD_LABELS[method]}\nrecall / precision")
+                            dpg.add_table_column(label=tr("{method}\nrecall / precision").format(method=METHOD_LABELS[method]))
                 with_help(table_tab, "table", LOCALIZE_HELP)
-                with dpg.tab(label="reliability") as reliability_tab:
+                with dpg.tab(label=tr("reliability")) as reliability_tab:
                     self.ece_text = dpg.add_text("")
                     with dpg.plot(no_menus=True, no_mouse_pos=True) as self.reliability_plot:
                         dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
-                        x_axis = dpg.add_plot_axis(dpg.mvXAxis, label="p of the best place (bin)")
+                        x_axis = dpg.add_plot_axis(dpg.mvXAxis, label=tr("p of the best place (bin)"))
                         dpg.set_axis_limits(x_axis, 0, 1)
-                        with dpg.plot_axis(dpg.mvYAxis, label="share right") as y_axis:
-                            self.reliability_bars = _styled_bars("share right in the bin", colours.TRUTH)
-                            self.reliability_diagonal = _styled_series("calibrated (p = share right)", None, 1,
+                        with dpg.plot_axis(dpg.mvYAxis, label=tr("share right")) as y_axis:
+                            self.reliability_bars = _styled_bars(tr("share right in the bin"), colours.TRUTH)
+                            self.reliability_diagonal = _styled_series(tr("calibrated (p = share right)"), None, 1,
                                                                        colours.ROUTE)
                             dpg.set_value(self.reliability_diagonal, [[0, 1], [0, 1]])
                         dpg.set_axis_limits(y_axis, 0, 1.05)
@@ -242,9 +246,9 @@ class LocalizePanel:
             self.match_summary = dpg.add_text("", wrap=width - 10)
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.match_plot:
                 dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)  # off the bands
-                self.match_x = dpg.add_plot_axis(dpg.mvXAxis, label="query frame")
-                with dpg.plot_axis(dpg.mvYAxis, label="map frame chosen") as self.match_y:
-                    self.match_series = {label: _styled_scatter(label, *style) for label, style in MATCH_STYLES.items()}
+                self.match_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("query frame"))
+                with dpg.plot_axis(dpg.mvYAxis, label=tr("map frame chosen")) as self.match_y:
+                    self.match_series = {label: _styled_scatter(tr(label), *style) for label, style in MATCH_STYLES.items()}
                 self.match_cursor = dpg.add_drag_line(vertical=True, default_value=0.0, color=(255, 255, 255, 120),
                                                       no_inputs=True)
         with_help(matches, "matches", LOCALIZE_HELP)
@@ -286,7 +290,7 @@ class LocalizePanel:
     def _on_method(self, label) -> None:
         methods = {v: k for k, v in METHOD_LABELS.items()}
         if label not in methods:
-            raise ValueError(f"unknown method {label!r}")
+            raise ValueError(tr("unknown method {label!r}").format(label=label))
         self.lab.method = methods[label]
 
     def _on_theta(self, value) -> None:
@@ -299,7 +303,7 @@ class LocalizePanel:
     def _load_typed_folder(self) -> None:
         folder = dpg.get_value(self.folder).strip()
         if not folder:
-            raise ValueError("type a dataset folder (with map/ and query/) into the field first")
+            raise ValueError(tr("type a dataset folder (with map/ and query/) into the field first"))
         self.lab.load(folder)
 
     def _toggle_play(self) -> None:
@@ -313,17 +317,18 @@ class LocalizePanel:
         self.place_texture.flush()
         lab.advance(seconds)
         if lab.error:
-            dpg.set_value(self.status, f"error: {lab.error}")
+            dpg.set_value(self.status, tr("error: {message}").format(message=lab.error))
             dpg.configure_item(self.status, color=(255, 90, 90))
         elif lab.busy:
-            dpg.set_value(self.status, f"{lab.progress.stage}... {100 * lab.progress.fraction:.0f}%")
+            dpg.set_value(self.status, f"{stage_text(lab.progress.stage)}... {100 * lab.progress.fraction:.0f}%")
             dpg.configure_item(self.status, color=(220, 220, 220))
         elif lab.ready:
-            source = "built-in library" if lab.source is None else str(lab.source)
-            dpg.set_value(self.status, f"{source}: {len(lab.study.map)} map frames, {len(lab.study.queries)} queries")
+            source = tr("built-in library") if lab.source is None else str(lab.source)
+            dpg.set_value(self.status, tr("{source}: {frames} map frames, {queries} queries").format(
+                source=source, frames=len(lab.study.map), queries=len(lab.study.queries)))
             dpg.configure_item(self.status, color=(220, 220, 220))
         dpg.set_value(self.bar, lab.progress.fraction if lab.busy else (1.0 if lab.ready else 0.0))
-        dpg.configure_item(self.play, label="pause" if lab.playing else "play")
+        dpg.configure_item(self.play, label=tr("pause") if lab.playing else tr("play"))
         if not lab.ready:
             return
         key = (id(lab.study), lab.method, lab.index, lab.theta_fabmap, lab.theta_gist)
@@ -345,12 +350,14 @@ class LocalizePanel:
             self._pictures.read_ahead(path for i in ahead for path in lab.image_paths(i))
         self.recorder.add(self.picture, 1 / self.recorder.fps)  # one clip frame a query shown
         method = METHOD_LABELS[lab.method]
-        dpg.set_value(self.answer, f"query {answer.query_image.name} -> {method} chooses map frame {answer.best_name}   "
-                                   f"p = {answer.probability:.3f}   new place {answer.new_place_probability:.3f}")
-        dpg.set_value(self.context, f"{answer.verdict} at theta_FABMAP {lab.theta_fabmap:.2f}: {answer.context()}")
+        dpg.set_value(self.answer, tr("query {query} -> {method} chooses map frame {place}   p = {p:.3f}   new place {new:.3f}")
+                      .format(query=answer.query_image.name, method=method, place=answer.best_name, p=answer.probability,
+                              new=answer.new_place_probability))
+        dpg.set_value(self.context, tr("{verdict} at theta_FABMAP {theta:.2f}: {why}").format(
+            verdict=answer.verdict, theta=lab.theta_fabmap, why=answer.context()))
         dpg.configure_item(self.context, color=rgba(colours.RIGHT if answer.correct else colours.WRONG))
-        dpg.set_value(self.answer_help_text, f"{answer.verdict}: {VERDICTS[answer.verdict]}.\n\n{LOCALIZE_HELP['verdicts']}"
-                                             f"\n\n{LOCALIZE_HELP['probability']}")
+        dpg.set_value(self.answer_help_text, f"{answer.verdict}: {tr(VERDICTS[answer.verdict])}.\n\n"
+                                             f"{help_text(LOCALIZE_HELP, 'verdicts')}\n\n{help_text(LOCALIZE_HELP, 'probability')}")
         self._show_bars(answer)
         route = lab.route()
         if route:
@@ -391,21 +398,23 @@ class LocalizePanel:
     def show_explanation(self) -> None:
         """A window of its own: the query and the chosen place with their words, and the words that decided."""
         if not self.lab.ready:
-            raise ValueError("no study loaded yet")
+            raise ValueError(tr("no study loaded yet"))
         explanation, picture = self.lab.explain()
         against = explanation.reference + (f" {explanation.reference_name}" if explanation.reference_name else "")
-        self._picture_window(f"Why {explanation.best_name}: log p(Z | best) - log p(Z | {against}) = "
-                             f"{explanation.log_likelihood_ratio:.2f}", picture,
-                             "Each word's contribution to log p(Z | best) - log p(Z | reference), with its Chow-Liu "
-                             "parent; they add up to the difference (visilab explain MODEL IMAGE --json lists every word).")
+        self._picture_window(tr("Why {place}: log p(Z | best) - log p(Z | {against}) = {ratio:.2f}").format(
+                                 place=explanation.best_name, against=against, ratio=explanation.log_likelihood_ratio),
+                             picture,
+                             tr("Each word's contribution to log p(Z | best) - log p(Z | reference), with its Chow-Liu "
+                                "parent; they add up to the difference (visilab explain MODEL IMAGE --json lists every word)."))
 
     def show_tree(self) -> None:
         """A window of its own: the chosen method's Chow-Liu tree, its strongest edges as word patches."""
         if not self.lab.ready:
-            raise ValueError("no study loaded yet")
-        self._picture_window(f"{METHOD_LABELS[self.lab.method]}: Chow-Liu tree", self.lab.tree_picture(),
-                             "Each edge joins a word to its parent in the tree, labelled with their mutual information "
-                             "over the map's places: the words the tree says to expect together.")
+            raise ValueError(tr("no study loaded yet"))
+        self._picture_window(tr("{method}: Chow-Liu tree").format(method=METHOD_LABELS[self.lab.method]),
+                             self.lab.tree_picture(),
+                             tr("Each edge joins a word to its parent in the tree, labelled with their mutual information "
+                                "over the map's places: the words the tree says to expect together."))
 
     def _picture_window(self, title: str, picture: np.ndarray, caption: str) -> None:
         height, width = picture.shape[:2]
@@ -423,10 +432,10 @@ class LocalizePanel:
     def save_picture(self, path=None) -> Path:
         """The query and the chosen place side by side, as PNG (in the working folder unless ``path`` says)."""
         if self.picture is None:
-            raise ValueError("no query shown yet")
+            raise ValueError(tr("no query shown yet"))
         path = Path(path) if path else picture_path("query", ".png")
         write_image(path, self.picture)
-        dpg.set_value(self.saved_text, f"saved {path}")
+        dpg.set_value(self.saved_text, tr("saved {path}").format(path=path))
         return path
 
     def toggle_record(self, path=None) -> Path | None:
@@ -435,12 +444,12 @@ class LocalizePanel:
             self.recorder.start()
             if self.picture is not None:
                 self.recorder.add(self.picture, 1 / self.recorder.fps)  # the query shown now is the first frame
-            dpg.configure_item(self.record_button, label="stop recording")
-            dpg.set_value(self.saved_text, "recording: play or step through the queries, then stop")
+            dpg.configure_item(self.record_button, label=tr("stop recording"))
+            dpg.set_value(self.saved_text, tr("recording: play or step through the queries, then stop"))
             return None
-        dpg.configure_item(self.record_button, label="record")
+        dpg.configure_item(self.record_button, label=tr("record"))
         path = self.recorder.stop(Path(path) if path else picture_path("queries", ".gif"))
-        dpg.set_value(self.saved_text, f"saved {path} ({len(self.recorder.frames)} queries)")
+        dpg.set_value(self.saved_text, tr("saved {path} ({count} queries)").format(path=path, count=len(self.recorder.frames)))
         return path
 
     def _fit_route(self, xy: np.ndarray) -> None:
@@ -481,7 +490,7 @@ class LocalizePanel:
         dpg.set_value(self.right_bars, [[i for i, _ in right], [p for _, p in right]])
         dpg.set_value(self.wrong_bars, [[i for i, _ in wrong], [p for _, p in wrong]])
         dpg.set_value(self.new_bar, [[len(top)], [answer.new_place_probability]])
-        ticks = tuple((_short_name(c.name), i) for i, c in enumerate(top)) + (("new", len(top)),)
+        ticks = tuple((_short_name(c.name), i) for i, c in enumerate(top)) + ((tr("new"), len(top)),)
         dpg.set_axis_ticks(self.bars_x, ticks)
 
     def _show_gist(self) -> None:
@@ -492,7 +501,7 @@ class LocalizePanel:
         dpg.set_value(self.gist_kept, [frames[is_kept].tolist(), lab.gist_distances[is_kept].tolist()])
         dpg.set_value(self.gist_dropped, [frames[~is_kept].tolist(), lab.gist_distances[~is_kept].tolist()])
         dpg.set_value(self.gist_threshold, [[0, len(frames) + 1], [lab.theta_gist, lab.theta_gist]])
-        dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
+        dpg.set_value(self.kept, tr("FAB-MAP* keeps {kept} of {total} map frames").format(kept=len(kept), total=len(lab.study.map)))
 
     def _show_reliability(self) -> None:
         """The chosen method's reliability diagram: in each bin of p, the share of answers that are right."""
@@ -500,14 +509,16 @@ class LocalizePanel:
         rows = [r for r in calibration["bins"] if r["count"]]
         dpg.set_value(self.reliability_bars, [[(r["lo"] + r["hi"]) / 2 for r in rows], [r["accuracy"] for r in rows]])
         dpg.configure_item(self.reliability_bars, weight=0.08)
-        dpg.set_value(self.ece_text, f"{METHOD_LABELS[self.lab.method]}: expected calibration error "
-                                     f"{calibration['ece']:.3f} (0 is honest)")
-        dpg.set_value(self.reliability_counts, "answers a bin: " + ", ".join(
+        dpg.set_value(self.ece_text, tr("{method}: expected calibration error {ece:.3f} (0 is honest)").format(
+            method=METHOD_LABELS[self.lab.method], ece=calibration["ece"]))
+        dpg.set_value(self.reliability_counts, tr("answers a bin: ") + ", ".join(
             f"{r['lo']:.1f}-{r['hi']:.1f}: {r['count']}" for r in rows))
 
     def _show_matches(self, new_study: bool) -> None:
         panel = self.lab.matches()
-        dpg.set_value(self.match_summary, f"{panel.label} at theta_FABMAP {panel.theta:.2f}: {panel.summary()}")
+        right, wrong, rejected = panel.counts()
+        dpg.set_value(self.match_summary, tr("{method} at theta_FABMAP {theta:.2f}: {right} right, {wrong} wrong, {rejected} rejected")
+                      .format(method=panel.label, theta=panel.theta, right=right, wrong=wrong, rejected=rejected))
         dpg.set_value(self.match_series["correct places"], [panel.truth[:, 0].tolist(), panel.truth[:, 1].tolist()])
         for label, mask in panel.groups().items():
             dpg.set_value(self.match_series[label],

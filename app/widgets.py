@@ -20,6 +20,8 @@ import cv2
 import dearpygui.dearpygui as dpg
 import numpy as np
 
+from .i18n import tr
+
 TOOLTIP_DELAY = {"seconds": 0.3}  # screenshot runs set it out of reach: no help popping up in pictures
 
 
@@ -88,10 +90,16 @@ def fire(item, app_data=None) -> None:
     callback(*args[:count], *([None] * max(0, count - 3)))
 
 
+def help_text(texts: dict, key: str) -> str:
+    """``texts[key]`` in the language shown (a tuple: its paragraphs, each translated)."""
+    text = texts[key]
+    return "\n".join(tr(part) for part in text) if isinstance(text, tuple) else tr(text)
+
+
 def with_help(item, key: str, texts: dict):
     """Hover help ``texts[key]`` on ``item`` (the concept, not what the widget does); returns ``item``."""
     with dpg.tooltip(item, delay=TOOLTIP_DELAY["seconds"]):
-        dpg.add_text(texts[key])  # the texts break their own lines
+        dpg.add_text(help_text(texts, key))  # the texts break their own lines
     return item
 
 

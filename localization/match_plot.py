@@ -57,11 +57,14 @@ class MatchPanel:
         return {"accepted, right": accepted & correct, "accepted, wrong": accepted & ~correct,
                 "rejected, was right": ~accepted & correct, "rejected, was wrong": ~accepted & ~correct}
 
+    def counts(self) -> tuple[int, int, int]:
+        """(accepted and right, accepted and wrong, rejected) answers."""
+        accepted = self.accepted
+        return int(np.sum(accepted & self.correct)), int(np.sum(accepted & ~self.correct)), int(np.sum(~accepted))
+
     def summary(self) -> str:
         """"29 right, 5 wrong, 166 rejected": the answers accepted right and wrong, and the rest."""
-        accepted = self.accepted
-        right, wrong = int(np.sum(accepted & self.correct)), int(np.sum(accepted & ~self.correct))
-        return f"{right} right, {wrong} wrong, {int(np.sum(~accepted))} rejected"
+        return "{} right, {} wrong, {} rejected".format(*self.counts())
 
 
 def match_panel(label: str, localizer, queries, results, tolerance=None, theta: float | None = None) -> MatchPanel:

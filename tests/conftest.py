@@ -17,6 +17,14 @@ def private_cache(tmp_path_factory):
         yield
 
 
+@pytest.fixture(scope="session", autouse=True)
+def english_window():
+    """The window in English whatever the machine's locale: the GUI tests find controls by their English labels."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("LANGUAGE", "en")
+        yield
+
+
 @pytest.fixture(scope="session")
 def gl_context():
     from visilab.renderer.context import shared_context

@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 
 from ...renderer.options import OVERLAYS, TECHNIQUES
+from ..i18n import LANGUAGES
 from . import arguments
 from .render import overlay_list
 
@@ -14,6 +15,9 @@ def add_gui_arguments(parser) -> None:
     parser.add_argument("--lab", choices=LABS, help="open one lab full-window (for a projector)")
     parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
     parser.add_argument("--font-scale", type=arguments.positive_float, default=1.0, help="larger text for a projector")
+    parser.add_argument("--language", choices=tuple(LANGUAGES), default=None,
+                        help="the window's language (default: from LANGUAGE, LC_ALL, LC_MESSAGES, LANG; vi... is "
+                             "Vietnamese); the command line stays English")
     parser.add_argument("--screenshot", type=arguments.writable_file, metavar="FILE",
                         help="run --frames frames, save what the window shows as PNG or JPEG (by the extension), "
                              "and a .json of its state beside it, and exit")
@@ -64,4 +68,4 @@ def run(args) -> int:
                               font_scale=args.font_scale, data=args.data, play=args.play, play_rate=args.play_rate,
                               localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
                               overlays=tuple(sorted(args.overlay)), lesson=args.lesson,
-                              render_scale=args.render_scale))
+                              render_scale=args.render_scale, language=args.language))

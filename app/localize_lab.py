@@ -222,12 +222,14 @@ class LocalizeLab:
         self.progress = Progress(stage, done / total if total else 1.0)
 
     def _set_study(self, study: Study) -> None:
-        views = {method: MethodView(study, method, self.tolerance) for method in METHODS}
-        self._views, self.study = views, study
+        # Called on the worker thread: the study is set last, so the GUI's frame never sees it
+        # "ready" without what it draws (it once read gist_distances still None).
+        self._views = {method: MethodView(study, method, self.tolerance) for method in METHODS}
         self.theta_gist = float(study.methods["fabmap-star"].localizer.gist_threshold_)
         self.index = min(self.index, len(study.queries) - 1)
         self._model_theta_gist = self.theta_gist
         self.gist_distances = consecutive_distances(study.map_gist)  # (M - 1,): between consecutive map frames
+        self.study = study
 
     def theta_gist_changed(self) -> bool:
         """Whether theta_GIST was moved from the one FAB-MAP* was trained with."""

@@ -24,7 +24,9 @@ from ..renderer.context import create_context, set_shared_context
 from .capture import picture_path
 from .describe import describe_window
 from .errors import CliError
+from .fonts import load_fonts
 from .help_text import LESSON_HELP
+from .i18n import set_language, tr
 from .keys import help_lines, key_name, setting_keys
 from .lesson_state import apply_localize, apply_render, current_lesson
 from .lessons import Lecture, Lesson, LessonError, add_to_lecture, load_lecture, load_lesson, save_lesson
@@ -67,6 +69,7 @@ class GuiOptions:
     overlays: tuple[str, ...] = ()  # and the overlays it shows from the start
     render_scale: float | str | None = None  # the moving picture's resolution: "auto" adapts; None: auto,
     # but 1 in a screenshot run (its pictures must not depend on the machine's speed)
+    language: str | None = None  # "en" or "vi" (app/i18n.py); None: from the locale
 
 
 def check_display() -> Callable[[], None]:
@@ -131,6 +134,9 @@ class StudyApp:
     def __init__(self, options: GuiOptions, started: float | None = None):
         self.options = options
         self.started = time.perf_counter() if started is None else started
+        if options.language:
+            set_language(options.language)
+        self.fonts = load_fonts(options.font_scale)
         width, height = options.size
         # On a desktop the display's refresh paces the labs; screenshot and benchmark runs go flat out.
         dpg.create_viewport(title="visilab", width=width, height=height, vsync=options.screenshot is None)
@@ -139,7 +145,6 @@ class StudyApp:
         dpg.render_dearpygui_frame()  # the viewport's GL context exists from here on
         self.ctx = create_context("attach")
         set_shared_context(self.ctx)
-        dpg.set_global_font_scale(options.font_scale)
         self.step = SCREENSHOT_STEP if options.screenshot else None
         self.lesson: Lesson | None = None
         self.lecture: Lecture | None = load_lecture(options.lecture) if options.lecture else None
@@ -189,14 +194,14 @@ class StudyApp:
                 self.areas = {}
                 if "render" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False, no_scrollbar=True) as area:
-                        dpg.add_text("Rendering lab: stencil shadow volumes")
+                        dpg.add_text(tr("Rendering lab: stencil shadow volumes"))
                     self.areas["render"] = area
                     lab = RenderLab(technique=options.technique, overlays=set(options.overlays))
                     self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
                                                     LiveScale(self._render_scale()), self.ctx)
                 if "localize" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False) as area:
-                        dpg.add_text("Localisation lab: FAB-MAP and FAB-MAP*")
+                        dpg.add_text(tr("Localisation lab: FAB-MAP and FAB-MAP*"))
                     self.areas["localize"] = area
                     lab = LocalizeLab()
                     lab.playing = options.play
@@ -397,7 +402,8 @@ class StudyApp:
 
     def _show_error(self) -> None:
         error = ERRORS.latest()
-        dpg.set_value(self.error_text, f"error in {error.control}: {error.message}" if error else "")
+        dpg.set_value(self.error_text, tr("error in {control}: {message}").format(control=tr(error.control),
+                                                                                  message=error.message) if error else "")
         dpg.configure_item(self.dismiss, show=error is not None)
 
     def _on_resize(self) -> None:

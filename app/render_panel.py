@@ -11,6 +11,7 @@ import numpy as np
 from visilab.files import write_image
 
 from .capture import Recorder, picture_path
+from .fonts import pixel_size
 from .help_text import RENDER_HELP
 from .live_scale import LiveScale, scaled
 from .render_lab import RenderLab
@@ -74,7 +75,7 @@ FRAME_PADDING, ITEM_SPACING = (4, 2), (8, 3)  # the controls' style: tighter tha
 
 def line_height(font_scale: float) -> float:
     """A control's line in pixels: the font, its frame's padding, the spacing under it."""
-    return 13 * font_scale + 2 * FRAME_PADDING[1] + ITEM_SPACING[1] + 1
+    return pixel_size(font_scale) + 2 * FRAME_PADDING[1] + ITEM_SPACING[1] + 1
 
 
 def _columns(count: int) -> tuple[tuple[int, ...], ...]:
@@ -108,7 +109,7 @@ def render_layout(size: tuple[int, int], font_scale: float = 1.0) -> RenderLayou
     under it, in as many columns as fit; every control on a lecture's path stays on screen."""
     width, height = size
     line = line_height(font_scale)
-    text_lines = int(3 * (13 * font_scale + 4)) + 8  # the numbers under the picture and two lines of notes
+    text_lines = 3 * (pixel_size(font_scale) + 4) + 8  # the numbers under the picture and two lines of notes
     if width >= 1.6 * height:  # a projector's single lab: the controls in columns at the left
         for count in (1, 2, 3):
             columns = _columns(count)

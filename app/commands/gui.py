@@ -6,6 +6,7 @@ from pathlib import Path
 
 from ...renderer.options import OVERLAYS, TECHNIQUES
 from ..errors import CliError
+from ..i18n import LANGUAGES
 from . import arguments
 from .render import overlay_list
 
@@ -17,6 +18,9 @@ def add_gui_arguments(parser) -> None:
     parser.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH", help="window size")
     parser.add_argument("--font-scale", type=arguments.bounded_float(0.5, 4), default=1.0,
                         help="larger text for a projector (0.5..4)")
+    parser.add_argument("--language", choices=tuple(LANGUAGES), default=None,
+                        help="the window's language (default: from LANGUAGE, LC_ALL, LC_MESSAGES, LANG; vi... is "
+                             "Vietnamese); the command line stays English")
     parser.add_argument("--screenshot", type=arguments.writable_file, metavar="FILE",
                         help="run --frames frames, save what the window shows as PNG or JPEG (by the extension), "
                              "and a .json of its state beside it, and exit")
@@ -96,4 +100,4 @@ def run(args) -> int:
                               localize_tab=args.localize_tab, describe=args.describe, technique=args.technique,
                               overlays=tuple(sorted(args.overlay)), lesson=args.lesson, lecture=args.lecture,
                               step=args.step,
-                              render_scale=args.render_scale))
+                              render_scale=args.render_scale, language=args.language))

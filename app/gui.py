@@ -24,9 +24,9 @@ from ..renderer.context import create_context, set_shared_context
 from .capture import picture_path
 from .describe import describe_window
 from .errors import CliError
-from .fonts import load_fonts
+from .fonts import bind_mono, load_fonts
 from .help_text import LESSON_HELP
-from .i18n import set_language, tr
+from .i18n import N_, set_language, tr
 from .keys import help_lines, key_name, setting_keys
 from .lesson_state import apply_localize, apply_render, current_lesson
 from .lessons import Lecture, Lesson, LessonError, add_to_lecture, load_lecture, load_lesson, save_lesson
@@ -232,18 +232,19 @@ class StudyApp:
         them what to look at."""
         with dpg.group(horizontal=True):
             if self.lecture:
-                with_help(dpg.add_button(label="<", callback=on("previous lesson", lambda _: self.press("PageUp"))),
+                with_help(dpg.add_button(label="<", callback=on(N_("previous lesson"), lambda _: self.press("PageUp"))),
                           "previous_lesson", LESSON_HELP)
-                with_help(dpg.add_button(label=">", callback=on("next lesson", lambda _: self.press("PageDown"))),
+                with_help(dpg.add_button(label=">", callback=on(N_("next lesson"), lambda _: self.press("PageDown"))),
                           "next_lesson", LESSON_HELP)
-            with_help(dpg.add_button(label="save lesson", callback=on("save lesson", lambda _: self.save_lesson())),
+            with_help(dpg.add_button(label=tr("save lesson"), callback=on("save lesson", lambda _: self.save_lesson())),
                       "save_lesson", LESSON_HELP)
-            with_help(dpg.add_button(label="add to lecture", callback=on("add to lecture", lambda _: self.add_to_lecture())),
+            with_help(dpg.add_button(label=tr("add to lecture"), callback=on("add to lecture",
+                                                                               lambda _: self.add_to_lecture())),
                       "add_to_lecture", LESSON_HELP)
-            with_help(dpg.add_button(label="keys", callback=on("keys", lambda _: self.toggle_keys())), "keys", LESSON_HELP)
+            with_help(dpg.add_button(label=tr("keys"), callback=on("keys", lambda _: self.toggle_keys())), "keys", LESSON_HELP)
             self.title_text = dpg.add_text("", color=LESSON_COLOUR)
             self.error_text = dpg.add_text("", color=ERROR_COLOUR, wrap=self.options.size[0] - 480)
-            self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
+            self.dismiss = dpg.add_button(label=tr("dismiss"), show=False, callback=on("dismiss the error",
                                                                                   lambda _: ERRORS.clear()))
         self.lesson_text = dpg.add_text("", color=LESSON_COLOUR, wrap=self.options.size[0] - 24)
 
@@ -251,10 +252,11 @@ class StudyApp:
         """The key-help overlay (F1 or ?) and the blank screen (B or .), both hidden at first."""
         lines = help_lines(self.options.labs)
         width = max(len(keys) for keys, _ in lines) + 2
-        text = "\n".join(f"{keys:<{width}}{what}" for keys, what in lines)
-        with dpg.window(label="Keys", show=False, modal=False, no_collapse=True, autosize=True,
+        text = "\n".join(f"{keys:<{width}}{tr(what)}" for keys, what in lines)
+        with dpg.window(label=tr("Keys"), show=False, modal=False, no_collapse=True, autosize=True,
                         pos=(40, 60)) as self.keys_window:
             self.keys_text = dpg.add_text(text)
+            bind_mono(self.keys_text)  # the keys in a column
         # A viewport drawlist cannot be hidden in Dear PyGui 2.3 (show is ignored): a black window is.
         with dpg.window(show=False, no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True,
                         no_collapse=True, pos=(0, 0), width=8192, height=8192) as self.blank:
@@ -284,8 +286,8 @@ class StudyApp:
         if lesson is None:
             return
         where = f"{self.step_index + 1} / {len(self.lecture.lessons)}   " if self.lecture else ""
-        dpg.set_value(self.title_text, f"{where}{lesson.title}")
-        dpg.set_value(self.lesson_text, lesson.look_at)
+        dpg.set_value(self.title_text, f"{where}{tr(lesson.title)}")
+        dpg.set_value(self.lesson_text, tr(lesson.look_at))
 
     def go_to(self, index: int, fly: bool = True) -> None:
         """Open the lecture's lesson ``index`` (from 0; kept within the lecture), flying the camera there."""
@@ -312,7 +314,7 @@ class StudyApp:
         """The current state of both labs as a lesson file (in the working folder unless ``path`` says)."""
         path = Path(path) if path else picture_path("lesson", ".json")
         save_lesson(path, self._current())
-        dpg.set_value(self.lesson_text, f"saved {path}")
+        dpg.set_value(self.lesson_text, tr("saved {path}").format(path=path))
         return path
 
     def add_to_lecture(self, path=None) -> Path:
@@ -322,7 +324,7 @@ class StudyApp:
         elif self.writing is None:
             self.writing = picture_path("lecture", ".json")
         step = add_to_lecture(self.writing, self._current())
-        dpg.set_value(self.lesson_text, f"added step {step} to {self.writing}")
+        dpg.set_value(self.lesson_text, tr("added step {step} to {path}").format(step=step, path=self.writing))
         return self.writing
 
     # -- keys ------------------------------------------------------------------------------

@@ -8,19 +8,20 @@ from __future__ import annotations
 
 import dearpygui.dearpygui as dpg
 
+from .i18n import N_
 from .settings import SETTINGS
 
 # The lecture's keys: what presentation software does with them.
 LECTURE_KEYS = (
-    (("PageDown", "Right"), "Page Down / Right", "next lesson"),
-    (("PageUp", "Left"), "Page Up / Left", "previous lesson"),
-    (("Home",), "Home", "first lesson"),
-    (("End",), "End", "last lesson"),
-    (("B", "."), "B / .", "blank the screen (again: show it)"),
-    (("F1", "?"), "F1 / ?", "these keys"),
+    (("PageDown", "Right"), "Page Down / Right", N_("next lesson")),
+    (("PageUp", "Left"), "Page Up / Left", N_("previous lesson")),
+    (("Home",), "Home", N_("first lesson")),
+    (("End",), "End", N_("last lesson")),
+    (("B", "."), "B / .", N_("blank the screen (again: show it)")),
+    (("F1", "?"), "F1 / ?", N_("these keys")),
 )
 # Actions that are not settings.
-ACTION_KEYS = (("N", "step one frame"), ("P", "save picture"), ("R", "record / stop"))
+ACTION_KEYS = (("N", N_("step one frame")), ("P", N_("save picture")), ("R", N_("record / stop")))
 SPECIAL = {"PageDown": "mvKey_Next", "PageUp": "mvKey_Prior", "Right": "mvKey_Right", "Left": "mvKey_Left",
            "Home": "mvKey_Home", "End": "mvKey_End", "Up": "mvKey_Up", "Down": "mvKey_Down", "Space": "mvKey_Spacebar",
            "F1": "mvKey_F1", ".": "mvKey_Period", ",": "mvKey_Comma", ";": "mvKey_Colon", "[": "mvKey_Open_Brace",
@@ -50,7 +51,8 @@ def setting_keys(lab: str) -> list[tuple[str, str, object, object]]:
 
 
 def help_lines(labs) -> list[tuple[str, str]]:
-    """(keys, what) for the key-help overlay: the lecture's keys, then each lab's."""
+    """(keys, what) for the key-help overlay: the lecture's keys, then each lab's (``what`` in English:
+    a msgid)."""
     lines = [(shown, what) for _, shown, what in LECTURE_KEYS]
     if "render" in labs:
         lines += [(key, what) for key, what, _, _ in setting_keys("render")] + list(ACTION_KEYS)

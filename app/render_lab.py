@@ -302,11 +302,11 @@ class RenderLab:
                          "'shadow map'.")
         return notes
 
-    def passes_table(self) -> list[tuple[str, str, str, str, str]]:
+    def passes_table(self, translate=lambda text: text) -> list[tuple[str, str, str, str, str]]:
         """(pass, draws, writes, depth test, stencil) rows for the last frame."""
         if self.last_frame is None:
             return []
-        return [pass_row(p) for p in self.last_frame.passes]
+        return [pass_row(p, translate) for p in self.last_frame.passes]
 
     def release(self) -> None:
         if self._renderer is not None:
@@ -317,22 +317,27 @@ class RenderLab:
 STENCIL_CHANGE = {"incr_wrap": "+1", "decr_wrap": "-1", "incr": "+1", "decr": "-1", "zero": "=0", "replace": "=ref",
                   "invert": "~"}
 WHEN = (("stencil_fail", "s-fail"), ("depth_fail", "z-fail"), ("depth_pass", "z-pass"))
+CULLED = {"none": "both faces", "back": "front faces", "front": "back faces"}  # what a pass draws of each triangle
 
 
-def pass_row(state: Pass) -> tuple[str, str, str, str, str]:
-    """(pass, draws, writes, depth, stencil) in short words; the panel shows the pass's purpose on hover."""
-    writes = ", ".join(w for w, on in (("colour", state.color_write), ("depth", state.depth_write)) if on) or "none"
-    cull = {"none": "both faces", "back": "front faces", "front": "back faces"}[state.cull]
-    draws = str(state.draws) + (f" {state.face}" if state.face is not None else "")
-    return state.name, draws, writes, f"{state.depth_func}, {cull}", stencil_cell(state)
+def pass_row(state: Pass, translate=lambda text: text) -> tuple[str, str, str, str, str]:
+    """(pass, draws, writes, depth, stencil) in short words, each put through ``translate``; the panel
+    shows the pass's purpose on hover."""
+    t = translate
+    writes = ", ".join(t(w) for w, on in (("colour", state.color_write), ("depth", state.depth_write)) if on) or t("none")
+    face = "" if state.face is None else f" {state.face}"
+    name = t("shadow map") + state.name[len("shadow map"):] if state.draws == "shadowmap_face" else t(state.name)
+    draws = t(str(state.draws)) + face
+    return name, draws, writes, f"{t(str(state.depth_func))}, {t(CULLED[state.cull])}", stencil_cell(state, t)
 
 
-def stencil_cell(state: Pass) -> str:
+def stencil_cell(state: Pass, translate=lambda text: text) -> str:
     """``equal 0``, or ``always; F -1 on z-fail, B +1 on z-fail``: the test, then each face's count."""
+    t = translate
     if state.stencil_func is None:
-        return "off"
-    test = "always" if state.stencil_func == "always" else f"{state.stencil_func} {state.stencil_ref}"
-    changes = [f"{face} {STENCIL_CHANGE[str(getattr(ops, when))]} on {name}"
+        return t("off")
+    test = t("always") if state.stencil_func == "always" else f"{t(str(state.stencil_func))} {state.stencil_ref}"
+    changes = [t("{face} {change} on {when}").format(face=face, change=STENCIL_CHANGE[str(getattr(ops, when))], when=name)
                for face, ops in (("F", state.front), ("B", state.back))
                for when, name in WHEN if str(getattr(ops, when)) != "keep"]
     return "; ".join([test, ", ".join(changes)]) if changes else test

@@ -13,6 +13,7 @@ from visilab.files import write_image
 from .capture import Recorder, picture_path
 from .fonts import pixel_size
 from .help_text import RENDER_HELP
+from .i18n import N_, tr
 from .live_scale import LiveScale, scaled
 from .render_lab import RenderLab
 from .setting_widgets import add_control, enable, show
@@ -27,21 +28,27 @@ NARROW_COLUMN = 190  # the least width of a column under the picture, at font sc
 SLIDER_WIDTH = 110
 MAX_ASPECT = 2.0  # wider pictures leave the room's walls as thin strips
 MIN_PICTURE_HEIGHT = 200
-PASS_COLUMNS = ("pass", "draws", "writes", "depth", "stencil")
-PASS_COLUMN_HELP = ("the pass, in the order drawn", "what it draws", "the buffers it writes",
-                    "its depth test and the faces it draws", "its stencil test, then what front (F) and back (B)\n"
-                    "faces add when the depth test passes or fails")
+PASS_COLUMNS = (N_("pass"), N_("draws"), N_("writes"), N_("depth"), N_("stencil"))
+PASS_COLUMN_HELP = (N_("the pass, in the order drawn"), N_("what it draws"), N_("the buffers it writes"),
+                    N_("its depth test and the faces it draws"),
+                    N_("its stencil test, then what front (F) and back (B) faces add when the depth test passes or fails"))
 # The controls in sections, in the order a lecture on hard shadows meets them. The first
 # ones are on the lectures' path and always on screen; "more" holds the rest.
 SECTIONS = (
-    ("Technique", ("technique", "caps", "depth_clamp", "beside")),
-    ("Show", ("overlays",)),
-    ("Camera", ("camera", "paused", "step")),
-    ("Shadow map", ("shadowmap_size", "bias", "slope_bias")),
-    ("Pass by pass", ("pass_view", "pass", "pass_buffer")),
+    (N_("Technique"), ("technique", "caps", "depth_clamp", "beside")),
+    (N_("Show"), ("overlays",)),
+    (N_("Camera"), ("camera", "paused", "step")),
+    (N_("Shadow map"), ("shadowmap_size", "bias", "slope_bias")),
+    (N_("Pass by pass"), ("pass_view", "pass", "pass_buffer")),
 )
 MORE = ("pcf", "map_room", "volumes", "scissor", "speed", "light", "precision", "mesh", "pictures", "frame_time")
 ON_PATH = tuple(key for _, keys in SECTIONS for key in keys)
+# The words of the passes table (renderer/passes.py names them in English), marked for the catalog.
+PASS_WORDS = (N_("ambient"), N_("volumes (zpass)"), N_("volumes (zfail)"), N_("lit"), N_("lit scene"), N_("light"),
+              N_("volume overlay"), N_("silhouettes"), N_("lit (shadow map)"), N_("shadow map"), N_("scene"),
+              N_("volumes"), N_("shadowmap_face"), N_("volume_overlay"), N_("colour"), N_("depth"), N_("none"),
+              N_("less"), N_("lequal"), N_("equal"), N_("always"), N_("both faces"), N_("front faces"),
+              N_("back faces"), N_("off"), N_("{face} {change} on {when}"))
 
 
 def rows_of(key: str) -> int:
@@ -193,10 +200,10 @@ class RenderPanel:
             else:
                 self._picture()
                 with dpg.tab_bar():
-                    with dpg.tab(label="controls"):
+                    with dpg.tab(label=tr("controls")):
                         with dpg.group(horizontal=True):
                             self._control_columns()
-                    with dpg.tab(label="passes of this frame"):
+                    with dpg.tab(label=tr("passes of this frame")):
                         self._passes_table()
         finally:
             dpg.pop_container_stack()
@@ -213,7 +220,7 @@ class RenderPanel:
     def _passes_table(self) -> None:
         with dpg.group() as table_group:
             if self.layout.table_height:
-                dpg.add_text("Passes of this frame")
+                dpg.add_text(tr("Passes of this frame"))
             with dpg.child_window(height=self.layout.table_height or -1, width=-1, border=False,
                                   horizontal_scrollbar=False) as self.table_window:
                 self.table = dpg.add_table(header_row=True, borders_innerH=True, borders_outerV=True,
@@ -229,10 +236,10 @@ class RenderPanel:
                 dpg.bind_item_theme(area, compact_theme())
                 for index in column:
                     title, keys = SECTIONS[index]
-                    dpg.add_text(title, color=SECTION_COLOUR)
+                    dpg.add_text(tr(title), color=SECTION_COLOUR)
                     self._section(keys, width)
                 if number == len(self.layout.columns) - 1:
-                    with dpg.collapsing_header(label="more", default_open=self.layout.more_open) as self.more:
+                    with dpg.collapsing_header(label=tr("more"), default_open=self.layout.more_open) as self.more:
                         self._section(MORE, width)
 
     def _section(self, keys, width: int) -> None:
@@ -243,7 +250,7 @@ class RenderPanel:
             if key == "step":
                 with dpg.group(horizontal=True):
                     self.controls.update(add_control(setting("render", "paused"), self.lab, slider, RENDER_HELP))
-                    self.controls["step"] = with_help(dpg.add_button(label="step", callback=on(
+                    self.controls["step"] = with_help(dpg.add_button(label=tr("step"), callback=on(
                         "step", lambda _: self.lab.step())), "step", RENDER_HELP)
             elif key == "pictures":
                 self._pictures_row()
@@ -255,8 +262,8 @@ class RenderPanel:
     def _pictures_row(self) -> None:
         with dpg.group(horizontal=True):
             self.controls["save picture"] = with_help(dpg.add_button(
-                label="save picture", callback=on("save picture", lambda _: self.save_picture())), "save_picture", RENDER_HELP)
-            self.record_button = with_help(dpg.add_button(label="record", callback=on("record", lambda _: self.toggle_record())),
+                label=tr("save picture"), callback=on("save picture", lambda _: self.save_picture())), "save_picture", RENDER_HELP)
+            self.record_button = with_help(dpg.add_button(label=tr("record"), callback=on("record", lambda _: self.toggle_record())),
                                            "record", RENDER_HELP)
         self.saved_text = dpg.add_text(self.saved, wrap=self.layout.column_width - 16)
 
@@ -310,25 +317,22 @@ class RenderPanel:
 
     def _write_picture(self, path: Path, picture: np.ndarray) -> None:
         write_image(path, picture)
-        self.saved = f"saved {path}"
+        self.saved = tr("saved {path}").format(path=path)
         dpg.set_value(self.saved_text, self.saved)
 
     def toggle_record(self, path=None) -> Path | None:
         """Start recording the picture, or stop and write the clip (a GIF in the working folder)."""
         if not self.recorder.recording:
             self.recorder.start()
-            dpg.configure_item(self.record_button, label="stop recording")
-            dpg.set_value(self.saved_text, f"recording (at most {self.recorder.max_frames // self.recorder.fps:.0f} s)...")
+            dpg.configure_item(self.record_button, label=tr("stop recording"))
+            dpg.set_value(self.saved_text, tr("recording (at most {seconds:.0f} s)...").format(
+                seconds=self.recorder.max_frames // self.recorder.fps))
             return None
-        dpg.configure_item(self.record_button, label="record")
+        dpg.configure_item(self.record_button, label=tr("record"))
         path = self.recorder.stop(Path(path) if path else picture_path("render", ".gif"))
-        self.saved = f"saved {path} ({len(self.recorder.frames)} frames)"
+        self.saved = tr("saved {path} ({frames} frames)").format(path=path, frames=len(self.recorder.frames))
         dpg.set_value(self.saved_text, self.saved)
         return path
-
-    def _toggle_pause(self) -> None:
-        self.lab.paused = not self.lab.paused
-        dpg.configure_item(self.pause_button, label="play" if self.lab.paused else "pause")
 
     def _on_wheel(self, delta) -> None:
         if dpg.is_item_hovered(self.image):
@@ -378,14 +382,15 @@ class RenderPanel:
             self.recorder.add(self._as_shown(self.picture), dt)
         frame = self.lab.last_frame
         stats = frame.stats
-        lines = [f"t {self.lab.time:.2f} s   {stats.triangles} triangles   {stats.silhouette_edges} silhouette edges   "
-                 f"frame {stats.frame_ms:.1f} ms"]
+        lines = [tr("t {time:.2f} s   {triangles} triangles   {edges} silhouette edges   frame {ms:.1f} ms").format(
+            time=self.lab.time, triangles=stats.triangles, edges=stats.silhouette_edges, ms=stats.frame_ms)]
         if frame.mesh_health:
             lines.append(frame.mesh_health)
         if self.lab.disagreement is not None:
-            lines.append(f"volumes and map disagree on {100 * self.lab.disagreement:.2f}% of pixels (magenta)")
+            lines.append(tr("volumes and map disagree on {share:.2f}% of pixels (magenta)").format(
+                share=100 * self.lab.disagreement))
         dpg.set_value(self.counts, "\n".join(lines))
-        dpg.set_value(self.notes, "\n".join(self.lab.notes()))
+        dpg.set_value(self.notes, "\n".join(tr(note) for note in self.lab.notes()))
         self._enable_what_applies()
         history = list(self.lab.frame_ms)
         dpg.set_value(self.series, [list(range(len(history))), history])
@@ -395,7 +400,7 @@ class RenderPanel:
 
     def _show_passes(self) -> None:
         """The passes table, rebuilt when its rows change: columns as wide as their longest words need."""
-        rows = self.lab.passes_table()
+        rows = self.lab.passes_table(tr)
         if self.lab.pass_view:  # the pass shown is marked in its table
             dpg.configure_item(self.controls["pass"], max_value=len(rows))
             rows = [((">> " if i == self.lab.pass_index else "") + row[0], *row[1:]) for i, row in enumerate(rows)]
@@ -404,14 +409,15 @@ class RenderPanel:
         dpg.delete_item(self.table, children_only=True)
         for column, head in enumerate(PASS_COLUMNS):
             # A column's share is its longest text's: words wrap between them, never inside one.
-            weight = max(len(head), *(len(row[column]) for row in rows)) if rows else len(head)
-            dpg.add_table_column(label=head, init_width_or_weight=float(weight), parent=self.table)
+            weight = max(len(tr(head)), *(len(row[column]) for row in rows)) if rows else len(tr(head))
+            dpg.add_table_column(label=tr(head), init_width_or_weight=float(weight), parent=self.table)
         for row, state in zip(rows, self.lab.last_frame.passes):
             with dpg.table_row(parent=self.table):
                 for column, cell in enumerate(row):
                     text = dpg.add_text(cell, wrap=0)
                     with dpg.tooltip(text, delay=TOOLTIP_DELAY["seconds"]):
-                        dpg.add_text(state.purpose if column == 0 else PASS_COLUMN_HELP[column] + ":\n" + cell, wrap=480)
+                        dpg.add_text(state.purpose if column == 0 else tr(PASS_COLUMN_HELP[column]) + ":\n" + cell,
+                                     wrap=480)
         self._passes_shown = rows
 
     def _enable_what_applies(self) -> None:

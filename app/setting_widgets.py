@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import dearpygui.dearpygui as dpg
 
+from .i18n import tr
 from .settings import Setting
+from .widgets import help_text as help_of
 from .widgets import on, with_tooltip
 
 
@@ -17,53 +19,72 @@ def change(setting: Setting, lab, value) -> None:
     setting.set(lab, setting.check(value))
 
 
+def _shown(setting: Setting) -> dict:
+    """Each choice's label in the language shown."""
+    return {value: tr(label) for value, label in setting.labels.items()}
+
+
+def shown_value(setting: Setting, value):
+    """What the control shows for ``value``."""
+    if setting.to_widget is None and setting.labels:
+        return _shown(setting)[value]
+    return setting.widget_value(value)
+
+
 def _from_control(setting: Setting, lab):
-    return lambda widget_value: change(setting, lab, setting.value_of(widget_value, setting.get(lab)))
+    def apply(widget_value) -> None:
+        if setting.from_widget is None and setting.labels:
+            by_label = {label: value for value, label in _shown(setting).items()}
+            if widget_value not in by_label:
+                raise ValueError(f"unknown {setting.label} {widget_value!r}")
+            value = by_label[widget_value]
+        else:
+            value = setting.value_of(widget_value, setting.get(lab))
+        change(setting, lab, value)
+    return apply
 
 
 def help_text(setting: Setting, texts: dict, choice=None) -> str:
     """The concept, then the keys that change it."""
-    text = texts[str(choice) if setting.widget in ("checks", "presets") and choice is not None else setting.help]
-    keys = [f"{key}: {what}" for key, what, _ in setting.keys
+    text = help_of(texts, str(choice) if setting.widget in ("checks", "presets") and choice is not None else setting.help)
+    keys = [f"{key}: {tr(what)}" for key, what, _ in setting.keys
             if choice is None or setting.widget not in ("checks", "presets") or what.startswith(setting.labels[choice])]
-    return text + ("\nKey " + ", ".join(keys) if keys else "")
+    return text + ("\n" + tr("Keys: {keys}").format(keys=", ".join(keys)) if keys else "")
 
 
 def add_control(setting: Setting, lab, width: int, texts: dict) -> dict[str, int]:
     """The control(s) of ``setting`` in the current container: ``{name: item}``, the name being the
     setting's key, or ``key.choice`` for each checkbox or button of a choice."""
-    kind, label = setting.widget, setting.label
-    value = setting.widget_value(setting.get(lab)) if kind not in ("checks", "presets") else None
+    kind, label = setting.widget, tr(setting.label)
+    value = shown_value(setting, setting.get(lab)) if kind not in ("checks", "presets") else None
+    choices = [_shown(setting)[c] for c in setting.choices] if setting.labels else []
     if kind == "checkbox":
-        item = dpg.add_checkbox(label=label, default_value=value, callback=on(label, _from_control(setting, lab)))
+        item = dpg.add_checkbox(label=label, default_value=value, callback=on(setting.label, _from_control(setting, lab)))
     elif kind == "radio":
-        item = dpg.add_radio_button([setting.labels[c] for c in setting.choices], default_value=value,
-                                    callback=on(label, _from_control(setting, lab)))
+        item = dpg.add_radio_button(choices, default_value=value, callback=on(setting.label, _from_control(setting, lab)))
     elif kind == "combo":
-        item = dpg.add_combo([setting.labels[c] for c in setting.choices], label=label, width=width,
-                             default_value=value, callback=on(label, _from_control(setting, lab)))
+        item = dpg.add_combo(choices, label=label, width=width, default_value=value,
+                             callback=on(setting.label, _from_control(setting, lab)))
     elif kind in ("slider", "slider_int"):
         add = dpg.add_slider_float if kind == "slider" else dpg.add_slider_int
         low, high = setting.limits
         item = add(label=label, width=width, default_value=value, min_value=low, max_value=high,
-                   callback=on(label, _from_control(setting, lab)))
+                   callback=on(setting.label, _from_control(setting, lab)))
     elif kind == "toggle":
-        item = dpg.add_button(label=value, callback=on(label, lambda _: change(setting, lab, not setting.get(lab))))
+        item = dpg.add_button(label=value, callback=on(setting.label, lambda _: change(setting, lab, not setting.get(lab))))
     elif kind == "checks":
         items = {}
         for choice in setting.choices:
-            shown = setting.labels[choice]
             items[f"{setting.key}.{choice}"] = with_tooltip(dpg.add_checkbox(
-                label=shown, default_value=choice in setting.get(lab),
-                callback=on(f"show {shown}", _toggle_choice(setting, lab, choice))), help_text(setting, texts, choice))
+                label=tr(setting.labels[choice]), default_value=choice in setting.get(lab),
+                callback=on(setting.labels[choice], _toggle_choice(setting, lab, choice))), help_text(setting, texts, choice))
         return items
     elif kind == "presets":
         items = {}
         with dpg.group():
             for choice in setting.choices:
-                shown = setting.labels[choice]
                 items[f"{setting.key}.{choice}"] = with_tooltip(dpg.add_button(
-                    label=shown, callback=on(f"camera {shown}", _preset(setting, lab, choice))),
+                    label=tr(setting.labels[choice]), callback=on(setting.labels[choice], _preset(setting, lab, choice))),
                     help_text(setting, texts, choice))
         return items
     else:
@@ -90,9 +111,9 @@ def show(setting: Setting, items: dict[str, int], lab) -> None:
         for choice in setting.choices:
             dpg.set_value(items[f"{setting.key}.{choice}"], choice in value)
     elif setting.widget == "toggle":
-        dpg.configure_item(items[setting.key], label=setting.labels.get(value, setting.label))
+        dpg.configure_item(items[setting.key], label=tr(setting.labels.get(value, setting.label)))
     elif setting.widget in ("checkbox", "radio", "combo", "slider", "slider_int"):
-        dpg.set_value(items[setting.key], setting.widget_value(value))
+        dpg.set_value(items[setting.key], shown_value(setting, value))
 
 
 def enable(setting: Setting, items: dict[str, int], lab) -> None:

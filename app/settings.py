@@ -21,6 +21,7 @@ from ..renderer import cube_faces
 from ..renderer.camera import PRESETS
 from ..renderer.obj import SHIPPED_MESHES
 from ..renderer.options import PCF_KERNELS, TECHNIQUES, VOLUME_TECHNIQUES, Overlay, PassBuffer, RenderOptions, Technique
+from .i18n import N_
 
 MAX_PRECISION = 1024  # as ``visilab render --precision``: 2 x 1024^2 triangles a torus
 ROOM_LIMIT = 100.0  # metres: a camera point further out sees the room as a dot
@@ -28,7 +29,7 @@ LIGHT_LOW, LIGHT_HIGH = (-8.5, 0.3, -8.5), (8.5, 8.7, 8.5)  # inside the room (R
 MAX_TIME = 1e6  # seconds of animation
 MESH_NAMES = ("tori", *SHIPPED_MESHES)
 TABS = ("step", "evaluation")
-TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": "auto", "none": "none", "shadowmap": "shadow map"}
+TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": N_("auto"), "none": N_("none"), "shadowmap": N_("shadow map")}
 SHADOWMAP_SIZES = (256, 512, 1024, 2048)
 PASS_BUFFERS = tuple(PassBuffer)  # what "pass by pass" shows of the pass
 _OPTIONS = RenderOptions()  # the renderer's defaults are the lab's
@@ -68,7 +69,6 @@ class Setting:
     to_widget, from_widget : the control's value from the setting's, and back (given the current value)
     applies : whether the lab's other settings let it change anything (greyed out if not)
     keys : the keyboard keys that change it, with what each does (named in its hover help)
-    section : the heading it is shown under
     """
 
     key: str
@@ -86,7 +86,6 @@ class Setting:
     from_widget: Callable[[object, object], object] | None = None
     applies: Callable[[object], bool] = lambda lab: True
     keys: tuple[tuple[str, str], ...] = ()
-    section: str = ""
 
     def widget_value(self, value):
         if self.to_widget is not None:
@@ -280,81 +279,73 @@ def _light_y(change: float):
     return lambda light: (light[0], float(np.clip(light[1] + change, LIGHT_LOW[1], LIGHT_HIGH[1])), light[2])
 
 
-OVERLAY_LABELS = {Overlay.SILHOUETTES: "silhouettes", Overlay.VOLUMES: "volumes", Overlay.STENCIL: "stencil counts",
-                  Overlay.SHADOWMAP: "the shadow map", Overlay.SCISSOR: "scissors"}
+OVERLAY_LABELS = {Overlay.SILHOUETTES: N_("silhouettes"), Overlay.VOLUMES: N_("volumes"),
+                  Overlay.STENCIL: N_("stencil counts"), Overlay.SHADOWMAP: N_("the shadow map"), Overlay.SCISSOR: N_("scissors")}
 OVERLAY_KEYS = {Overlay.SILHOUETTES: "S", Overlay.VOLUMES: "V", Overlay.STENCIL: "H", Overlay.SHADOWMAP: "M",
                 Overlay.SCISSOR: "X"}
-BESIDE_LABELS = {None: "nothing", **TECHNIQUE_LABELS}
+OVERLAY_ON_OFF = {Overlay.SILHOUETTES: N_("silhouettes on/off"), Overlay.VOLUMES: N_("volumes on/off"),
+                  Overlay.STENCIL: N_("stencil counts on/off"), Overlay.SHADOWMAP: N_("the shadow map on/off"),
+                  Overlay.SCISSOR: N_("scissors on/off")}
+BESIDE_LABELS = {None: N_("nothing"), **TECHNIQUE_LABELS}
 
 RENDER_SETTINGS: tuple[Setting, ...] = (
-    Setting("technique", "technique", "technique", "radio", str(_OPTIONS.technique), one_of(TECHNIQUES), **_method("technique", str),
-            choices=TECHNIQUES, labels=TECHNIQUE_LABELS, keys=(("T", "next technique", _cycle(TECHNIQUES)),),
-            section="Technique"),
-    Setting("caps", "caps", "caps", "checkbox", _OPTIONS.caps, flag, **_attribute("caps"),
-            applies=lambda lab: lab.technique in ("zfail", "auto"), keys=(("C", "caps on/off", lambda v: not v),),
-            section="Technique"),
-    Setting("depth_clamp", "depth clamp", "depth_clamp", "checkbox", _OPTIONS.depth_clamp, flag,
-            **_attribute("depth_clamp"), applies=_counts, keys=(("D", "infinite far plane / depth clamp", lambda v: not v),),
-            section="Technique"),
-    Setting("volumes", "volumes on the GPU", "gpu_volumes", "checkbox", str(_OPTIONS.volumes), one_of(("cpu", "gpu")),
+    Setting("technique", N_("technique"), "technique", "radio", str(_OPTIONS.technique), one_of(TECHNIQUES), **_method("technique", str),
+            choices=TECHNIQUES, labels=TECHNIQUE_LABELS, keys=(("T", N_("next technique"), _cycle(TECHNIQUES)),)),
+    Setting("caps", N_("caps"), "caps", "checkbox", _OPTIONS.caps, flag, **_attribute("caps"),
+            applies=lambda lab: lab.technique in ("zfail", "auto"), keys=(("C", N_("caps on/off"), lambda v: not v),)),
+    Setting("depth_clamp", N_("depth clamp"), "depth_clamp", "checkbox", _OPTIONS.depth_clamp, flag,
+            **_attribute("depth_clamp"), applies=_counts, keys=(("D", N_("infinite far plane / depth clamp"), lambda v: not v),)),
+    Setting("volumes", N_("volumes on the GPU"), "gpu_volumes", "checkbox", str(_OPTIONS.volumes), one_of(("cpu", "gpu")),
             **_attribute("volumes", str), to_widget=lambda v: v == "gpu", from_widget=lambda on, _: "gpu" if on else "cpu",
-            applies=_counts, keys=(("G", "volumes on the CPU / GPU", lambda v: "cpu" if v == "gpu" else "gpu"),),
-            section="Technique"),
-    Setting("scissor", "scissor the volumes", "scissor_volumes", "checkbox", _OPTIONS.scissor, flag, **_attribute("scissor"),
-            applies=_volumes, section="Technique"),
-    Setting("beside", "beside", "compare", "combo", None, one_of(TECHNIQUES, nullable=True),
+            applies=_counts, keys=(("G", N_("volumes on the CPU / GPU"), lambda v: "cpu" if v == "gpu" else "gpu"),)),
+    Setting("scissor", N_("scissor the volumes"), "scissor_volumes", "checkbox", _OPTIONS.scissor, flag, **_attribute("scissor"),
+            applies=_volumes),
+    Setting("beside", N_("beside"), "compare", "combo", None, one_of(TECHNIQUES, nullable=True),
             get=lambda lab: None if lab.compare is None else str(lab.compare), set=lambda lab, v: lab.set_compare(v),
             choices=(None, *TECHNIQUES), labels=BESIDE_LABELS,
-            keys=(("W", "next technique beside", _cycle((None, *TECHNIQUES))),), section="Technique"),
-    Setting("overlays", "Show", "overlays", "checks", (), overlay_list,
+            keys=(("W", N_("next technique beside"), _cycle((None, *TECHNIQUES))),)),
+    Setting("overlays", N_("Show"), "overlays", "checks", (), overlay_list,
             get=lambda lab: tuple(sorted(str(o) for o in lab.overlays)), set=_set_overlays, choices=tuple(Overlay),
             labels=OVERLAY_LABELS, applies=lambda lab: lab.technique != "none",
-            keys=tuple((OVERLAY_KEYS[o], f"{OVERLAY_LABELS[o]} on/off", _toggle(o)) for o in Overlay), section="Show"),
-    Setting("shadowmap_size", "texels", "map_size", "combo", _OPTIONS.shadowmap_size,
+            keys=tuple((OVERLAY_KEYS[o], OVERLAY_ON_OFF[o], _toggle(o)) for o in Overlay)),
+    Setting("shadowmap_size", N_("texels"), "map_size", "combo", _OPTIONS.shadowmap_size,
             lambda v: whole(cube_faces.MIN_SIZE, cube_faces.MAX_SIZE)(v), **_attribute("shadowmap_size", int),
-            choices=SHADOWMAP_SIZES, labels={s: str(s) for s in SHADOWMAP_SIZES}, applies=_shadow_map,
-            section="Shadow map"),
-    Setting("bias", "bias", "bias", "slider", _OPTIONS.bias, number(0.0, 1.0), **_attribute("bias", float), limits=(0.0, 0.2),
-            applies=_shadow_map, keys=(("[", "bias down", lambda v: max(0.0, round(v - 0.005, 4))),
-                                       ("]", "bias up", lambda v: min(1.0, round(v + 0.005, 4)))),
-            section="Shadow map"),
-    Setting("slope_bias", "slope", "slope_bias", "slider", _OPTIONS.slope_bias, number(0.0, 10.0), **_attribute("slope_bias", float),
-            limits=(0.0, 4.0), applies=_shadow_map, section="Shadow map"),
-    Setting("pcf", "PCF", "pcf", "combo", _OPTIONS.pcf, one_of(PCF_KERNELS), **_attribute("pcf", int), choices=PCF_KERNELS,
-            labels={k: str(k) for k in PCF_KERNELS}, applies=_shadow_map, section="Shadow map"),
-    Setting("map_room", "the room in the map", "map_room", "checkbox", _OPTIONS.map_room, flag, **_attribute("map_room"),
-            applies=_shadow_map, section="Shadow map"),
-    Setting("pass_view", "stop after pass", "pass_view", "checkbox", False, flag, **_attribute("pass_view"),
-            keys=(("K", "stop after a pass on/off", lambda v: not v),), section="Pass by pass"),
-    Setting("pass", "pass", "pass_view", "slider_int", 1, whole(1, 64),
+            choices=SHADOWMAP_SIZES, labels={s: str(s) for s in SHADOWMAP_SIZES}, applies=_shadow_map),
+    Setting("bias", N_("bias"), "bias", "slider", _OPTIONS.bias, number(0.0, 1.0), **_attribute("bias", float), limits=(0.0, 0.2),
+            applies=_shadow_map, keys=(("[", N_("bias down"), lambda v: max(0.0, round(v - 0.005, 4))),
+                                       ("]", N_("bias up"), lambda v: min(1.0, round(v + 0.005, 4))))),
+    Setting("slope_bias", N_("slope"), "slope_bias", "slider", _OPTIONS.slope_bias, number(0.0, 10.0), **_attribute("slope_bias", float),
+            limits=(0.0, 4.0), applies=_shadow_map),
+    Setting("pcf", N_("PCF"), "pcf", "combo", _OPTIONS.pcf, one_of(PCF_KERNELS), **_attribute("pcf", int), choices=PCF_KERNELS,
+            labels={k: str(k) for k in PCF_KERNELS}, applies=_shadow_map),
+    Setting("map_room", N_("the room in the map"), "map_room", "checkbox", _OPTIONS.map_room, flag, **_attribute("map_room"),
+            applies=_shadow_map),
+    Setting("pass_view", N_("stop after pass"), "pass_view", "checkbox", False, flag, **_attribute("pass_view"),
+            keys=(("K", N_("stop after a pass on/off"), lambda v: not v),)),
+    Setting("pass", N_("pass"), "pass_view", "slider_int", 1, whole(1, 64),
             get=lambda lab: int(lab.pass_index) + 1, set=lambda lab, v: setattr(lab, "pass_index", v - 1), limits=(1, 4),
-            applies=lambda lab: lab.pass_view, keys=((",", "previous pass", lambda v: max(1, v - 1)),
-                                                     (";", "next pass", lambda v: min(64, v + 1))),
-            section="Pass by pass"),
-    Setting("pass_buffer", "buffer", "pass_view", "radio", "color", one_of(PASS_BUFFERS), **_method("pass_buffer", str),
-            choices=PASS_BUFFERS, labels={"color": "colour", "depth": "depth", "stencil": "stencil"}, applies=lambda lab: lab.pass_view,
-            section="Pass by pass"),
-    Setting("paused", "pause", "pause", "toggle", False, flag, **_attribute("paused"), labels={False: "pause", True: "play"},
-            keys=(("Space", "pause / play", lambda v: not v),), section="Animation"),
-    Setting("speed", "speed", "speed", "slider", 1.0, number(0.0, 10.0), **_attribute("speed", float), limits=(0.0, 3.0),
-            section="Animation"),
-    Setting("time", "time", "time", None, 0.0, number(-MAX_TIME, MAX_TIME), **_attribute("time", float),
-            section="Animation"),
-    Setting("light", "light y", "light", "slider", (0.0, 3.2, 0.0), point(LIGHT_LOW, LIGHT_HIGH),
+            applies=lambda lab: lab.pass_view, keys=((",", N_("previous pass"), lambda v: max(1, v - 1)),
+                                                     (";", N_("next pass"), lambda v: min(64, v + 1)))),
+    Setting("pass_buffer", N_("buffer"), "pass_view", "radio", "color", one_of(PASS_BUFFERS), **_method("pass_buffer", str),
+            choices=PASS_BUFFERS, labels={"color": N_("colour"), "depth": N_("depth"), "stencil": N_("stencil")},
+            applies=lambda lab: lab.pass_view),
+    Setting("paused", N_("pause"), "pause", "toggle", False, flag, **_attribute("paused"), labels={False: N_("pause"), True: N_("play")},
+            keys=(("Space", N_("pause / play"), lambda v: not v),)),
+    Setting("speed", N_("speed"), "speed", "slider", 1.0, number(0.0, 10.0), **_attribute("speed", float), limits=(0.0, 3.0)),
+    Setting("time", N_("time"), "time", None, 0.0, number(-MAX_TIME, MAX_TIME), **_attribute("time", float)),
+    Setting("light", N_("light y"), "light", "slider", (0.0, 3.2, 0.0), point(LIGHT_LOW, LIGHT_HIGH),
             get=lambda lab: tuple(float(x) for x in np.asarray(lab.light)), set=lambda lab, v: lab.move_light(position=v),
             limits=(0.5, 8.5), to_widget=lambda v: v[1], from_widget=lambda y, v: (v[0], float(y), v[2]),
-            keys=(("Up", "light up", _light_y(0.25)), ("Down", "light down", _light_y(-0.25))), section="Scene"),
-    Setting("precision", "precision", "precision", "slider_int", 24, whole(3, MAX_PRECISION), **_method("precision", int),
-            limits=(3, 96), keys=(("+", "finer tori", lambda v: min(96, v + 4)), ("-", "coarser tori", lambda v: max(4, v - 4))),
-            section="Scene"),
-    Setting("mesh", "mesh", "mesh", "combo", "tori", mesh, **_method("mesh", str), choices=MESH_NAMES,
+            keys=(("Up", N_("light up"), _light_y(0.25)), ("Down", N_("light down"), _light_y(-0.25)))),
+    Setting("precision", N_("precision"), "precision", "slider_int", 24, whole(3, MAX_PRECISION), **_method("precision", int),
+            limits=(3, 96), keys=(("+", N_("finer tori"), lambda v: min(96, v + 4)), ("-", N_("coarser tori"), lambda v: max(4, v - 4)))),
+    Setting("mesh", N_("mesh"), "mesh", "combo", "tori", mesh, **_method("mesh", str), choices=MESH_NAMES,
             labels={m: m for m in MESH_NAMES}, to_widget=lambda v: v if v in MESH_NAMES else Path(v).name,
-            from_widget=lambda label, current: current if label == Path(current).name else label, section="Scene"),
-    Setting("camera", "Camera", "camera", "presets", {"preset": "overview"}, camera,
+            from_widget=lambda label, current: current if label == Path(current).name else label),
+    Setting("camera", N_("Camera"), "camera", "presets", {"preset": "overview"}, camera,
             get=_render_camera, set=lambda lab, v: lab.set_camera(v), choices=PRESETS,
-            labels={"overview": "overview", "inside": "eye inside"},
-            keys=(("1", "overview", lambda v: {"preset": "overview"}), ("2", "eye inside", lambda v: {"preset": "inside"})),
-            section="Camera"),
+            labels={"overview": N_("overview"), "inside": N_("eye inside")},
+            keys=(("1", N_("overview"), lambda v: {"preset": "overview"}), ("2", N_("eye inside"), lambda v: {"preset": "inside"}))),
 )
 
 # -- the localisation lab -----------------------------------------------------------------------
@@ -365,20 +356,20 @@ def _set_theta_gist(lab, value) -> None:
 
 
 LOCALIZE_SETTINGS: tuple[Setting, ...] = (
-    Setting("dataset", "dataset folder", "source", "text", None, folder_or_none,
+    Setting("dataset", N_("dataset folder"), "source", "text", None, folder_or_none,
             get=lambda lab: None if lab.source is None else str(lab.source), set=lambda lab, v: lab.load(v)),
-    Setting("method", "method", "method", "radio", "fabmap-star", one_of(METHODS), **_attribute("method"),
-            choices=METHODS, labels=METHOD_LABELS, keys=(("F", "FAB-MAP / FAB-MAP*", _cycle(METHODS)),)),
-    Setting("theta_fabmap", "theta_FABMAP", "theta_fabmap", "slider", 0.4, number(0.0, 1.0),
+    Setting("method", N_("method"), "method", "radio", "fabmap-star", one_of(METHODS), **_attribute("method"),
+            choices=METHODS, labels=METHOD_LABELS, keys=(("F", N_("FAB-MAP / FAB-MAP*"), _cycle(METHODS)),)),
+    Setting("theta_fabmap", N_("theta_FABMAP"), "theta_fabmap", "slider", 0.4, number(0.0, 1.0),
             **_attribute("theta_fabmap", float), limits=(0.0, 1.0)),
-    Setting("theta_gist", "theta_GIST", "theta_gist", "slider", None, gist_threshold,
+    Setting("theta_gist", N_("theta_GIST"), "theta_gist", "slider", None, gist_threshold,
             get=lambda lab: lab.theta_gist if lab.theta_gist_changed() else None, set=_set_theta_gist),
-    Setting("query", "query", "step", "slider_int", 0, whole(0, 10**7), get=lambda lab: int(lab.index),
-            set=lambda lab, v: lab.step(v - lab.index), keys=(("J", "previous query", lambda v: max(0, v - 1)),
-                                           ("L", "next query", lambda v: v + 1))),
-    Setting("tab", "tab", "step", "tabs", "step", one_of(TABS), **_attribute("tab"),
-            choices=TABS, labels={"step": "step through", "evaluation": "evaluation"},
-            keys=(("E", "step through / evaluation", _cycle(TABS)),)),
+    Setting("query", N_("query"), "step", "slider_int", 0, whole(0, 10**7), get=lambda lab: int(lab.index),
+            set=lambda lab, v: lab.step(v - lab.index), keys=(("J", N_("previous query"), lambda v: max(0, v - 1)),
+                                           ("L", N_("next query"), lambda v: v + 1))),
+    Setting("tab", N_("tab"), "step", "tabs", "step", one_of(TABS), **_attribute("tab"),
+            choices=TABS, labels={"step": N_("step through"), "evaluation": N_("evaluation")},
+            keys=(("E", N_("step through / evaluation"), _cycle(TABS)),)),
 )
 
 SETTINGS = {"render": RENDER_SETTINGS, "localize": LOCALIZE_SETTINGS}

@@ -26,8 +26,8 @@ def test_every_widget_does_what_its_label_says_without_an_error(walk_report):
 
 def test_every_kind_of_control_of_both_labs_was_fired(walk_report):
     fired = {entry["control"] for entry in walk_report["fired"]}
-    must = {"technique", "caps", "show silhouettes", "show volumes", "show stencil counts", "show the shadow map",
-            "pause", "step", "mesh", "precision", "camera eye inside", "method", "theta_FABMAP", "step >", "query",
+    must = {"technique", "caps", "silhouettes", "volumes", "stencil counts", "the shadow map",
+            "pause", "step", "mesh", "precision", "eye inside", "method", "theta_FABMAP", "step >", "query",
             "play", "theta_GIST", "retrain", "load folder", "built-in library"}
     assert must <= fired, must - fired
     kinds = {entry["kind"] for entry in walk_report["fired"]}

@@ -20,6 +20,7 @@ from ..renderer.options import Overlay, PassBuffer, Readback, Technique, VolumeB
 from ..renderer.passes import Pass
 from ..renderer.scene import DEFAULT_LIGHT, Scene
 from ..renderer.shadow_renderer import Frame, RenderOptions, ShadowRenderer
+from .i18n import N_
 
 FRAME_HISTORY = 240
 PASS_BUFFERS = tuple(PassBuffer)
@@ -283,23 +284,26 @@ class RenderLab:
         return describe(probe.at(x, y, technique=technique, methods=self.last_frame.stats.methods), technique, options.caps)
 
     def notes(self) -> list[str]:
-        """What the current settings mean on screen: controls that do nothing here, and what breaks."""
+        """What the current settings mean on screen: controls that do nothing here, and what breaks
+        (in English: msgids, translated where shown)."""
         notes = []
         if self.technique == "zpass":
-            notes.append("z-pass counts from the eye: it never needs caps.")
+            notes.append(N_("z-pass counts from the eye: it never needs caps."))
             if self.preset == "inside":
-                notes.append("The eye is inside a shadow volume: z-pass starts counting at 0, not 1, so lit and "
-                             "shadowed swap inside it (z-fail counts from infinity and is right).")
+                notes.append(N_("The eye is inside a shadow volume: z-pass starts counting at 0, not 1, so lit and "
+                                "shadowed swap inside it (z-fail counts from infinity and is right)."))
         elif self.technique == "zfail" and not self.caps:
-            notes.append("z-fail without caps: the volumes are open at the caster and at infinity, so a pixel behind a "
-                         "volume misses the faces that would close the count: shadow goes missing or appears where "
-                         "there is none" + (" (the stencil counts show the miscount)." if "stencil" in self.overlays
-                                            else ". Show the stencil counts to see the miscount."))
+            notes.append(N_("z-fail without caps: the volumes are open at the caster and at infinity, so a pixel behind a "
+                            "volume misses the faces that would close the count: shadow goes missing or appears where "
+                            "there is none (the stencil counts show the miscount).") if "stencil" in self.overlays else
+                         N_("z-fail without caps: the volumes are open at the caster and at infinity, so a pixel behind a "
+                            "volume misses the faces that would close the count: shadow goes missing or appears where "
+                            "there is none. Show the stencil counts to see the miscount."))
         elif self.technique == "none":
-            notes.append("none: no shadows, the reference for speed; caps, volumes and stencil counts do not apply.")
+            notes.append(N_("none: no shadows, the reference for speed; caps, volumes and stencil counts do not apply."))
         elif self.technique == "shadowmap" and not self.compare:
-            notes.append("shadow map: no volumes, so caps and stencil counts do not apply; its settings are under "
-                         "'shadow map'.")
+            notes.append(N_("shadow map: no volumes, so caps and stencil counts do not apply; its settings are under "
+                            "'Shadow map'."))
         return notes
 
     def passes_table(self, translate=lambda text: text) -> list[tuple[str, str, str, str, str]]:

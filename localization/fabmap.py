@@ -40,11 +40,12 @@ import scipy.sparse
 from scipy.special import logsumexp
 
 from .calibration import Calibration, log_posterior
+from .choices import NewPlace
 from .chow_liu import ChowLiuTree
 
 __all__ = ["DetectorModel", "FabMap", "NEW_PLACE_METHODS"]
 
-NEW_PLACE_METHODS = ("mean-field", "sampling")
+NEW_PLACE_METHODS = tuple(NewPlace)
 
 
 @dataclass(frozen=True)

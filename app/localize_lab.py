@@ -91,11 +91,11 @@ class MethodView:
                                    self.localizations, tolerance)
         self.correct, self.in_map = self.matches.correct, self.matches.in_map
         self.correct_places = correct_places(self.results.localizer, study.queries, self.localizations, tolerance)
-        self.evaluation = summarize(self.results.best_probability, self.correct, self.in_map)
+        self.evaluation = summarize(self.results.best_probability(), self.correct, self.in_map)
 
     def operating_point(self, theta: float) -> dict:
         """Recall and precision when queries below ``theta`` are declared "not in the map"."""
-        return pr_table(self.results.best_probability, self.correct, self.in_map, [theta])[0]
+        return pr_table(self.results.best_probability(), self.correct, self.in_map, [theta])[0]
 
 
 class LocalizeLab:

@@ -13,7 +13,7 @@ Public API (everything else is private to its module):
 - :func:`save_model`, :func:`load_model`, :data:`FORMAT_VERSION` (``.model_io``)
 - :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize`,
   :func:`reliability`, :func:`expected_calibration_error` (``.evaluation``)
-- :func:`plot_pr` (``.pr_plot``); :func:`plot_reliability` (``.reliability_plot``);
+- :func:`plot_pr` (``.pr_plot``); :func:`plot_reliability`, :func:`plot_reliability_panels` (``.reliability_plot``);
   :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
 """
 
@@ -60,6 +60,7 @@ _MODULE_OF = {
     "plot_matches": "match_plot",
     "plot_pr": "pr_plot",
     "plot_reliability": "reliability_plot",
+    "plot_reliability_panels": "reliability_plot",
     "Vocabulary": "vocabulary",
     "learn_vocabulary": "vocabulary",
     "presence_matrix": "vocabulary",

@@ -30,7 +30,8 @@ from scipy.special import logsumexp
 
 MIN_EXAMPLES = 10  # held-out places with a right answer among the rest, needed to fit anything
 
-__all__ = ["MIN_EXAMPLES", "Calibration", "HeldOut", "held_out_examples", "fit_calibration", "log_posterior"]
+__all__ = ["MIN_EXAMPLES", "Calibration", "CalibrationFit", "HeldOut", "held_out_examples", "near_places",
+           "fit_calibration", "fit_map_calibration", "log_posterior"]
 
 
 @dataclass(frozen=True)
@@ -54,11 +55,14 @@ class HeldOut:
     log_lik : ndarray of shape (H, N), ``log p(Z_h | L_i)``; -inf for places left out of problem h
     new_log_lik : ndarray of shape (H,), ``log p(Z_h | L_new)``
     correct : ndarray of shape (H, N), bool; no True in a row: the new place is the answer
+    here : ndarray of shape (H, N), bool, optional
+        The places within the tolerance of each problem's best place (what ``p_here`` sums).
     """
 
     log_lik: np.ndarray
     new_log_lik: np.ndarray
     correct: np.ndarray
+    here: np.ndarray | None = None
 
 
 def log_posterior(log_lik, new_log_lik, log_place_prior, log_new_prior, calibration: Calibration) -> np.ndarray:
@@ -71,6 +75,17 @@ def log_posterior(log_lik, new_log_lik, log_place_prior, log_new_prior, calibrat
     new = np.asarray(new_log_lik, dtype=np.float64)[..., None] / t + log_new_prior + calibration.new_place_offset
     joint = np.concatenate([log_lik / t + log_place_prior, new], axis=-1)
     return joint - logsumexp(joint, axis=-1, keepdims=True)
+
+
+def near_places(place, place_frames, positions=None, tolerance_m: float = 0.4, tolerance_frames: int = 3) -> np.ndarray:
+    """The places within the tolerance of ``place``, itself included, (N,) bool: within
+    ``tolerance_m`` metres of its position when the map has poses (``positions`` (N, 3)),
+    else within ``tolerance_frames`` route frames of its frame."""
+    frames = np.asarray(place_frames)
+    if positions is not None:
+        positions = np.asarray(positions)
+        return np.linalg.norm(positions - positions[place], axis=1) <= tolerance_m
+    return np.abs(frames - frames[place]) <= tolerance_frames
 
 
 def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 0, tolerance_m: float = 0.4,
@@ -95,17 +110,16 @@ def held_out_examples(fabmap, place_frames, positions=None, *, gap: int = 0, tol
     log_lik = np.empty((len(held), n))
     new_log_lik = np.empty(len(held))
     correct = np.zeros((len(held), n), dtype=bool)
+    here = np.zeros((len(held), n), dtype=bool)
     for row, j in enumerate(held):
         z = fabmap.places[j]
         removed = np.abs(frames - frames[j]) <= gap
         log_lik[row] = np.where(removed, -np.inf, fabmap.log_likelihoods(z))
         new_log_lik[row] = fabmap.new_place_log_likelihood(z)
-        if positions is not None:
-            near = np.linalg.norm(np.asarray(positions) - positions[j], axis=1) <= tolerance_m
-        else:
-            near = np.abs(frames - frames[j]) <= tolerance_frames
-        correct[row] = near & ~removed
-    return HeldOut(log_lik, new_log_lik, correct)
+        correct[row] = near_places(j, frames, positions, tolerance_m, tolerance_frames) & ~removed
+        best = int(np.argmax(log_lik[row]))
+        here[row] = near_places(best, frames, positions, tolerance_m, tolerance_frames) & ~removed
+    return HeldOut(log_lik, new_log_lik, correct, here)
 
 
 # The fit's likelihood is a mixture (robust to outliers): with probability OUTLIERS a
@@ -154,3 +168,138 @@ def fit_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: fl
                       method="Nelder-Mead", options={"xatol": 1e-4, "fatol": 1e-6, "maxiter": 2000})
     log_t, offset = result.x
     return Calibration(float(np.exp(np.clip(log_t, *LOG_T_RANGE))), float(np.clip(offset, -1e3, 1e3)))
+
+
+# -- the fit as the localizer uses it: calibrated and here, each trusted or not --------
+
+@dataclass(frozen=True)
+class CalibrationFit:
+    """What a map fits: the calibrated posterior's and ``here``'s temperature and offset,
+    and, for each, why it fell back to the paper's posterior (None: it did not)."""
+
+    calibrated: Calibration = Calibration()
+    here: Calibration = Calibration()
+    calibrated_fallback: str | None = None
+    here_fallback: str | None = None
+
+    def warning(self) -> str | None:
+        """One line naming why a posterior is the paper's, or None when both were fitted."""
+        if self.calibrated_fallback and self.calibrated_fallback == self.here_fallback:
+            return f"calibration falls back to the paper's posterior: {self.calibrated_fallback}"
+        parts = [f"{name} is the paper's: {why}" for name, why in
+                 (("p_calibrated", self.calibrated_fallback), ("p_here", self.here_fallback)) if why]
+        return "; ".join(parts) or None
+
+
+# Held-out top-1 at most this far from chance towards 1: the map's neighbours do not look alike.
+ORDER_LIFT = 1 / 3
+
+
+def _best_rows(examples: HeldOut) -> np.ndarray:
+    return np.argmax(examples.log_lik, axis=1)
+
+
+def _order_problem(examples: HeldOut, has_poses: bool) -> str | None:
+    """Why the map's 'right answers' cannot be trusted: the places within the tolerance of a
+    held-out place are no likelier to be its best match than any other place."""
+    rows = examples.correct.any(axis=1)
+    correct = examples.correct[rows]
+    top1 = float(np.mean(correct[np.arange(len(correct)), _best_rows(examples)[rows]]))
+    candidates = np.isfinite(examples.log_lik[rows]).sum(axis=1)
+    chance = float(np.mean(correct.sum(axis=1) / np.maximum(candidates, 1)))
+    if top1 > chance + ORDER_LIFT * (1 - chance):
+        return None
+    hint = "do the poses belong to these images?" if has_poses else "are the file names in capture order?"
+    return (f"neighbouring map frames look no more alike than any others (held-out top-1 {top1:.2f}, "
+            f"chance {chance:.2f}): {hint}")
+
+
+def _bound_problem(calibration: Calibration) -> str | None:
+    log_t = np.log(calibration.temperature)
+    if LOG_T_RANGE[0] + 1e-3 < log_t < LOG_T_RANGE[1] - 1e-3:
+        return None
+    return (f"the fitted temperature {calibration.temperature:.3g} is at its bound "
+            f"({np.exp(LOG_T_RANGE[0]):.3g} to {np.exp(LOG_T_RANGE[1]):.3g})")
+
+
+def _held_out_ece(probability, right) -> float:
+    from .evaluation import expected_calibration_error
+
+    return expected_calibration_error(np.clip(probability, 0.0, 1.0), right)  # a sum may pass 1 by rounding
+
+
+def _best_probability(examples: HeldOut, log_place_prior, log_new_prior, calibration: Calibration) -> np.ndarray:
+    logp = log_posterior(examples.log_lik, examples.new_log_lik, log_place_prior, log_new_prior, calibration)
+    return np.exp(logp[np.arange(len(logp)), _best_rows(examples)])
+
+
+def _here_log_probabilities(examples: HeldOut, log_place_prior, log_new_prior, calibration: Calibration):
+    """``log p_here`` and ``log (1 - p_here)`` of each problem, (H,) each."""
+    logp = log_posterior(examples.log_lik, examples.new_log_lik, log_place_prior, log_new_prior, calibration)
+    inside = np.concatenate([examples.here, np.zeros((len(logp), 1), bool)], axis=1)
+    return (logsumexp(np.where(inside, logp, -np.inf), axis=1),
+            logsumexp(np.where(inside, -np.inf, logp), axis=1))
+
+
+def _here_negative_log_likelihood(params, examples, right, log_place_prior, log_new_prior) -> float:
+    cal = Calibration(float(np.exp(np.clip(params[0], *LOG_T_RANGE))), float(np.clip(params[1], -1e3, 1e3)))
+    log_here, log_elsewhere = _here_log_probabilities(examples, log_place_prior, log_new_prior, cal)
+    return -float(np.sum(np.where(right, log_here, log_elsewhere)))
+
+
+def fit_here(examples: HeldOut, log_place_prior: float, log_new_prior: float, start: Calibration) -> Calibration:
+    """The temperature and offset under which ``p_here`` (the posterior mass within the
+    tolerance of the best place) best forecasts whether that best place is right: the
+    Bernoulli likelihood of each held-out problem's outcome, maximised from ``start``."""
+    from scipy.optimize import minimize  # here, not at the top: importing it adds 0.3 s to the app's start
+
+    right = examples.correct[np.arange(len(examples.correct)), _best_rows(examples)]
+    x0 = np.array([np.log(start.temperature), start.new_place_offset])
+    result = minimize(_here_negative_log_likelihood, x0, args=(examples, right, log_place_prior, log_new_prior),
+                      method="Nelder-Mead", options={"xatol": 1e-3, "fatol": 1e-4, "maxiter": 400})
+    log_t, offset = result.x
+    return Calibration(float(np.exp(np.clip(log_t, *LOG_T_RANGE))), float(np.clip(offset, -1e3, 1e3)))
+
+
+def fit_map_calibration(examples: HeldOut, log_place_prior: float, log_new_prior: float, *,
+                        has_poses: bool) -> CalibrationFit:
+    """Fit ``calibrated`` and ``here`` on held-out map places (``examples`` with ``here``),
+    each falling back to the paper's posterior when its fit cannot be trusted:
+
+    - fewer than MIN_EXAMPLES held-out places have a right answer (both);
+    - the right answers look no likelier than any place (file order is not capture
+      order, or the poses belong to other images) (both);
+    - the temperature ends at its bound (the one fitted);
+    - the fit raises the held-out ECE above the paper's (the one fitted): calibration never
+      makes the map's own problems less honest.
+    """
+    with_answer = int(np.count_nonzero(examples.correct.any(axis=1)))
+    if with_answer < MIN_EXAMPLES:
+        why = (f"only {with_answer} of {len(examples.correct)} held-out map places have another place within "
+               f"the tolerance (at least {MIN_EXAMPLES} needed)")
+        return CalibrationFit(calibrated_fallback=why, here_fallback=why)
+    why = _order_problem(examples, has_poses)
+    if why:
+        return CalibrationFit(calibrated_fallback=why, here_fallback=why)
+    paper = Calibration()
+    right = examples.correct[np.arange(len(examples.correct)), _best_rows(examples)]
+
+    calibrated = fit_calibration(examples, log_place_prior, log_new_prior)
+    calibrated_why = _bound_problem(calibrated)
+    if calibrated_why is None:
+        before = _held_out_ece(_best_probability(examples, log_place_prior, log_new_prior, paper), right)
+        after = _held_out_ece(_best_probability(examples, log_place_prior, log_new_prior, calibrated), right)
+        if after > before:
+            calibrated_why = f"it would raise the held-out ECE from {before:.3f} to {after:.3f}"
+
+    here = fit_here(examples, log_place_prior, log_new_prior, calibrated if calibrated_why is None else paper)
+    here_why = _bound_problem(here)
+    if here_why is None:
+        def here_ece(cal):
+            return _held_out_ece(np.exp(_here_log_probabilities(examples, log_place_prior, log_new_prior, cal)[0]), right)
+
+        before, after = here_ece(paper), here_ece(here)
+        if after > before:
+            here_why = f"it would raise the held-out ECE of p_here from {before:.3f} to {after:.3f}"
+    return CalibrationFit(paper if calibrated_why else calibrated, paper if here_why else here,
+                          calibrated_why, here_why)

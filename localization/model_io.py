@@ -12,6 +12,12 @@ is uncalibrated), ``vocabulary`` (K, D) float32,
 (n_training_frames,) str: every map frame read, so that an evaluation can tell a map image
 that was never trained on from one FAB-MAP* left out (optional: files written before it
 was added load with ``frame_names_ = None``).
+
+Version 2 adds to ``params`` the tolerance (``tolerance``, ``tolerance_frames``), the
+posterior an answer reports (``posterior``), ``p_here``'s temperature and offset
+(``here_temperature_``, ``here_new_place_offset_``) and why a fit fell back to the
+paper's posterior (``calibration_warning_``). A version 1 file still loads: the paper's
+tolerance (0.4 m, +-3 frames), and ``p_here`` summed on its calibrated posterior.
 """
 from __future__ import annotations
 
@@ -22,6 +28,7 @@ import numpy as np
 
 from visilab.files import atomic_path
 
+from . import choices
 from .calibration import Calibration
 from .chow_liu import ChowLiuTree
 from .fabmap import DetectorModel
@@ -31,7 +38,8 @@ from .vocabulary import Vocabulary
 __all__ = ["FORMAT_VERSION", "save_model", "load_model"]
 
 FORMAT = "visilab-localization"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+READABLE_VERSIONS = (1, 2)
 
 
 def save_model(localizer: FabMapLocalizer, path) -> None:
@@ -39,7 +47,10 @@ def save_model(localizer: FabMapLocalizer, path) -> None:
     localizer._check_fitted()
     params = dict(localizer.params(), gist_threshold_=localizer.gist_threshold_,
                   temperature_=localizer.calibration_.temperature,
-                  new_place_offset_=localizer.calibration_.new_place_offset)
+                  new_place_offset_=localizer.calibration_.new_place_offset,
+                  here_temperature_=localizer.here_calibration_.temperature,
+                  here_new_place_offset_=localizer.here_calibration_.new_place_offset,
+                  calibration_warning_=localizer.calibration_warning_)
     positions = localizer.place_positions_
     arrays = {
         "format": np.array(FORMAT),
@@ -94,10 +105,10 @@ def load_model(path) -> FabMapLocalizer:
     if str(arrays.get("format", "")) != FORMAT:
         raise ValueError(f"{path}: not a visilab localisation model")
     version = int(arrays["version"]) if "version" in arrays else -1
-    if version != FORMAT_VERSION:
+    if version not in READABLE_VERSIONS:
         raise ValueError(
-            f"{path}: model file version {version}, this visilab reads version {FORMAT_VERSION}; "
-            "train the model again with this version"
+            f"{path}: model file version {version}, this visilab reads versions "
+            f"{', '.join(map(str, READABLE_VERSIONS))}; train the model again with this version"
         )
     try:
         params = json.loads(str(arrays["params"]))
@@ -130,6 +141,9 @@ def load_model(path) -> FabMapLocalizer:
             new_place_prior=params["new_place_prior"], alpha=params["alpha"], path=params["path"],
             seed=params["seed"], accept_threshold=params["accept_threshold"],
             calibration=params.get("calibration", "none"),
+            tolerance=params.get("tolerance", choices.DEFAULT_TOLERANCE),
+            tolerance_frames=params.get("tolerance_frames", choices.DEFAULT_TOLERANCE_FRAMES),
+            posterior=params.get("posterior", choices.DEFAULT_POSTERIOR),
         )
         if vocabulary.dimension != loc.extractor.dimension:
             raise ValueError(f"vocabulary of dimension {vocabulary.dimension} for {loc.extractor.kind} features")
@@ -144,7 +158,14 @@ def load_model(path) -> FabMapLocalizer:
         loc.n_training_frames_ = n_frames
         loc.frame_names_ = frame_names
         loc.skipped_ = []
-        loc.calibration_ = Calibration(float(params.get("temperature_", 1.0)), float(params.get("new_place_offset_", 0.0)))
+        calibrated = Calibration(float(params.get("temperature_", 1.0)), float(params.get("new_place_offset_", 0.0)))
+        here = Calibration(float(params.get("here_temperature_", calibrated.temperature)),
+                           float(params.get("here_new_place_offset_", calibrated.new_place_offset)))
+        loc.calibration_, loc.here_calibration_ = calibrated, here
+        warning = params.get("calibration_warning_")
+        if warning is not None and not isinstance(warning, str):
+            raise ValueError(f"calibration_warning_ must be text, got {warning!r}")
+        loc.calibration_warning_ = warning
         loc._build()  # FabMap checks the parameters it uses (the new-place prior, ...)
     except KeyError as exc:
         raise ValueError(f"{path}: corrupt visilab model file (missing {exc})") from None

@@ -19,11 +19,12 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
-from .calibration import Calibration, fit_calibration, held_out_examples
+from . import choices
+from .calibration import Calibration, CalibrationFit, fit_map_calibration, held_out_examples, log_posterior, near_places
 from .chow_liu import learn_chow_liu
 from .dataset import Traversal, read_image
 from .distinct import auto_threshold, select_distinct
-from .fabmap import NEW_PLACE_METHODS, DetectorModel, FabMap
+from .fabmap import DetectorModel, FabMap
 from .features import DEFAULT_MAX_FEATURES, FeatureExtractor, compact_descriptors
 from .gist import DESCRIPTOR_SIZE, IMAGE_SIZE, gist_descriptors, grey_of
 from .methods import METHOD_LABELS, METHODS  # noqa: F401 (named here too)
@@ -31,7 +32,6 @@ from .vocabulary import learn_vocabulary, presence_matrix
 
 __all__ = ["METHODS", "METHOD_LABELS", "Frames", "Localization", "FabMapLocalizer", "extract_frames", "BadImageWarning", "auto_words"]
 
-CALIBRATIONS = ("map", "none")
 CALIBRATION_PLACES = 1000
 # The vocabulary size when none is given. Top-1 with 1,000 against 2,600-3,000 words: built-in
 # library 0.77 -> 0.82, Gardens Point 0.58 -> 0.80 (RTAB-Map: 0.89 at 500, 0.93-0.98 at
@@ -220,14 +220,20 @@ class Localization:
     best_name : str
         Image name of that place in the map traversal.
     probability : float
-        ``p(L_best | Z)``.
+        The best place's probability by the localizer's ``posterior`` choice: one of the
+        three below.
     new_place_probability : float
-        ``p(L_new | Z)``.
+        ``p(L_new | Z)``, the paper's.
     posterior : ndarray of shape (N + 1,), or None
-        All places, then the new place; None in an answer trimmed to its ``top_places``.
+        The paper's posterior: all places, then the new place; None in an answer trimmed
+        to its ``top_places``.
     featureless : bool
         The image had no local feature (black, flat, tiny): it is reported as a new place
         with probability 1 (``best_place`` is then only the first place, with p = 0).
+    p_paper, p_calibrated, p_here : float
+        FAB-MAP's posterior of the best place as published; the same calibrated on the
+        map; the posterior mass of the places within the tolerance of the best place (a
+        stop's duplicates do not split it: what the evaluation judges). None when not known.
     """
 
     query: str
@@ -237,6 +243,9 @@ class Localization:
     new_place_probability: float
     posterior: np.ndarray | None
     featureless: bool = False
+    p_paper: float | None = None
+    p_calibrated: float | None = None
+    p_here: float | None = None
 
     top_places: list[tuple[int, float]] | None = None  # what a trimmed answer keeps instead of the posterior
 
@@ -295,8 +304,15 @@ class FabMapLocalizer:
         theta_FABMAP: a query is a known place when its best probability >= this.
     calibration : {"map", "none"}
         "map": fit a temperature and a new-place offset on the map's own places held out
-        in turn (:mod:`visilab.localization.calibration`), so that p means what it says;
-        "none": FAB-MAP's raw posterior.
+        in turn (:mod:`visilab.localization.calibration`), for ``p_calibrated`` and for
+        ``p_here``; "none": both stay on FAB-MAP's raw posterior.
+    tolerance : float
+        Metres: a place this close to another is the same place, for ``p_here`` and for the
+        calibration's right answers (maps with poses).
+    tolerance_frames : int
+        The same in route frames, for maps without poses.
+    posterior : {"paper", "calibrated", "here"}
+        Which probability an answer's ``probability`` holds (and theta_FABMAP judges).
 
     Attributes
     ----------
@@ -320,28 +336,37 @@ class FabMapLocalizer:
     skipped_ : list of str
         Unreadable map images that ``fit(skip_bad=True)`` skipped.
     calibration_ : Calibration
-        The fitted temperature and new-place offset (identity for ``calibration="none"``).
+        The fitted temperature and new-place offset of ``p_calibrated`` (identity for
+        ``calibration="none"`` or a fit that fell back).
+    here_calibration_ : Calibration
+        Those of ``p_here``.
+    calibration_warning_ : str or None
+        Why a posterior fell back to the paper's (one line), None when both were fitted.
     """
 
-    def __init__(self, method: str = "fabmap-star", n_words: int | None = None, features: str = "sift",
-                 max_features: int = DEFAULT_MAX_FEATURES, max_side: int = 640, gist_threshold="auto", gist_reference: str = "previous",
-                 detector: DetectorModel = DetectorModel(), new_place: str = "mean-field",
+    def __init__(self, method: str = choices.DEFAULT_METHOD, n_words: int | None = None,
+                 features: str = choices.DEFAULT_FEATURES, max_features: int = DEFAULT_MAX_FEATURES,
+                 max_side: int = 640, gist_threshold="auto", gist_reference: str = choices.DEFAULT_GIST_REFERENCE,
+                 detector: DetectorModel = DetectorModel(), new_place: str = choices.DEFAULT_NEW_PLACE,
                  n_samples: int = 100, new_place_prior: float = 0.1, alpha: float = 1.0,
-                 path: str = "full", seed: int = 0, accept_threshold: float = 0.4, calibration: str = "map"):
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+                 path: str = choices.DEFAULT_PATH, seed: int = 0, accept_threshold: float = 0.4,
+                 calibration: str = choices.DEFAULT_CALIBRATION, tolerance: float = choices.DEFAULT_TOLERANCE,
+                 tolerance_frames: int = choices.DEFAULT_TOLERANCE_FRAMES,
+                 posterior: str = choices.DEFAULT_POSTERIOR):
+        method = choices.Method.check(method, "method")
+        gist_reference = choices.GistReference.check(gist_reference, "gist_reference")
+        new_place = choices.NewPlace.check(new_place, "new_place")
+        path = choices.LikelihoodPath.check(path, "path")
+        calibration = choices.CalibrationMode.check(calibration, "calibration")
+        posterior = choices.Posterior.check(posterior, "posterior")
+        if not (np.isfinite(tolerance) and tolerance >= 0):
+            raise ValueError(f"tolerance must be a number >= 0 (metres), got {tolerance}")
+        if int(tolerance_frames) < 0:
+            raise ValueError(f"tolerance_frames must be >= 0, got {tolerance_frames}")
         if gist_threshold != "auto":
             gist_threshold = float(gist_threshold)
             if not (np.isfinite(gist_threshold) and gist_threshold >= 0):
                 raise ValueError(f"GIST threshold must be 'auto' or a number >= 0, got {gist_threshold}")
-        if gist_reference not in ("previous", "last-kept"):
-            raise ValueError(f"gist_reference must be 'previous' or 'last-kept', got {gist_reference!r}")
-        if new_place not in NEW_PLACE_METHODS:
-            raise ValueError(f"new_place must be one of {', '.join(NEW_PLACE_METHODS)}, got {new_place!r}")
-        if path not in ("full", "fast"):
-            raise ValueError(f"path must be 'full' or 'fast', got {path!r}")
-        if calibration not in CALIBRATIONS:
-            raise ValueError(f"calibration must be one of {', '.join(CALIBRATIONS)}, got {calibration!r}")
         if not 0 <= accept_threshold <= 1:
             raise ValueError(f"accept_threshold must be in [0, 1], got {accept_threshold}")
         if n_words is not None and int(n_words) < 2:
@@ -364,7 +389,10 @@ class FabMapLocalizer:
         self.seed = int(seed)
         self.accept_threshold = float(accept_threshold)
         self.calibration = calibration
-        self.calibration_ = Calibration()
+        self.tolerance = float(tolerance)
+        self.tolerance_frames = int(tolerance_frames)
+        self.posterior = posterior
+        self.set_calibration(CalibrationFit())
         self._fabmap = None
 
     # -- fitting --------------------------------------------------------------
@@ -427,13 +455,19 @@ class FabMapLocalizer:
         self.n_training_frames_ = len(frames.names)
         self.frame_names_ = list(frames.names)
         self.skipped_ = list(frames.skipped)
-        self.calibration_ = Calibration()
+        self.set_calibration(CalibrationFit())
         self._build()
-        if self.calibration == "map":
+        if self.calibration == choices.CalibrationMode.MAP:
             with _stage("calibration", progress):
-                self.calibration_ = self._fit_calibration()
+                self.set_calibration(self._fit_calibration())
             self._build()
         return self
+
+    def set_calibration(self, fit: CalibrationFit) -> None:
+        """Take the calibrated and ``here`` temperatures of ``fit`` (call ``_build`` after)."""
+        self.calibration_ = fit.calibrated
+        self.here_calibration_ = fit.here
+        self.calibration_warning_ = fit.warning()
 
     def _select(self, gist: np.ndarray) -> np.ndarray:
         """The distinct frames' indices (sets ``gist_threshold_``)."""
@@ -472,13 +506,19 @@ class FabMapLocalizer:
                 descriptors.append(d.copy() if keep[len(descriptors)] else NO_DESCRIPTORS)
         return Frames(names, descriptors, gist, skipped), kept
 
-    def _fit_calibration(self) -> Calibration:
+    def _fit_calibration(self) -> CalibrationFit:
         fm = self._fabmap
         # At most CALIBRATION_PLACES held out: the examples are (held out) x (places), so
         # holding out every place of a 10,000-place map would take 0.8 GB.
         every = -(-len(self.place_frames_) // CALIBRATION_PLACES)
-        examples = held_out_examples(fm, self.place_frames_, self.place_positions_, every=every)
-        return fit_calibration(examples, fm._log_place_prior, fm._log_new_prior)
+        examples = held_out_examples(fm, self.place_frames_, self.place_positions_, every=every,
+                                     tolerance_m=self.tolerance, tolerance_frames=self.tolerance_frames)
+        return fit_map_calibration(examples, fm._log_place_prior, fm._log_new_prior,
+                                   has_poses=self.place_positions_ is not None)
+
+    def near_places(self, place: int) -> np.ndarray:
+        """The places within the tolerance of ``place`` (N,) bool: what ``p_here`` sums."""
+        return near_places(place, self.place_frames_, self.place_positions_, self.tolerance, self.tolerance_frames)
 
     def _build(self):
         self._fabmap = FabMap(self.tree_, self.places_, self.detector, self.new_place,
@@ -510,11 +550,22 @@ class FabMapLocalizer:
         if featureless:
             post = np.zeros(len(self.place_names_) + 1)
             post[-1] = 1.0
+            best, p = 0, dict.fromkeys(choices.Posterior, 0.0)
         else:
-            post = self.fabmap_.posterior(z, self.path)
-        best = int(np.argmax(post[:-1]))
-        return Localization(query, best, self.place_names_[best], float(post[best]), float(post[-1]), post,
-                            featureless)
+            fm = self.fabmap_
+            log_lik, new = fm.log_likelihoods(z, self.path), fm.new_place_log_likelihood(z)
+
+            def posterior(calibration):
+                return np.exp(log_posterior(log_lik, new, fm._log_place_prior, fm._log_new_prior, calibration))
+
+            post = posterior(Calibration())
+            best = int(np.argmax(post[:-1]))  # the same under any temperature
+            p = {choices.Posterior.PAPER: float(post[best]),
+                 choices.Posterior.CALIBRATED: float(posterior(self.calibration_)[best]),
+                 choices.Posterior.HERE: min(1.0, float(posterior(self.here_calibration_)[:-1][self.near_places(best)].sum()))}
+        return Localization(query, best, self.place_names_[best], p[self.posterior], float(post[-1]), post,
+                            featureless, p[choices.Posterior.PAPER], p[choices.Posterior.CALIBRATED],
+                            p[choices.Posterior.HERE])
 
     def localize(self, image) -> Localization:
         """Localise one query image (a path or an array (H, W[, 3]) uint8)."""
@@ -563,4 +614,5 @@ class FabMapLocalizer:
             "new_place": self.new_place, "n_samples": self.n_samples,
             "new_place_prior": self.new_place_prior, "alpha": self.alpha, "path": self.path,
             "seed": self.seed, "accept_threshold": self.accept_threshold, "calibration": self.calibration,
+            "tolerance": self.tolerance, "tolerance_frames": self.tolerance_frames, "posterior": self.posterior,
         }

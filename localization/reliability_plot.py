@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from .figures import new_figure, save_figure
 
-__all__ = ["draw_reliability", "reliability_figure", "plot_reliability"]
+__all__ = ["draw_reliability", "reliability_figure", "plot_reliability", "plot_reliability_panels",
+           "reliability_panels_figure"]
 
 
 def plot_reliability(evaluations: dict, path, title: str = "Reliability") -> None:
@@ -22,6 +23,27 @@ def reliability_figure(evaluations: dict, title: str = "Reliability"):
     """The matplotlib Figure of :func:`plot_reliability` (no window, no pyplot state)."""
     fig = new_figure(6, 4.5)
     draw_reliability(fig.add_subplot(), evaluations, title)
+    fig.tight_layout()
+    return fig
+
+
+def plot_reliability_panels(panels: dict, path, title: str = "Reliability") -> None:
+    """Several diagrams side by side (the paper's, the calibrated and ``here``), written atomically.
+
+    Parameters
+    ----------
+    panels : dict of str to dict of str to Evaluation
+        Panel title -> (label -> evaluation), one panel each, left to right.
+    """
+    save_figure(reliability_panels_figure(panels, title), path)
+
+
+def reliability_panels_figure(panels: dict, title: str = "Reliability"):
+    """The matplotlib Figure of :func:`plot_reliability_panels`."""
+    fig = new_figure(4.6 * len(panels), 4.8)
+    for k, (name, evaluations) in enumerate(panels.items()):
+        draw_reliability(fig.add_subplot(1, len(panels), k + 1), evaluations, name)
+    fig.suptitle(title)
     fig.tight_layout()
     return fig
 

@@ -21,6 +21,7 @@ import numpy as np
 from visilab.files import atomic_path, digest_file
 
 from . import pipeline
+from .choices import Posterior
 from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
 from .model_io import FORMAT_VERSION, load_model, save_model
@@ -31,7 +32,7 @@ from .synthetic.cache import CacheWarning, default_dataset_key, ensure_cached, e
 FrameSets = tuple[Frames, Frames]
 
 Progress = Callable[[str, int, int], None]  # (stage, done, total)
-STUDY_VERSION = 3
+STUDY_VERSION = 4
 DEFAULT_STUDY = "default-study"
 DEFAULT_TRAINING = {"n_words": None, "features": "sift", "seed": 0, "gist_threshold": "auto"}
 RESULTS_FILE = "results.npz"
@@ -42,21 +43,29 @@ CHUNK = 24  # images (or queries) per progress step
 class MethodResults:
     """One method's model and its answer for every query frame.
 
-    posteriors : ndarray of shape (Q, N + 1), float64: the N places, then the new place (float32 would
-        round the confident answers to 1.0 and tie them)
+    posteriors : ndarray of shape (Q, N + 1), float64: the paper's posterior, the N places, then
+        the new place (float32 would round the confident answers to 1.0 and tie them)
+    calibrated, here : ndarray of shape (Q,), float64
+        Each answer's ``p_calibrated`` and ``p_here``.
     """
 
     localizer: FabMapLocalizer
     posteriors: np.ndarray
+    calibrated: np.ndarray
+    here: np.ndarray
 
     def localization(self, index: int, query: str) -> Localization:
         post = self.posteriors[index].astype(np.float64)
         best = int(np.argmax(post[:-1]))
-        return Localization(query, best, self.localizer.place_names_[best], float(post[best]), float(post[-1]), post)
+        p = {Posterior.PAPER: float(post[best]), Posterior.CALIBRATED: float(self.calibrated[index]),
+             Posterior.HERE: float(self.here[index])}
+        return Localization(query, best, self.localizer.place_names_[best], p[self.localizer.posterior],
+                            float(post[-1]), post, False, *p.values())
 
-    @property
-    def best_probability(self) -> np.ndarray:
-        return self.posteriors[:, :-1].max(axis=1)
+    def best_probability(self, posterior: str = Posterior.PAPER) -> np.ndarray:
+        """Each answer's probability by ``posterior``, (Q,)."""
+        return {Posterior.PAPER: self.posteriors[:, :-1].max(axis=1), Posterior.CALIBRATED: self.calibrated,
+                Posterior.HERE: self.here}[Posterior.check(posterior, "posterior")]
 
 
 @dataclass
@@ -74,9 +83,11 @@ class Study:
     def correctness(self, method: str, tolerance: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
         return correctness(self.methods[method].localizer, self.queries, self.localizations(method), tolerance)
 
-    def evaluate(self, method: str, tolerance: float = 0.4, thresholds=DEFAULT_THRESHOLDS) -> Evaluation:
+    def evaluate(self, method: str, tolerance: float = 0.4, thresholds=DEFAULT_THRESHOLDS,
+                 posterior: str = Posterior.PAPER) -> Evaluation:
+        """The paper's evaluation of ``method``, judging the probability ``posterior`` names."""
         correct, in_map = self.correctness(method, tolerance)
-        return summarize(self.methods[method].best_probability, correct, in_map, thresholds)
+        return summarize(self.methods[method].best_probability(posterior), correct, in_map, thresholds)
 
 
 def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
@@ -119,12 +130,12 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         label = pipeline.METHOD_LABELS[method]
         progress(f"training {label}: vocabulary, Chow-Liu tree, places", 0, 1)
         localizer.fit(map_traversal, frames=map_frames)
-        posteriors = []
+        answers = []
         for start in range(0, len(query_frames.names), CHUNK):
             progress(f"{label}: localising the queries", start, len(query_frames.names))
-            answers, _ = localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))
-            posteriors.extend(r.posterior for r in answers)
-        results[method] = MethodResults(localizer, np.array(posteriors, np.float64))
+            answers += localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))[0]
+        results[method] = MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
+                                        np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
     progress("done", 1, 1)
     return Study(map_traversal, queries, map_frames.gist, {m: results[m] for m in METHODS}, (map_frames, query_frames))
 
@@ -139,7 +150,8 @@ def save_study(study: Study, folder) -> None:
     folder = Path(folder)
     for method, results in study.methods.items():
         save_model(results.localizer, folder / f"{method}.npz")
-    arrays = {f"posteriors_{m}": r.posteriors for m, r in study.methods.items()}
+    arrays = {f"{part}_{m}": getattr(r, part) for m, r in study.methods.items()
+              for part in ("posteriors", "calibrated", "here")}
     with atomic_path(folder / RESULTS_FILE) as tmp, open(tmp, "wb") as handle:
         np.savez(handle, version=np.array(STUDY_VERSION), map_gist=study.map_gist,
                  queries=np.array(json.dumps(study.queries.names)), **arrays)
@@ -164,9 +176,11 @@ def load_study(folder, dataset) -> Study:
     for method in METHODS:
         localizer = load_model(folder / f"{method}.npz")
         posteriors = fields.get(f"posteriors_{method}")
-        if posteriors is None or posteriors.shape != (len(queries), len(localizer.place_names_) + 1):
+        calibrated, here = fields.get(f"calibrated_{method}"), fields.get(f"here_{method}")
+        if (posteriors is None or posteriors.shape != (len(queries), len(localizer.place_names_) + 1)
+                or any(p is None or p.shape != (len(queries),) for p in (calibrated, here))):
             raise ValueError(f"{path}: the {method} answers do not match its model or the queries")
-        methods[method] = MethodResults(localizer, posteriors)
+        methods[method] = MethodResults(localizer, posteriors, calibrated, here)
     return Study(map_traversal, queries, fields["map_gist"], methods)
 
 

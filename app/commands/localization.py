@@ -10,9 +10,11 @@ import os
 import sys
 import warnings
 
+from ...localization import choices
+from ...localization.choices import CalibrationMode, FeatureKind, GistReference, LikelihoodPath, Method, NewPlace, Posterior
 from .arguments import finite_float, positive_int, seed, writable_file
 
-DEFAULT_TOLERANCE = 0.4
+DEFAULT_TOLERANCE = choices.DEFAULT_TOLERANCE
 
 
 def _gist_threshold(text: str):
@@ -63,24 +65,31 @@ def register(subparsers) -> None:
     train.add_argument("map_dir", metavar="MAP_DIR", nargs="?",
                        help="folder of map images (see README: Traversal format); default: the built-in library")
     train.add_argument("--out", type=writable_file, metavar="MODEL", help="model file to write (.npz), with MAP_DIR")
-    train.add_argument("--method", choices=("fabmap", "fabmap-star"), default="fabmap-star",
+    train.add_argument("--method", choices=tuple(Method), default=choices.DEFAULT_METHOD,
                        help="fabmap: all frames; fabmap-star: distinct frames only (default)")
     train.add_argument("--gist-threshold", type=_gist_threshold, default=None, metavar="X|auto",
                        help="theta_GIST for fabmap-star (default auto: half the median consecutive GIST distance of frames that differ)")
-    train.add_argument("--gist-reference", choices=("previous", "last-kept"), default="previous",
+    train.add_argument("--gist-reference", choices=tuple(GistReference), default=choices.DEFAULT_GIST_REFERENCE,
                        help="compare each frame with the previous frame (paper) or the last kept one")
     train.add_argument("--words", type=_words, default=None, metavar="K",
                        help="vocabulary size (default 3000, or one word per 5 descriptors for a small map)")
-    train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
+    train.add_argument("--features", choices=tuple(FeatureKind), default=choices.DEFAULT_FEATURES,
+                       help="local features (default sift)")
     train.add_argument("--max-features", type=positive_int, default=600, metavar="N",
                        help="keypoints per image at most, the strongest (default 600)")
     train.add_argument("--max-side", type=positive_int, default=640, metavar="PX",
                        help="shrink images to this longer side before feature detection (default 640)")
-    train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
+    train.add_argument("--new-place", choices=tuple(NewPlace), default=choices.DEFAULT_NEW_PLACE,
                        help="how p(Z | new place) is estimated (default mean-field)")
-    train.add_argument("--calibration", choices=("map", "none"), default="map",
-                       help="map: fit a temperature and new-place offset on the map's own frames held out in turn, "
-                            "so that p means what it says (default); none: FAB-MAP's raw posterior")
+    train.add_argument("--calibration", choices=tuple(CalibrationMode), default=choices.DEFAULT_CALIBRATION,
+                       help="map: fit p_calibrated and p_here on the map's own frames held out in turn (default); "
+                            "none: both stay on FAB-MAP's raw posterior")
+    train.add_argument("--tolerance", type=_tolerance, default=choices.DEFAULT_TOLERANCE, metavar="METRES",
+                       help="places this close are the same place, for p_here and the calibration's right answers "
+                            f"(maps with poses.csv; default {choices.DEFAULT_TOLERANCE:g}); stored in the model")
+    train.add_argument("--tolerance-frames", type=_frames, default=choices.DEFAULT_TOLERANCE_FRAMES, metavar="K",
+                       help="the same for a map without poses: route frames +-K "
+                            f"(default {choices.DEFAULT_TOLERANCE_FRAMES}); stored in the model")
     train.add_argument("--seed", type=seed, default=0, metavar="S", help="seed for k-means and sampling (default 0)")
     train.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     train.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -92,6 +101,7 @@ def register(subparsers) -> None:
     localize.add_argument("model", metavar="MODEL", help="model file from visilab train")
     localize.add_argument("query_dir", metavar="QUERY_DIR", help="folder of query images")
     localize.add_argument("--out", required=True, type=writable_file, metavar="CSV", help="results file to write")
+    _posterior_option(localize, "which posterior the probability column holds")
     _common_query_options(localize)
     localize.set_defaults(run=run_localize)
 
@@ -105,7 +115,7 @@ def register(subparsers) -> None:
                           help="folder of query images with poses.csv or matches.csv")
     evaluate.add_argument("--tolerance", type=_tolerance, default=None, metavar="METRES",
                           help=f"a place within this distance of the query is correct (poses.csv only; "
-                               f"default {DEFAULT_TOLERANCE:g})")
+                               f"default: the model's, {DEFAULT_TOLERANCE:g} unless trained with another)")
     evaluate.add_argument("--thresholds", type=_thresholds, default=None, metavar="LIST",
                           help="theta_FABMAP values (default 0.1,0.2,...,0.9)")
     evaluate.add_argument("--plot", type=writable_file, metavar="FILE",
@@ -115,12 +125,29 @@ def register(subparsers) -> None:
     evaluate.add_argument("--match-plot", type=writable_file, metavar="FILE",
                           help="write each query's chosen map frame against the truth (.png, .pdf or .svg)")
     evaluate.add_argument("--json", type=writable_file, metavar="FILE", help="write the metrics as JSON")
+    _posterior_option(evaluate, "which posterior theta_FABMAP judges (the table, recall, AUC)")
     _common_query_options(evaluate)
     evaluate.set_defaults(run=run_evaluate)
 
 
+def _frames(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a whole number of frames >= 0, got {text!r}")
+    return value
+
+
+def _posterior_option(parser, what: str) -> None:
+    parser.add_argument("--posterior", choices=tuple(Posterior), default=choices.DEFAULT_POSTERIOR,
+                        help=f"{what}: paper (FAB-MAP as published, default), calibrated (the same, tempered on "
+                             "the map), here (the mass within the tolerance of the best place)")
+
+
 def _common_query_options(parser) -> None:
-    parser.add_argument("--path", choices=("full", "fast"), default=None,
+    parser.add_argument("--path", choices=tuple(LikelihoodPath), default=None,
                         help="likelihood evaluation: full, or the inverted-index fast path (same scores)")
     parser.add_argument("--skip-bad", action="store_true", help="skip unreadable images with a warning")
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
@@ -185,7 +212,7 @@ def localizer_options(args) -> dict:
     return dict(method=args.method, n_words=args.words, features=args.features, max_features=args.max_features,
                 max_side=args.max_side, gist_threshold="auto" if args.gist_threshold is None else args.gist_threshold,
                 gist_reference=args.gist_reference, new_place=args.new_place, seed=args.seed,
-                calibration=args.calibration)
+                calibration=args.calibration, tolerance=args.tolerance, tolerance_frames=args.tolerance_frames)
 
 
 def run_train(args) -> int:
@@ -214,8 +241,19 @@ def run_train(args) -> int:
     theta = "" if localizer.gist_threshold_ is None else f", theta_GIST {localizer.gist_threshold_:.4g}"
     print(f"{args.out}: {args.method}, {kept} places from {localizer.n_training_frames_} frames{theta}, "
           f"{localizer.vocabulary_.n_words} words")
+    print(calibration_summary(localizer))
+    if localizer.calibration_warning_:
+        _warn("train", localizer.calibration_warning_)
     _report_skipped("train", localizer.skipped_)
     return 0
+
+
+def calibration_summary(localizer) -> str:
+    """The tolerance and the fitted temperatures, as train and evaluate print them."""
+    tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
+                 else f"+-{localizer.tolerance_frames} frames")
+    return (f"tolerance {tolerance}; calibrated: T {localizer.calibration_.temperature:.3g}, "
+            f"here: T {localizer.here_calibration_.temperature:.3g}")
 
 
 def _localize(args):
@@ -224,6 +262,7 @@ def _localize(args):
     localizer = load_model(args.model)
     if args.path:
         localizer.path = args.path
+    localizer.posterior = args.posterior
     queries = load_traversal(args.query_dir)
     return localizer, queries
 
@@ -248,17 +287,21 @@ def run_localize(args) -> int:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     # best_place_index counts the model's places from 0, in map order.
-    writer.writerow(["query_image", "best_image", "best_place_index", "probability", "new_place_probability", "top5"])
+    # probability is the --posterior one; p_paper, p_calibrated and p_here all three; top5 the paper's.
+    writer.writerow(["query_image", "best_image", "best_place_index", "probability", "new_place_probability", "top5",
+                     "p_paper", "p_calibrated", "p_here"])
     for r in results:
         if r.featureless:  # no best place to name: a new place, p_new = 1
-            writer.writerow([r.query, "", "", "0", "1", ""])
+            writer.writerow([r.query, "", "", "0", "1", "", "0", "0", "0"])
             continue
         top = ";".join(f"{localizer.place_names_[i]}:{p:.6g}" for i, p in r.top(5))
         writer.writerow([r.query, r.best_name, r.best_place, f"{r.probability:.6g}",
-                         f"{r.new_place_probability:.6g}", top])
+                         f"{r.new_place_probability:.6g}", top,
+                         f"{r.p_paper:.6g}", f"{r.p_calibrated:.6g}", f"{r.p_here:.6g}"])
     write_text(args.out, buffer.getvalue())
     accepted = sum(r.probability >= localizer.accept_threshold for r in results)
-    print(f"{args.out}: {len(results)} queries, {accepted} localised with p >= {localizer.accept_threshold:g}")
+    print(f"{args.out}: {len(results)} queries, {accepted} localised with p_{args.posterior} >= "
+          f"{localizer.accept_threshold:g}")
     featureless = [r.query for r in results if r.featureless]
     if featureless:
         shown = ", ".join(featureless[:3]) + (f", ... ({len(featureless) - 3} more)" if len(featureless) > 3 else "")
@@ -282,31 +325,49 @@ def _check_evaluate_outputs(args, queries=None) -> None:
                     "--reliability-plot": args.reliability_plot}, args.model, queries)
 
 
+POSTERIOR_TITLES = {Posterior.PAPER: "the paper's posterior", Posterior.CALIBRATED: "calibrated",
+                    Posterior.HERE: "p(here)"}
+
+
+def _by_posterior(evaluations: dict) -> dict:
+    """method label -> posterior -> Evaluation, as the side-by-side reliability diagram's panels."""
+    return {POSTERIOR_TITLES[p]: {label: by[p] for label, by in evaluations.items()} for p in Posterior}
+
+
+def _eces(by: dict) -> str:
+    return ", ".join(f"{p} {by[p].ece:.4f}" for p in Posterior)
+
+
 def run_evaluate_default(args) -> int:
     """Both default models on the built-in query run: the paper's Table 2 for this data."""
     from visilab.files import write_text
 
-    from ...localization import match_panel, plot_matches, plot_pr, plot_reliability
+    from ...localization import match_panel, plot_matches, plot_pr, plot_reliability_panels
     from ...localization.evaluation import DEFAULT_THRESHOLDS, format_side_by_side
     from ...localization.pipeline import METHOD_LABELS
 
     _check_evaluate_outputs(args)
     tolerance = _tolerance_of(args)
     study, _ = _default_study(args.no_progress)
-    evaluations = {method: study.evaluate(method, tolerance, args.thresholds or DEFAULT_THRESHOLDS)
-                   for method in study.methods}
-    print(f"built-in library, {len(study.queries)} queries, tolerance {tolerance:g} m "
-          f"(places: {', '.join(f'{METHOD_LABELS[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
+    everything = {method: {p: study.evaluate(method, tolerance, args.thresholds or DEFAULT_THRESHOLDS, p)
+                           for p in Posterior} for method in study.methods}
+    evaluations = {method: by[args.posterior] for method, by in everything.items()}
+    print(f"built-in library, {len(study.queries)} queries, tolerance {tolerance:g} m, on the {args.posterior} "
+          f"posterior (places: {', '.join(f'{METHOD_LABELS[m]} {len(r.localizer.place_names_)}' for m, r in study.methods.items())})")
     print(format_side_by_side({METHOD_LABELS[m]: e for m, e in evaluations.items()}))
+    for method, by in everything.items():
+        print(f"{METHOD_LABELS[method]} ECE by posterior: {_eces(by)}")
     if args.json:
-        payload = {m: e.as_dict(method=m, tolerance=tolerance, query_dir="built-in library")
+        payload = {m: e.as_dict(method=m, tolerance=tolerance, query_dir="built-in library", posterior=args.posterior,
+                                ece_by_posterior={p: everything[m][p].ece for p in Posterior})
                    for m, e in evaluations.items()}
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
-        plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot, title="FAB-MAP vs FAB-MAP*: built-in library")
+        plot_pr({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.plot,
+                title=f"FAB-MAP vs FAB-MAP*: built-in library ({args.posterior} posterior)")
     if args.reliability_plot:
-        plot_reliability({METHOD_LABELS[m]: e for m, e in evaluations.items()}, args.reliability_plot,
-                         title="Reliability: built-in library")
+        plot_reliability_panels(_by_posterior({METHOD_LABELS[m]: by for m, by in everything.items()}),
+                                args.reliability_plot, title="Reliability: built-in library")
     if args.match_plot:
         panels = [match_panel(METHOD_LABELS[m], r.localizer, study.queries, study.localizations(m), tolerance)
                   for m, r in study.methods.items()]
@@ -317,7 +378,7 @@ def run_evaluate_default(args) -> int:
 def run_evaluate(args) -> int:
     from visilab.files import write_text
 
-    from ...localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability, summarize
+    from ...localization import correctness, match_panel, plot_matches, plot_pr, plot_reliability_panels, summarize
     from ...localization.evaluation import DEFAULT_THRESHOLDS, format_metric, format_rows, format_table, unknown_map_images
     from ...localization.pipeline import METHOD_LABELS
 
@@ -333,9 +394,14 @@ def run_evaluate(args) -> int:
     if queries.positions is not None and localizer.place_positions_ is None:
         raise ValueError(f"{queries.folder} has poses.csv but the model {args.model} was trained without poses")
     # matches.csv names the correct map images itself: no distance is involved.
-    tolerance = _tolerance_of(args) if queries.positions is not None else None
+    tolerance = (localizer.tolerance if args.tolerance is None else args.tolerance) if queries.positions is not None else None
     if tolerance is None and args.tolerance is not None:
         _warn("evaluate", f"--tolerance is ignored: {queries.folder / 'matches.csv'} lists the correct map images")
+    elif tolerance is not None and tolerance != localizer.tolerance:
+        _warn("evaluate", f"judged at {tolerance:g} m, but {args.model} fitted p_here and its calibration at "
+                          f"{localizer.tolerance:g} m (visilab train --tolerance)")
+    if localizer.calibration_warning_ and args.posterior != Posterior.PAPER:  # the paper's is never fitted
+        _warn("evaluate", f"{args.model}: {localizer.calibration_warning_}")
     # A model file written before frame names were stored has none to check against.
     unknown = [] if localizer.frame_names_ is None else unknown_map_images(localizer.frame_names_, queries)
     if unknown:
@@ -347,25 +413,29 @@ def run_evaluate(args) -> int:
         truth = f"within {tolerance:g} of" if tolerance is not None else "listed for"
         _warn("evaluate", f"no query has a place of {args.model} {truth} it, so nothing can be found: "
                           "is this the model of the map these queries were recorded against?")
-    evaluation = summarize([r.probability for r in results], correct, in_map,
-                           args.thresholds or DEFAULT_THRESHOLDS)
+    by = {p: summarize([getattr(r, f"p_{p}") for r in results], correct, in_map, args.thresholds or DEFAULT_THRESHOLDS)
+          for p in Posterior}
+    evaluation = by[args.posterior]
     method = localizer.method
     label = METHOD_LABELS[method]
-    print(f"{label} on {queries.folder} ({evaluation.queries} queries, {len(localizer.place_names_)} places)")
+    print(f"{label} on {queries.folder} ({evaluation.queries} queries, {len(localizer.place_names_)} places), "
+          f"on the {args.posterior} posterior; {calibration_summary(localizer)}")
     print(format_table(evaluation.table))
     print(f"recall at 100% precision: {format_metric(evaluation.recall_at_100_precision)}")
     print(f"area under the PR curve:  {format_metric(evaluation.auc)}")
     print(f"top-1 correct:            {evaluation.top1:.4f}")
-    print(f"calibration error (ECE):  {evaluation.ece:.4f}")
+    print(f"calibration error (ECE):  {evaluation.ece:.4f} ({_eces(by)})")
     if args.json:
         payload = evaluation.as_dict(method=method, tolerance=tolerance, model=args.model,
-                                     query_dir=str(queries.folder), skipped=skipped)
+                                     query_dir=str(queries.folder), skipped=skipped, posterior=args.posterior,
+                                     ece_by_posterior={p: by[p].ece for p in Posterior},
+                                     calibration_warning=localizer.calibration_warning_)
         write_text(args.json, json.dumps(payload, indent=2) + "\n")
     if args.plot:
         plot_pr({label: evaluation}, args.plot, title=f"{label} ({os.path.basename(args.model)}) on {queries.folder}")
     if args.reliability_plot:
-        plot_reliability({label: evaluation}, args.reliability_plot,
-                         title=f"Reliability: {label} ({os.path.basename(args.model)})")
+        plot_reliability_panels(_by_posterior({label: by}), args.reliability_plot,
+                                title=f"Reliability: {label} ({os.path.basename(args.model)})")
     if args.match_plot:
         plot_matches([match_panel(label, localizer, queries, results, tolerance)], args.match_plot,
                      title=f"{os.path.basename(args.model)} on {queries.folder} ("

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.special import softmax
 
-from visilab.localization.calibration import Calibration, HeldOut, fit_calibration, held_out_examples, log_posterior
+from visilab.localization.calibration import (Calibration, HeldOut, fit_calibration, fit_map_calibration,
+                                              held_out_examples, log_posterior)
 
 LOG_PLACE, LOG_NEW = np.log(0.9 / 20), np.log(0.1)
 
@@ -95,3 +96,37 @@ def test_a_calibration_must_be_positive_and_finite():
         Calibration(0.0)
     with pytest.raises(ValueError, match="offset"):
         Calibration(1.0, float("nan"))
+
+
+def with_best_as_here(problems: HeldOut) -> HeldOut:
+    """``problems`` whose ``here`` is the best place alone (no neighbours)."""
+    here = np.zeros_like(problems.correct)
+    here[np.arange(len(here)), np.argmax(problems.log_lik, axis=1)] = True
+    return HeldOut(problems.log_lik, problems.new_log_lik, problems.correct, here)
+
+
+def test_a_trusted_fit_calibrates_both_posteriors():
+    fit = fit_map_calibration(with_best_as_here(sampled_problems(12.0, -2.0)), LOG_PLACE, LOG_NEW, has_poses=True)
+    assert fit.warning() is None
+    assert fit.calibrated.temperature == pytest.approx(12.0, rel=0.15)
+    assert fit.here.temperature > 1  # the paper's posterior is over-confident for here too
+
+
+def test_file_order_that_is_not_capture_order_falls_back_and_says_why():
+    problems = sampled_problems(12.0, -2.0)
+    shuffled = np.random.default_rng(2).permutation(problems.correct)  # right answers that look like any place
+    fit = fit_map_calibration(with_best_as_here(HeldOut(problems.log_lik, problems.new_log_lik, shuffled)),
+                              LOG_PLACE, LOG_NEW, has_poses=False)
+    assert fit.calibrated == fit.here == Calibration()
+    assert fit.warning().startswith("calibration falls back to the paper's posterior: neighbouring map frames look "
+                                    "no more alike than any others")
+    assert fit.warning().endswith("are the file names in capture order?")
+
+
+def test_a_temperature_at_its_bound_falls_back():
+    # Answers sharper than FAB-MAP's own posterior: the fit stops at T = 1, its bound.
+    fit = fit_map_calibration(with_best_as_here(sampled_problems(0.3, 0.0)), LOG_PLACE, LOG_NEW, has_poses=True)
+    assert fit.calibrated == Calibration() and "at its bound" in fit.calibrated_fallback
+    assert fit.here == Calibration()  # p_here, sharper still, stops there too: one line names both
+    assert fit.warning() == ("calibration falls back to the paper's posterior: the fitted temperature 1 is at its "
+                             "bound (1 to 4.85e+08)")

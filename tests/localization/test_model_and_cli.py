@@ -94,6 +94,11 @@ def test_localize_writes_best_place_probabilities_and_top5(model, folders, tmp_p
         top = r["top5"].split(";")
         assert len(top) == 5 and top[0].split(":")[0] == r["best_image"]
         assert 0 <= float(r["probability"]) <= 1 and 0 <= float(r["new_place_probability"]) <= 1
+        # The paper's posterior by default; p(here) sums the places within the tolerance, itself included.
+        assert r["probability"] == r["p_paper"] and float(r["p_here"]) >= float(r["p_paper"])
+    here = tmp_path / "here.csv"
+    assert main(["localize", str(model), str(query_dir), "--out", str(here), "--posterior", "here", "--no-progress"]) == 0
+    assert [r["probability"] for r in csv.DictReader(here.read_text().splitlines())] == [r["p_here"] for r in rows]
 
 
 def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_path, capsys):
@@ -108,9 +113,14 @@ def test_evaluate_prints_the_table_and_writes_json_and_plot(model, folders, tmp_
     data = json.loads(js.read_text())
     assert f"calibration error (ECE):  {data['calibration']['ece']:.4f}" in text
     assert sum(b["count"] for b in data["calibration"]["bins"]) == 4
-    assert reliability.read_bytes()[:5] == b"<?xml" and b"ECE" in reliability.read_bytes()
+    drawn = reliability.read_bytes()
+    assert drawn[:5] == b"<?xml" and all(title in drawn for title in (b"paper", b"calibrated", b"p(here)"))
     data = json.loads(js.read_text())
-    assert data["method"] == "fabmap" and data["queries"] == 4
+    assert data["method"] == "fabmap" and data["queries"] == 4 and data["posterior"] == "paper"
+    assert data["ece_by_posterior"]["paper"] == data["calibration"]["ece"]
+    assert main(["evaluate", str(model), str(query_dir), "--posterior", "here", "--json", str(js), "--no-progress"]) == 0
+    here = json.loads(js.read_text())
+    assert here["posterior"] == "here" and here["calibration"]["ece"] == here["ece_by_posterior"]["here"]
     assert [r["threshold"] for r in data["thresholds"]] == [0.2, 0.5, 0.9]
     assert data["top1"] == pytest.approx(0.75)  # the unseen place cannot be right
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -226,17 +236,6 @@ def test_bad_image_is_named_or_skipped_with_skip_bad(model, folders, tmp_path, c
     assert [r["query_image"] for r in csv.DictReader(out.read_text().splitlines())] == ["q0.png", "q2.png", "q3.png"]
 
 
-def test_train_options_default_to_the_library_defaults():
-    import inspect
-
-    from visilab.app.cli import build_parser
-    from visilab.app.commands.localization import localizer_options
-
-    cli = localizer_options(build_parser().parse_args(["train", "MAP", "--out", "m.npz"]))
-    library = {name: p.default for name, p in inspect.signature(FabMapLocalizer).parameters.items()}
-    assert cli == {name: library[name] for name in cli}
-
-
 def test_without_words_a_small_map_gets_one_word_per_five_descriptors(folders, tmp_path, capsys):
     from visilab.localization import extract_frames
     from visilab.localization.pipeline import DEFAULT_WORDS, auto_words
@@ -269,3 +268,56 @@ def test_a_query_without_features_is_a_new_place(model, tmp_path, capsys):
     assert [(r["best_image"], r["probability"], r["new_place_probability"]) for r in rows] == [("", "0", "1")] * 3
     printed = capsys.readouterr().out
     assert "0 localised" in printed and "3 query image(s) without local features, reported as a new place" in printed
+
+
+def test_the_tolerance_is_the_model_s_and_a_fit_that_cannot_be_trusted_says_why(folders, tmp_path, capsys):
+    map_dir, query_dir = folders
+    model = tmp_path / "m.npz"
+    # 8 places 1 m apart: at 0.4 m no held-out place has another within the tolerance.
+    assert main(["train", str(map_dir), "--out", str(model), "--method", "fabmap", "--words", "40", "--no-progress"]) == 0
+    out, err = capsys.readouterr()
+    assert "tolerance 0.4 m" in out
+    assert err.strip().splitlines() == ["visilab train: warning: calibration falls back to the paper's posterior: "
+                                        "only 0 of 8 held-out map places have another place within the tolerance "
+                                        "(at least 10 needed)"]
+    loaded = load_model(model)
+    assert loaded.calibration_ == loaded.here_calibration_ == Calibration()
+    assert main(["train", str(map_dir), "--out", str(model), "--method", "fabmap", "--words", "40",
+                 "--tolerance", "1.5", "--no-progress"]) == 0
+    assert load_model(model).tolerance == 1.5 and "tolerance 1.5 m" in capsys.readouterr().out
+    js = tmp_path / "m.json"
+    assert main(["evaluate", str(model), str(query_dir), "--json", str(js), "--no-progress"]) == 0
+    assert json.loads(js.read_text())["tolerance"] == 1.5  # the model's, without --tolerance
+
+
+def test_p_here_is_not_split_by_the_duplicates_of_a_stop(tmp_path):
+    # A stop: three identical frames 0.1 m apart, then distinct places 5 m apart.
+    seeds = [0, 0, 0, 1, 2, 3, 4]
+    positions = [(0.0, 0.0), (0.1, 0.0), (0.2, 0.0), (5.0, 0.0), (10.0, 0.0), (15.0, 0.0), (20.0, 0.0)]
+    map_dir = write_traversal(tmp_path / "map", seeds, truth="poses", positions=positions)
+    loc = FabMapLocalizer(method="fabmap", n_words=40, calibration="none").fit(load_traversal(map_dir))
+    answer = loc.localize(write_traversal(tmp_path / "q", [0]) / "0.png")
+    assert answer.best_place in (0, 1, 2)
+    assert answer.p_paper == pytest.approx(answer.posterior[:3].sum() / 3, rel=1e-6)  # split three ways
+    assert answer.p_here == pytest.approx(answer.posterior[:3].sum()) and answer.p_here > 0.9
+    assert answer.probability == answer.p_paper == answer.p_calibrated  # nothing fitted: the paper's
+
+
+def test_a_version_1_model_still_loads_with_the_paper_s_tolerance(model, tmp_path):
+    with np.load(model) as data:
+        arrays = {k: data[k] for k in data.files}
+    params = json.loads(str(arrays["params"]))
+    for key in ("tolerance", "tolerance_frames", "posterior", "here_temperature_", "here_new_place_offset_",
+                "calibration_warning_"):
+        params.pop(key)
+    params["temperature_"] = 3.0
+    arrays.update(version=np.array(1), params=np.array(json.dumps(params)))
+    old = tmp_path / "old.npz"
+    np.savez(old, **arrays)
+    loaded = load_model(old)
+    assert (loaded.tolerance, loaded.tolerance_frames, loaded.posterior) == (0.4, 3, "paper")
+    assert loaded.here_calibration_ == loaded.calibration_ == Calibration(3.0)  # p_here on its calibrated posterior
+    arrays["version"] = np.array(3)
+    np.savez(old, **arrays)
+    with pytest.raises(ValueError, match="version 3, this visilab reads versions 1, 2"):
+        load_model(old)

@@ -1,0 +1,137 @@
+"""The measurements of docs/calibration.md: three posteriors per query, on several datasets.
+
+    nice -n 10 .venv/bin/python tools/calibration_bench.py --out RESULTS DATASET...
+
+DATASET is a folder with ``map/`` and ``query/`` (a synthetic library from ``visilab dataset
+synth``), ``gardens-point`` (day_left -> day_right, +-3 frames), ``gardens-point-1m``
+(the same with poses 1 m apart, evaluated at 3 m) or ``rtabmap`` (frames 1-40 -> 41-84).
+Each dataset's numbers go to ``RESULTS/<name>.json`` as soon as they are measured, so a
+long run can be read while it goes on; a dataset whose file exists is skipped.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from visilab.files import write_text
+from visilab.localization.bench import _gardens_point_folders
+from visilab.localization.choices import METHODS, Method, Posterior
+from visilab.localization.dataset import load_traversal
+from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, summarize
+from visilab.localization.pipeline import FabMapLocalizer, frames_of
+from visilab.localization.study import dataset_traversals
+
+SHARED = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+
+
+def _gardens_point(tmp: Path, metres: bool):
+    """day_left -> day_right; with ``metres`` both get poses 1 m apart instead of matches.csv."""
+    map_t, query_t = _gardens_point_folders(SHARED / "gardens_point", tmp)
+    if not metres:
+        return map_t, query_t, {}
+    (Path(query_t.folder) / "matches.csv").unlink()
+    for folder in (map_t.folder, query_t.folder):
+        rows = "".join(f"{name},{float(i):.1f},0.0\n" for i, name in enumerate(map_t.names))
+        (Path(folder) / "poses.csv").write_text("image,x,y\n" + rows)
+    return load_traversal(map_t.folder), load_traversal(query_t.folder), {"tolerance": 3.0}
+
+
+def _rtabmap(tmp: Path):
+    source = SHARED / "rtabmap_samples"
+    map_dir, query_dir = tmp / "map", tmp / "query"
+    map_dir.mkdir()
+    query_dir.mkdir()
+    for k in range(1, 85):
+        (map_dir if k <= 40 else query_dir).joinpath(f"{k}.jpg").symlink_to(source / "images" / f"{k}.jpg")
+    with open(source / "gt_loop_closures.csv", newline="") as fh:
+        pairs = [(r["query_image"], r["matching_earlier_image"]) for r in csv.DictReader(fh)]
+    rows = [(q, m) for q, m in pairs if int(q[:-4]) > 40 and int(m[:-4]) <= 40]
+    (query_dir / "matches.csv").write_text("query_image,map_image\n" + "".join(f"{q},{m}\n" for q, m in rows))
+    return load_traversal(map_dir), load_traversal(query_dir), {}
+
+
+def table2_shape(fabmap: list[dict], star: list[dict]) -> int:
+    """At how many thresholds FAB-MAP* has the higher recall at equal or better precision."""
+    count = 0
+    for f, s in zip(fabmap, star):
+        if s["recall"] is None or s["precision"] is None:
+            continue
+        if s["recall"] > (f["recall"] or 0) and (f["precision"] is None or s["precision"] >= f["precision"]):
+            count += 1
+    return count
+
+
+def measure(name: str, map_t, query_t, options: dict) -> dict:
+    tolerance = options.get("tolerance", 0.4) if query_t.positions is not None else None
+    probe = FabMapLocalizer(**options)
+    map_frames = frames_of(map_t.paths, probe.extractor, True)
+    query_frames = frames_of(query_t.paths, probe.extractor, False)
+    report = {"dataset": name, "map_frames": len(map_t), "queries": len(query_t), "methods": {}}
+    tables = {}
+    for method in METHODS:
+        loc = FabMapLocalizer(method=method, **options)
+        start = time.perf_counter()
+        loc.fit(map_t, frames=map_frames)
+        fit_s = time.perf_counter() - start
+        start = time.perf_counter()
+        loc._fit_calibration()  # once more, alone, for its time
+        calibration_s = time.perf_counter() - start
+        results, _ = loc.localize_batch(None, frames=query_frames)
+        correct, in_map = correctness(loc, query_t, results, tolerance if tolerance is not None else 0.4)
+        row = {"places": len(loc.place_names_), "fit_s": fit_s, "calibration_s": calibration_s,
+               "temperature": loc.calibration_.temperature, "offset": loc.calibration_.new_place_offset,
+               "here_temperature": loc.here_calibration_.temperature,
+               "here_offset": loc.here_calibration_.new_place_offset, "warning": loc.calibration_warning_}
+        for posterior in Posterior:
+            p = np.array([getattr(r, f"p_{posterior}") for r in results])
+            ev = summarize(p, correct, in_map, DEFAULT_THRESHOLDS)
+            sure = p >= 0.9
+            row[posterior] = {"ece": ev.ece, "top1": ev.top1, "auc": ev.auc,
+                              "recall_at_100_precision": ev.recall_at_100_precision,
+                              "sure": int(sure.sum()), "sure_right": float(correct[sure].mean()) if sure.any() else None,
+                              "bins": ev.calibration["bins"], "table": ev.table}
+            tables[(method, posterior)] = ev.table
+        report["methods"][method] = row
+        print(f"{name} {method}: {row['places']} places, fit {fit_s:.1f} s (calibration {calibration_s:.1f} s), "
+              f"T {row['temperature']:.3g}, T_here {row['here_temperature']:.3g}, "
+              + ", ".join(f"ECE {p} {row[p]['ece']:.3f}" for p in Posterior)
+              + f", p_here>=0.9 right {row['here']['sure_right']} ({row['here']['sure']})"
+              + (f"; {row['warning']}" if row["warning"] else ""), flush=True)
+    report["table2_shape"] = {p: table2_shape(tables[(Method.FABMAP, p)], tables[(Method.FABMAP_STAR, p)])
+                              for p in Posterior}
+    print(f"{name} Table 2 shape (of 9): {report['table2_shape']}", flush=True)
+    return report
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("datasets", nargs="+", metavar="DATASET")
+    parser.add_argument("--out", required=True, type=Path, metavar="DIR")
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+    for dataset in args.datasets:
+        name = Path(dataset).name
+        target = args.out / f"{name}.json"
+        if target.exists():
+            continue
+        with tempfile.TemporaryDirectory() as tmp:
+            if dataset in ("gardens-point", "gardens-point-1m"):
+                map_t, query_t, options = _gardens_point(Path(tmp), dataset.endswith("1m"))
+            elif dataset == "rtabmap":
+                map_t, query_t, options = _rtabmap(Path(tmp))
+            else:
+                (map_t, query_t), options = dataset_traversals(dataset), {}
+            report = measure(name, map_t, query_t, options)
+        write_text(target, json.dumps(report, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..localization.choices import Posterior
 from ..localization.distinct import consecutive_distances, select_distinct
 from ..localization.evaluation import DEFAULT_THRESHOLDS, correct_places, pr_table, summarize
 from ..localization.match_plot import MatchPanel, match_panel
@@ -58,7 +59,8 @@ class QueryAnswer:
     query_image: Path
     place_image: Path
     best_name: str
-    probability: float
+    probability: float  # the paper's posterior of the best place (what theta_FABMAP judges here)
+    p_here: float  # the posterior mass within the tolerance of the best place
     new_place_probability: float
     top: tuple[Candidate, ...]  # best first
     accepted: bool  # probability >= theta_FABMAP
@@ -91,7 +93,9 @@ class MethodView:
                                    self.localizations, tolerance)
         self.correct, self.in_map = self.matches.correct, self.matches.in_map
         self.correct_places = correct_places(self.results.localizer, study.queries, self.localizations, tolerance)
-        self.evaluation = summarize(self.results.best_probability(), self.correct, self.in_map)
+        # The paper's Table 2 is on the paper's posterior; the reliability tab shows all three.
+        self.evaluations = {p: summarize(self.results.best_probability(p), self.correct, self.in_map) for p in Posterior}
+        self.evaluation = self.evaluations[Posterior.PAPER]
 
     def operating_point(self, theta: float) -> dict:
         """Recall and precision when queries below ``theta`` are declared "not in the map"."""
@@ -286,7 +290,7 @@ class LocalizeLab:
             distance = float(np.linalg.norm(localizer.place_positions_[answer.best_place] - study.queries.positions[i]))
         return QueryAnswer(
             index=i, query_image=query_image, place_image=place_image,
-            best_name=answer.best_name, probability=answer.probability,
+            best_name=answer.best_name, probability=answer.probability, p_here=answer.p_here,
             new_place_probability=answer.new_place_probability,
             top=tuple(Candidate(localizer.place_names_[p], prob, p in right) for p, prob in answer.top(5)),
             accepted=accepted, correct=correct,

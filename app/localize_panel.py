@@ -14,6 +14,7 @@ from visilab import colours
 from visilab.colours import rgba
 from visilab.files import write_image
 
+from ..localization.choices import Posterior
 from ..localization.dataset import read_image
 from ..localization.methods import METHOD_LABELS, METHODS
 from .capture import Recorder, picture_path
@@ -22,6 +23,7 @@ from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab
 from .shared_texture import SharedTexture
 from .widgets import on, rgba_float, with_help
 
+POSTERIOR_LABELS = {Posterior.PAPER: "the paper's p", Posterior.CALIBRATED: "calibrated", Posterior.HERE: "p(here)"}
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
 # The match plot's series: (marker, size, fill, outline)
 MATCH_STYLES = {
@@ -219,6 +221,7 @@ class LocalizePanel:
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.tab_bar():
                 with dpg.tab(label="table") as table_tab:
+                    dpg.add_text("the paper's Table 2, on the paper's posterior p")
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
                         dpg.add_table_column(label="theta", init_width_or_weight=0.6)
                         for method in METHODS:
@@ -231,7 +234,8 @@ class LocalizePanel:
                         x_axis = dpg.add_plot_axis(dpg.mvXAxis, label="p of the best place (bin)")
                         dpg.set_axis_limits(x_axis, 0, 1)
                         with dpg.plot_axis(dpg.mvYAxis, label="share right") as y_axis:
-                            self.reliability_bars = _styled_bars("share right in the bin", colours.TRUTH)
+                            self.reliability_bars = {p: _styled_bars(POSTERIOR_LABELS[p], colours.POSTERIORS[p])
+                                                     for p in Posterior}
                             self.reliability_diagonal = _styled_series("calibrated (p = share right)", None, 1,
                                                                        colours.ROUTE)
                             dpg.set_value(self.reliability_diagonal, [[0, 1], [0, 1]])
@@ -346,7 +350,8 @@ class LocalizePanel:
         self.recorder.add(self.picture, 1 / self.recorder.fps)  # one clip frame a query shown
         method = METHOD_LABELS[lab.method]
         dpg.set_value(self.answer, f"query {answer.query_image.name} -> {method} chooses map frame {answer.best_name}   "
-                                   f"p = {answer.probability:.3f}   new place {answer.new_place_probability:.3f}")
+                                   f"p = {answer.probability:.3f}   p(here) = {answer.p_here:.3f}   "
+                                   f"new place {answer.new_place_probability:.3f}")
         dpg.set_value(self.context, f"{answer.verdict} at theta_FABMAP {lab.theta_fabmap:.2f}: {answer.context()}")
         dpg.configure_item(self.context, color=rgba(colours.RIGHT if answer.correct else colours.WRONG))
         dpg.set_value(self.answer_help_text, f"{answer.verdict}: {VERDICTS[answer.verdict]}.\n\n{LOCALIZE_HELP['verdicts']}"
@@ -495,14 +500,23 @@ class LocalizePanel:
         dpg.set_value(self.kept, f"FAB-MAP* keeps {len(kept)} of {len(lab.study.map)} map frames")
 
     def _show_reliability(self) -> None:
-        """The chosen method's reliability diagram: in each bin of p, the share of answers that are right."""
-        calibration = self.lab.view.evaluation.calibration
-        rows = [r for r in calibration["bins"] if r["count"]]
-        dpg.set_value(self.reliability_bars, [[(r["lo"] + r["hi"]) / 2 for r in rows], [r["accuracy"] for r in rows]])
-        dpg.configure_item(self.reliability_bars, weight=0.08)
-        dpg.set_value(self.ece_text, f"{METHOD_LABELS[self.lab.method]}: expected calibration error "
-                                     f"{calibration['ece']:.3f} (0 is honest)")
-        dpg.set_value(self.reliability_counts, "answers a bin: " + ", ".join(
+        """The chosen method's reliability diagrams, the paper's, the calibrated and p(here) side by side
+        in each bin of p: the share of answers that are right."""
+        evaluations = self.lab.view.evaluations
+        for k, (posterior, evaluation) in enumerate(evaluations.items()):
+            rows = [r for r in evaluation.calibration["bins"] if r["count"]]
+            centres = [r["lo"] + (k + 0.5) * (r["hi"] - r["lo"]) / len(evaluations) for r in rows]
+            dpg.set_value(self.reliability_bars[posterior], [centres, [r["accuracy"] for r in rows]])
+            dpg.configure_item(self.reliability_bars[posterior], weight=0.09 / len(evaluations),
+                               label=f"{POSTERIOR_LABELS[posterior]} (ECE {evaluation.ece:.3f})")
+        localizer = self.lab.view.results.localizer
+        tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
+                     else f"+-{localizer.tolerance_frames} frames")
+        warning = f"\n{localizer.calibration_warning_}" if localizer.calibration_warning_ else ""
+        dpg.set_value(self.ece_text, f"{METHOD_LABELS[self.lab.method]}: expected calibration error (0 is honest), "
+                                     f"p(here) within {tolerance}{warning}")
+        rows = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"]]
+        dpg.set_value(self.reliability_counts, "answers a bin of the paper's p: " + ", ".join(
             f"{r['lo']:.1f}-{r['hi']:.1f}: {r['count']}" for r in rows))
 
     def _show_matches(self, new_study: bool) -> None:

@@ -7,6 +7,7 @@ synth``), ``gardens-point`` (day_left -> day_right, +-3 frames), ``gardens-point
 (the same with poses 1 m apart, evaluated at 3 m) or ``rtabmap`` (frames 1-40 -> 41-84).
 Each dataset's numbers go to ``RESULTS/<name>.json`` as soon as they are measured, so a
 long run can be read while it goes on; a dataset whose file exists is skipped.
+``--table`` prints the Markdown table of docs/calibration.md from those files instead.
 """
 from __future__ import annotations
 
@@ -110,11 +111,37 @@ def measure(name: str, map_t, query_t, options: dict) -> dict:
     return report
 
 
+def _sure(row: dict) -> str:
+    return "-" if row["sure_right"] is None else f"{row['sure_right']:.2f} ({row['sure']})"
+
+
+def table(results: Path) -> str:
+    """The Markdown table of every RESULTS/*.json: per dataset and method, the ECE of the three
+    posteriors, p_here >= 0.9 right, the temperatures, the fit's seconds; then Table 2's shape."""
+    lines = ["| data | method | places | top-1 | ECE paper | ECE calibrated | ECE here | p_here >= 0.9 right (n) "
+             "| T, T_here | fit s (calibration s) | fallback |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for path in sorted(results.glob("*.json")):
+        report = json.loads(path.read_text())
+        for method, row in report["methods"].items():
+            lines.append(f"| {report['dataset']} | {method} | {row['places']} | {row['paper']['top1']:.3f} "
+                         f"| {row['paper']['ece']:.3f} | {row['calibrated']['ece']:.3f} | {row['here']['ece']:.3f} "
+                         f"| {_sure(row['here'])} | {row['temperature']:.3g}, {row['here_temperature']:.3g} "
+                         f"| {row['fit_s']:.0f} ({row['calibration_s']:.1f}) | {row['warning'] or ''} |")
+        shape = report["table2_shape"]
+        lines.append(f"| {report['dataset']} | Table 2 shape (of 9) | paper {shape['paper']}, calibrated "
+                     f"{shape['calibrated']}, here {shape['here']} | | | | | | | | |")
+    return "\n".join(lines)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("datasets", nargs="+", metavar="DATASET")
+    parser.add_argument("datasets", nargs="*", metavar="DATASET")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR")
+    parser.add_argument("--table", action="store_true", help="print the table of what DIR holds")
     args = parser.parse_args(argv)
+    if args.table:
+        print(table(args.out))
+        return 0
     args.out.mkdir(parents=True, exist_ok=True)
     for dataset in args.datasets:
         name = Path(dataset).name

@@ -14,6 +14,8 @@ KEPT = (26, 150, 65)  # FAB-MAP* keeps the frame
 DROPPED = (215, 25, 28)  # FAB-MAP* drops it as a repeat
 METHODS = {"fabmap": (230, 159, 0), "fabmap-star": (86, 180, 233)}  # orange and sky blue, both curves and points
 PICTURE_BORDER = (255, 255, 255)
+# The reliability tab's bars: the paper's posterior, the calibrated one, p(here)
+POSTERIORS = {"paper": (230, 97, 1), "calibrated": (150, 150, 150), "here": (44, 123, 182)}
 
 
 def rgba(colour, alpha: int = 255) -> tuple[int, int, int, int]:

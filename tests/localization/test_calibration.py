@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 from scipy.special import softmax
 
-from visilab.localization.calibration import (Calibration, HeldOut, fit_calibration, fit_map_calibration,
-                                              held_out_examples, log_posterior)
+from visilab.localization.calibration import Calibration, HeldOut, fit_calibration, fit_map_calibration, held_out_examples, log_posterior
 
 LOG_PLACE, LOG_NEW = np.log(0.9 / 20), np.log(0.1)
 

@@ -321,3 +321,33 @@ def test_a_version_1_model_still_loads_with_the_paper_s_tolerance(model, tmp_pat
     np.savez(old, **arrays)
     with pytest.raises(ValueError, match="version 3, this visilab reads versions 1, 2"):
         load_model(old)
+
+
+def test_file_names_not_in_capture_order_fall_back_to_the_paper_s_posterior(tmp_path, capsys):
+    import cv2
+    from helpers import scene
+
+    # Four places seen three times each, a few pixels apart; named A B C D A B C D ...: every
+    # frame's look-alikes lie 4 frames away, outside the +-3 frames counted as the same place.
+    views = [np.roll(scene(place), 4 * view, axis=1) for view in range(3) for place in range(4)]
+    shuffled = tmp_path / "shuffled"
+    shuffled.mkdir()
+    for i, image in enumerate(views):
+        cv2.imwrite(str(shuffled / f"{i:02d}.png"), image)
+    model = tmp_path / "m.npz"
+    assert main(["train", str(shuffled), "--out", str(model), "--method", "fabmap", "--words", "40",
+                 "--no-progress"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "neighbouring map frames look no more alike than any others" in err[0]
+    assert err[0].endswith("are the file names in capture order?")
+    loaded = load_model(model)
+    assert loaded.calibration_ == loaded.here_calibration_ == Calibration()
+    assert loaded.calibration_warning_ in err[0]
+    # The same frames in capture order: the places within +-3 frames are the look-alikes.
+    ordered = tmp_path / "ordered"
+    ordered.mkdir()
+    for i, image in enumerate(views[k] for k in sorted(range(12), key=lambda k: (k % 4, k // 4))):
+        cv2.imwrite(str(ordered / f"{i:02d}.png"), image)
+    assert main(["train", str(ordered), "--out", str(model), "--method", "fabmap", "--words", "40",
+                 "--no-progress"]) == 0
+    assert "capture order" not in capsys.readouterr().err

@@ -23,11 +23,13 @@ import numpy as np
 
 from visilab.files import write_text
 from visilab.localization.bench import _gardens_point_folders
+from visilab.localization.calibration import Calibration, log_posterior
 from visilab.localization.choices import METHODS, Method, Posterior
 from visilab.localization.dataset import load_traversal
-from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, summarize
+from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, expected_calibration_error, summarize
 from visilab.localization.pipeline import FabMapLocalizer, frames_of
 from visilab.localization.study import dataset_traversals
+from visilab.localization.vocabulary import presence_matrix
 
 SHARED = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 
@@ -69,6 +71,31 @@ def table2_shape(fabmap: list[dict], star: list[dict]) -> int:
     return count
 
 
+ORACLE_TEMPERATURES = np.exp(np.linspace(0.0, np.log(1000.0), 31))
+
+
+def here_oracle(loc, query_frames, correct) -> dict:
+    """A diagnostic, never used to choose: p_here's ECE at each temperature of a grid, chosen
+    on the queries themselves (offset as fitted): the best any temperature can do."""
+    fm = loc.fabmap_
+    z = presence_matrix(loc.vocabulary_, query_frames.descriptors)
+    seen = z.any(axis=1)  # a query without features is a new place whatever the temperature
+    log_lik = np.array([fm.log_likelihoods(q) for q in z[seen]])
+    new = np.array([fm.new_place_log_likelihood(q) for q in z[seen]])
+    near = np.array([loc.near_places(b) for b in np.argmax(log_lik, axis=1)])
+    curve = []
+    for t in ORACLE_TEMPERATURES:
+        cal = Calibration(float(t), loc.here_calibration_.new_place_offset)
+        post = np.exp(log_posterior(log_lik, new, fm._log_place_prior, fm._log_new_prior, cal))[:, :-1]
+        here = np.zeros(len(z))
+        here[seen] = np.clip(np.where(near, post, 0).sum(axis=1), 0, 1)
+        sure = here >= 0.9
+        curve.append({"temperature": float(t), "ece": expected_calibration_error(here, correct),
+                      "sure": int(sure.sum()), "sure_right": float(correct[sure].mean()) if sure.any() else None})
+    best = min(curve, key=lambda c: c["ece"])
+    return {"best": best, "curve": curve}
+
+
 def measure(name: str, map_t, query_t, options: dict) -> dict:
     tolerance = options.get("tolerance", 0.4) if query_t.positions is not None else None
     probe = FabMapLocalizer(**options)
@@ -99,11 +126,13 @@ def measure(name: str, map_t, query_t, options: dict) -> dict:
                               "sure": int(sure.sum()), "sure_right": float(correct[sure].mean()) if sure.any() else None,
                               "bins": ev.calibration["bins"], "table": ev.table}
             tables[(method, posterior)] = ev.table
+        row["here_oracle"] = here_oracle(loc, query_frames, correct)
         report["methods"][method] = row
         print(f"{name} {method}: {row['places']} places, fit {fit_s:.1f} s (calibration {calibration_s:.1f} s), "
               f"T {row['temperature']:.3g}, T_here {row['here_temperature']:.3g}, "
               + ", ".join(f"ECE {p} {row[p]['ece']:.3f}" for p in Posterior)
               + f", p_here>=0.9 right {row['here']['sure_right']} ({row['here']['sure']})"
+              + f", oracle here ECE {row['here_oracle']['best']['ece']:.3f} at T {row['here_oracle']['best']['temperature']:.3g}"
               + (f"; {row['warning']}" if row["warning"] else ""), flush=True)
     report["table2_shape"] = {p: table2_shape(tables[(Method.FABMAP, p)], tables[(Method.FABMAP_STAR, p)])
                               for p in Posterior}
@@ -115,21 +144,27 @@ def _sure(row: dict) -> str:
     return "-" if row["sure_right"] is None else f"{row['sure_right']:.2f} ({row['sure']})"
 
 
+def _oracle(row: dict) -> str:
+    best = row.get("here_oracle", {}).get("best")
+    return "-" if best is None else f"{best['ece']:.3f} ({best['temperature']:.3g})"
+
+
 def table(results: Path) -> str:
     """The Markdown table of every RESULTS/*.json: per dataset and method, the ECE of the three
     posteriors, p_here >= 0.9 right, the temperatures, the fit's seconds; then Table 2's shape."""
     lines = ["| data | method | places | top-1 | ECE paper | ECE calibrated | ECE here | p_here >= 0.9 right (n) "
-             "| T, T_here | fit s (calibration s) | fallback |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| T, T_here | fit s (calibration s) | oracle ECE here (T) | fallback |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for path in sorted(results.glob("*.json")):
         report = json.loads(path.read_text())
         for method, row in report["methods"].items():
             lines.append(f"| {report['dataset']} | {method} | {row['places']} | {row['paper']['top1']:.3f} "
                          f"| {row['paper']['ece']:.3f} | {row['calibrated']['ece']:.3f} | {row['here']['ece']:.3f} "
                          f"| {_sure(row['here'])} | {row['temperature']:.3g}, {row['here_temperature']:.3g} "
-                         f"| {row['fit_s']:.0f} ({row['calibration_s']:.1f}) | {row['warning'] or ''} |")
+                         f"| {row['fit_s']:.0f} ({row['calibration_s']:.1f}) | {_oracle(row)} | {row['warning'] or ''} |")
         shape = report["table2_shape"]
         lines.append(f"| {report['dataset']} | Table 2 shape (of 9) | paper {shape['paper']}, calibrated "
-                     f"{shape['calibrated']}, here {shape['here']} | | | | | | | | |")
+                     f"{shape['calibrated']}, here {shape['here']} | | | | | | | | | |")
     return "\n".join(lines)
 
 

@@ -14,6 +14,7 @@ from visilab import colours
 from visilab.colours import rgba
 from visilab.files import write_image
 
+from ..localization.choices import Posterior
 from ..localization.dataset import read_image
 from ..localization.methods import METHOD_LABELS, METHODS
 from .capture import Recorder, picture_path
@@ -24,6 +25,7 @@ from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab, stage_text
 from .shared_texture import SharedTexture
 from .widgets import help_text, on, rgba_float, with_help
 
+POSTERIOR_LABELS = {Posterior.PAPER: N_("the paper's p"), Posterior.CALIBRATED: N_("calibrated"), Posterior.HERE: "p(here)"}
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
 # The match plot's series, by their msgids: (marker, size, fill, outline)
 MATCH_STYLES = {
@@ -228,6 +230,7 @@ class LocalizePanel:
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.tab_bar():
                 with dpg.tab(label=tr("table")) as table_tab:
+                    dpg.add_text(tr("the paper's Table 2, on the paper's posterior p"))
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
                         bind_mono(self.table)
                         dpg.add_table_column(label="theta", init_width_or_weight=0.6)
@@ -241,7 +244,8 @@ class LocalizePanel:
                         x_axis = dpg.add_plot_axis(dpg.mvXAxis, label=tr("p of the best place (bin)"))
                         dpg.set_axis_limits(x_axis, 0, 1)
                         with dpg.plot_axis(dpg.mvYAxis, label=tr("share right")) as y_axis:
-                            self.reliability_bars = _styled_bars(tr("share right in the bin"), colours.TRUTH)
+                            self.reliability_bars = {p: _styled_bars(tr(POSTERIOR_LABELS[p]), colours.POSTERIORS[p])
+                                                     for p in Posterior}
                             self.reliability_diagonal = _styled_series(tr("calibrated (p = share right)"), None, 1,
                                                                        colours.ROUTE)
                             dpg.set_value(self.reliability_diagonal, [[0, 1], [0, 1]])
@@ -356,9 +360,10 @@ class LocalizePanel:
             self._pictures.read_ahead(path for i in ahead for path in lab.image_paths(i))
         self.recorder.add(self.picture, 1 / self.recorder.fps)  # one clip frame a query shown
         method = METHOD_LABELS[lab.method]
-        dpg.set_value(self.answer, tr("query {query} -> {method} chooses map frame {place}   p = {p:.3f}   new place {new:.3f}")
+        dpg.set_value(self.answer, tr("query {query} -> {method} chooses map frame {place}   p = {p:.3f}   "
+                                      "p(here) = {here:.3f}   new place {new:.3f}")
                       .format(query=answer.query_image.name, method=method, place=answer.best_name, p=answer.probability,
-                              new=answer.new_place_probability))
+                              here=answer.p_here, new=answer.new_place_probability))
         dpg.set_value(self.context, tr("{verdict} at theta_FABMAP {theta:.2f}: {why}").format(
             verdict=answer.verdict, theta=lab.theta_fabmap, why=answer.context()))
         dpg.configure_item(self.context, color=rgba(colours.RIGHT if answer.correct else colours.WRONG))
@@ -510,14 +515,24 @@ class LocalizePanel:
         dpg.set_value(self.kept, tr("FAB-MAP* keeps {kept} of {total} map frames").format(kept=len(kept), total=len(lab.study.map)))
 
     def _show_reliability(self) -> None:
-        """The chosen method's reliability diagram: in each bin of p, the share of answers that are right."""
-        calibration = self.lab.view.evaluation.calibration
-        rows = [r for r in calibration["bins"] if r["count"]]
-        dpg.set_value(self.reliability_bars, [[(r["lo"] + r["hi"]) / 2 for r in rows], [r["accuracy"] for r in rows]])
-        dpg.configure_item(self.reliability_bars, weight=0.08)
-        dpg.set_value(self.ece_text, tr("{method}: expected calibration error {ece:.3f} (0 is honest)").format(
-            method=METHOD_LABELS[self.lab.method], ece=calibration["ece"]))
-        dpg.set_value(self.reliability_counts, tr("answers a bin: ") + ", ".join(
+        """The chosen method's reliability diagrams, the paper's, the calibrated and p(here) side by side
+        in each bin of p: the share of answers that are right."""
+        evaluations = self.lab.view.evaluations
+        for k, (posterior, evaluation) in enumerate(evaluations.items()):
+            rows = [r for r in evaluation.calibration["bins"] if r["count"]]
+            centres = [r["lo"] + (k + 0.5) * (r["hi"] - r["lo"]) / len(evaluations) for r in rows]
+            dpg.set_value(self.reliability_bars[posterior], [centres, [r["accuracy"] for r in rows]])
+            dpg.configure_item(self.reliability_bars[posterior], weight=0.09 / len(evaluations),
+                               label=tr("{posterior} (ECE {ece:.3f})").format(posterior=tr(POSTERIOR_LABELS[posterior]),
+                                                                             ece=evaluation.ece))
+        localizer = self.lab.view.results.localizer
+        tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
+                     else tr("+-{frames} frames").format(frames=localizer.tolerance_frames))
+        warning = f"\n{localizer.calibration_warning_}" if localizer.calibration_warning_ else ""
+        dpg.set_value(self.ece_text, tr("{method}: expected calibration error (0 is honest), p(here) within {tolerance}")
+                      .format(method=METHOD_LABELS[self.lab.method], tolerance=tolerance) + warning)
+        rows = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"]]
+        dpg.set_value(self.reliability_counts, tr("answers a bin of the paper's p: ") + ", ".join(
             f"{r['lo']:.1f}-{r['hi']:.1f}: {r['count']}" for r in rows))
 
     def _show_matches(self, new_study: bool) -> None:

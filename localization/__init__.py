@@ -14,7 +14,7 @@ Public API (everything else is private to its module):
 - :func:`save_model`, :func:`load_model`, :data:`FORMAT_VERSION` (``.model_io``)
 - :class:`Evaluation`, :func:`correct_places`, :func:`correctness`, :func:`pr_table`, :func:`summarize`,
   :func:`reliability`, :func:`expected_calibration_error`, :data:`DEFAULT_THRESHOLDS` (``.evaluation``)
-- :func:`plot_pr` (``.pr_plot``); :func:`plot_reliability` (``.reliability_plot``);
+- :func:`plot_pr` (``.pr_plot``); :func:`plot_reliability`, :func:`plot_reliability_panels` (``.reliability_plot``);
   :func:`match_panel`, :func:`plot_matches` (``.match_plot``)
 
 The names are listed in ``__init__.pyi``.

@@ -22,7 +22,7 @@ from .match_plot import match_panel, plot_matches
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, BadImageWarning, FabMapLocalizer, Frames, Localization, extract_frames
 from .pr_plot import plot_pr
-from .reliability_plot import plot_reliability
+from .reliability_plot import plot_reliability, plot_reliability_panels
 from .vocabulary import Vocabulary, learn_vocabulary, presence_matrix
 
 __all__ = [
@@ -33,5 +33,5 @@ __all__ = [
     "FeatureExtractor", "available_features", "gabor_bank", "gist_descriptor", "gist_descriptors",
     "match_panel", "plot_matches", "FORMAT_VERSION", "load_model", "save_model", "METHODS",
     "BadImageWarning", "FabMapLocalizer", "Frames", "Localization", "extract_frames", "plot_pr",
-    "plot_reliability", "Vocabulary", "learn_vocabulary", "presence_matrix",
+    "plot_reliability", "plot_reliability_panels", "Vocabulary", "learn_vocabulary", "presence_matrix",
 ]

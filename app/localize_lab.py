@@ -143,6 +143,7 @@ class LocalizeLab:
         self._views: dict[str, MethodView] = {}
         self.gist_distances: np.ndarray | None = None
         self.tab = "step"  # the panel's tab shown: step or evaluation
+        self.evaluation_tab = "table"  # and the evaluation tab's own: table or reliability
         self.pending_view = None  # a lesson's localisation settings, applied when its study is in
         self._model_theta_gist: float | None = None
 

@@ -120,11 +120,15 @@ class LocalizePanel:
     def _on_tab(self, tab) -> None:
         self.lab.tab = next((name for name, item in self.tabs.items() if item == tab), "step")
 
+    def _on_evaluation_tab(self, tab) -> None:
+        self.lab.evaluation_tab = next((name for name, item in self.evaluation_tabs.items() if item == tab), "table")
+
     def show_lab_state(self) -> None:
         """The method and theta_FABMAP controls show the lab's values (set from outside, by a lesson)."""
         dpg.set_value(self.method_radio, METHOD_LABELS[self.lab.method])
         dpg.set_value(self.theta_slider, self.lab.theta_fabmap)
         self.show_tab(self.lab.tab)
+        dpg.set_value(self.evaluation_tab_bar, self.evaluation_tabs[self.lab.evaluation_tab])
 
     def current_tab(self) -> str:
         shown = dpg.get_value(self.tab_bar)
@@ -228,7 +232,7 @@ class LocalizePanel:
                                                             colours.METHODS[m]) for m in METHODS}
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
-            with dpg.tab_bar():
+            with dpg.tab_bar(callback=on("evaluation tab", self._on_evaluation_tab)) as self.evaluation_tab_bar:
                 with dpg.tab(label=tr("table")) as table_tab:
                     dpg.add_text(tr("the paper's Table 2, on the paper's posterior p"))
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
@@ -252,6 +256,7 @@ class LocalizePanel:
                         dpg.set_axis_limits(y_axis, 0, 1.05)
                     self.reliability_counts = dpg.add_text("", wrap=width // 2)
                 with_help(reliability_tab, "reliability", LOCALIZE_HELP)
+        self.evaluation_tabs = {"table": table_tab, "reliability": reliability_tab}
         with dpg.group() as matches:
             self.match_summary = dpg.add_text("", wrap=width - 10)
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.match_plot:

@@ -29,6 +29,7 @@ LIGHT_LOW, LIGHT_HIGH = (-8.5, 0.3, -8.5), (8.5, 8.7, 8.5)  # inside the room (R
 MAX_TIME = 1e6  # seconds of animation
 MESH_NAMES = ("tori", *SHIPPED_MESHES)
 TABS = ("step", "evaluation")
+EVALUATION_TABS = ("table", "reliability")  # the evaluation tab's own tabs: Table 2, the reliability diagrams
 TECHNIQUE_LABELS = {"zpass": "z-pass", "zfail": "z-fail", "auto": N_("auto"), "none": N_("none"), "shadowmap": N_("shadow map")}
 SHADOWMAP_SIZES = (256, 512, 1024, 2048)
 PASS_BUFFERS = tuple(PassBuffer)  # what "pass by pass" shows of the pass
@@ -370,6 +371,10 @@ LOCALIZE_SETTINGS: tuple[Setting, ...] = (
     Setting("tab", N_("tab"), "step", "tabs", "step", one_of(TABS), **_attribute("tab"),
             choices=TABS, labels={"step": N_("step through"), "evaluation": N_("evaluation")},
             keys=(("E", N_("step through / evaluation"), _cycle(TABS)),)),
+    Setting("evaluation_tab", N_("evaluation tab"), "table", "tabs", "table", one_of(EVALUATION_TABS),
+            **_attribute("evaluation_tab"), choices=EVALUATION_TABS,
+            labels={"table": N_("table"), "reliability": N_("reliability")},
+            keys=(("Y", N_("Table 2 / reliability"), _cycle(EVALUATION_TABS)),)),
 )
 
 SETTINGS = {"render": RENDER_SETTINGS, "localize": LOCALIZE_SETTINGS}

@@ -138,7 +138,8 @@ def test_every_setting_changed_saves_and_reopens_to_the_same_values_and_picture(
 
 
 def test_the_localisation_settings_save_and_reopen(display, tmp_path, lecture_data):
-    values = {"method": "fabmap", "theta_fabmap": 0.65, "query": 17, "tab": "evaluation", "dataset": str(lecture_data)}
+    values = {"method": "fabmap", "theta_fabmap": 0.65, "query": 17, "tab": "evaluation", "evaluation_tab": "reliability",
+              "dataset": str(lecture_data)}
     first = tmp_path / "first.json"
     save_lesson(first, Lesson("Localise", "every setting changed", localize=defaults("localize").replace(**values)))
     app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--lesson", str(first))

@@ -31,7 +31,7 @@ OTHER_VALUES = {
                "paused": True, "speed": 0.5, "time": 4.25, "light": (0.5, 3.0, -0.5), "precision": 12, "mesh": "knot",
                "camera": {"eye": (1.0, 2.0, 3.5), "target": (0.0, 2.0, 0.0)}},
     "localize": {"dataset": "DATA", "method": "fabmap", "theta_fabmap": 0.65, "theta_gist": 0.12, "query": 17,
-                 "tab": "evaluation"},
+                 "tab": "evaluation", "evaluation_tab": "reliability"},
 }
 
 

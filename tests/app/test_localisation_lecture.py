@@ -82,3 +82,20 @@ def test_the_papers_table_2_shape_on_the_papers_posterior(lab):
     for _, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
         better += star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9
     assert better >= 7, lab.table()
+
+
+def test_p_here_is_not_split_by_the_stops_copies(lab):
+    answer = at_step(lab, "p-here").current()
+    assert lab.method == "fabmap" and answer.p_here > answer.probability
+    assert answer.p_here >= lab.theta_fabmap and answer.correct
+
+
+def test_the_reliability_diagrams_show_the_papers_p_over_confident_and_p_here_nearer(lab):
+    from visilab.localization.choices import Posterior
+
+    at_step(lab, "reliability")
+    evaluations = lab.view.evaluations
+    assert lab.evaluation_tab == "reliability"
+    assert evaluations[Posterior.HERE].ece < evaluations[Posterior.PAPER].ece
+    confident = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"] and r["lo"] >= 0.5]
+    assert any(r["accuracy"] < r["confidence"] for r in confident)  # a bar below the diagonal

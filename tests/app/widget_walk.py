@@ -162,6 +162,7 @@ EXPECTATIONS = {
     "the room in the map": lambda r, lz, v, b: _expect(r.map_room == v, f"map room is {r.map_room}"),
     "scissors": lambda r, lz, v, b: _expect(("scissor" in r.overlays) == v, f"overlays {r.overlays}"),
     "tab": lambda r, lz, v, b: _expect(lz.tab in ("step", "evaluation"), f"tab {lz.tab}"),
+    "evaluation tab": lambda r, lz, v, b: _expect(lz.evaluation_tab in ("table", "reliability"), f"tab {lz.evaluation_tab}"),
     "volumes on the GPU": lambda r, lz, v, b: _expect(r.volumes == ("gpu" if v else "cpu"), f"volumes {r.volumes}"),
     "beside": lambda r, lz, v, b: _expect(r.compare == (None if v == "nothing" else _technique(v)), f"beside {r.compare}"),
     "stop after pass": lambda r, lz, v, b: _expect(r.pass_view == v, f"pass view {r.pass_view}"),

@@ -15,9 +15,10 @@ from PIL import ImageGrab
 class App:
     """A running ``visilab gui`` on the test display, its description, and a mouse."""
 
-    def __init__(self, display, tmp_path, *args):
+    def __init__(self, display, tmp_path, *args, cache=None):
+        """``cache``: the folder trained models are kept in (default: one of this test's own)."""
         self.display, self.describe = display, tmp_path / "describe.json"
-        env = dict(os.environ, DISPLAY=display, VISILAB_CACHE_DIR=str(tmp_path / "cache"))
+        env = dict(os.environ, DISPLAY=display, VISILAB_CACHE_DIR=str(cache or tmp_path / "cache"))
         self.process = subprocess.Popen([sys.executable, "-m", "visilab", "gui", "--describe", str(self.describe), *args],
                                         env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
         self.wait_for(lambda d: True, what="the first description", timeout=120)

@@ -21,6 +21,12 @@ def lecture_data(small_library):
     return small_library(5, 100)  # 100 queries: the localisation lecture's query 85 is one of them
 
 
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory):
+    """One model cache for the module: the data is trained once, then loaded."""
+    return tmp_path_factory.mktemp("cache")
+
+
 def shows_lesson(description: dict, lesson: Lesson, labs=("render", "localize")) -> bool:
     """Whether every setting the window reports is the lesson's (the time and a free camera move)."""
     shown = description["labs"]
@@ -36,9 +42,9 @@ def shows_lesson(description: dict, lesson: Lesson, labs=("render", "localize"))
 
 
 @pytest.mark.parametrize("name", ["hard-shadows", "appearance-based-localisation"])
-def test_a_presenters_keys_walk_through_the_lecture_as_each_lesson_says(display, tmp_path, lecture_data, name):
+def test_a_presenters_keys_walk_through_the_lecture_as_each_lesson_says(display, tmp_path, lecture_data, cache, name):
     lecture = load_lecture(name)
-    app = App(display, tmp_path, "--lecture", name, "--size", "1280x800", "--data", str(lecture_data))
+    app = App(display, tmp_path, "--lecture", name, "--size", "1280x800", "--data", str(lecture_data), cache=cache)
     try:
         step = lambda d: d["lecture"]["step"]  # noqa: E731
         app.wait_for(lambda d: shows_lesson(d, lecture.lessons[0]), "the first lesson", timeout=600)
@@ -86,9 +92,9 @@ def lesson_path(description: dict, tab: str | None) -> list[dict]:
     ("1280x800", None, 1.0), ("1280x800", None, 1.5), ("1920x1080", "render", 1.0), ("1920x1080", "render", 1.5),
     ("1920x1080", "localize", 1.0), ("1920x1080", "localize", 1.5),
 ])
-def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lecture_data, size, labs, scale):
+def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lecture_data, cache, size, labs, scale):
     args = ["--size", size, "--font-scale", str(scale), "--data", str(lecture_data)] + (["--lab", labs] if labs else [])
-    app = App(display, tmp_path, *args)
+    app = App(display, tmp_path, *args, cache=cache)
     try:
         ready = lambda d: "localize" not in d["labs"] or d["labs"]["localize"]["ready"]  # noqa: E731
         for tab in ("step", "evaluation"):
@@ -137,12 +143,12 @@ def test_every_setting_changed_saves_and_reopens_to_the_same_values_and_picture(
     assert np.array_equal(pictures[0], pictures[1])
 
 
-def test_the_localisation_settings_save_and_reopen(display, tmp_path, lecture_data):
+def test_the_localisation_settings_save_and_reopen(display, tmp_path, lecture_data, cache):
     values = {"method": "fabmap", "theta_fabmap": 0.65, "query": 17, "tab": "evaluation", "evaluation_tab": "reliability",
               "dataset": str(lecture_data)}
     first = tmp_path / "first.json"
     save_lesson(first, Lesson("Localise", "every setting changed", localize=defaults("localize").replace(**values)))
-    app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--lesson", str(first))
+    app = App(display, tmp_path, "--lab", "localize", "--size", "1280x800", "--lesson", str(first), cache=cache)
     try:
         app.wait_for(lambda d: shows_lesson(d, load_lesson(first), ("localize",)), "the lesson's state", timeout=600)
         app.click("save lesson", "button")

@@ -24,7 +24,7 @@ from ..renderer.context import create_context, set_shared_context
 from .capture import picture_path
 from .describe import describe_window
 from .errors import CliError
-from .fonts import bind_mono, load_fonts
+from .fonts import bind_mono, load_fonts, pixel_size
 from .help_text import LESSON_HELP
 from .i18n import N_, set_language, tr
 from .keys import help_lines, key_name, setting_keys
@@ -159,7 +159,8 @@ class StudyApp:
 
     def _panel_size(self, size) -> tuple[int, int]:
         labs = len(self.options.labs)
-        banner = int((23 + 2 * 17) * self.options.font_scale) + 8  # a row of buttons, two lines of what to look at
+        line = pixel_size(self.options.font_scale)
+        banner = (line + 10) + 2 * (line + 4) + 8  # a row of buttons, two lines of what to look at
         return size[0] // labs - PANEL_GAP - 8, size[1] - banner - 24
 
     def _render_scale(self) -> float | None:

@@ -26,7 +26,7 @@ from .describe import describe_window
 from .errors import CliError
 from .fonts import load_fonts
 from .help_text import LESSON_HELP
-from .i18n import set_language, tr
+from .i18n import LANGUAGES, language, set_language, tr
 from .lesson_state import apply_localize, apply_render, current_lesson
 from .lessons import Lesson, LessonError, load_lesson, save_lesson
 from .live_scale import LiveScale
@@ -140,6 +140,7 @@ class StudyApp:
         self.first_frame_s = self.first_frame_at = None
         self._last = time.perf_counter()
         self._resize_pending = False
+        self._language_pending: str | None = None  # chosen in the banner; the window is rebuilt between frames
         self._layout_key = None
         self.frames_drawn = 0
         self._build()
@@ -156,9 +157,10 @@ class StudyApp:
             return 1.0 if self.options.screenshot else None
         return None if scale == "auto" else float(scale)
 
-    def _build(self) -> None:
+    def _build(self, labs: dict | None = None, tab: str | None = None) -> None:
+        """Make the window's widgets; ``labs`` (and the localisation ``tab``): those of a window rebuilt, as they are."""
         options = self.options
-        registry = dpg.add_texture_registry()
+        registry = self._registry = dpg.add_texture_registry()
         with dpg.theme() as theme:
             # Child windows draw no background of their own (borders still mark them): each one
             # drawn is a blended rectangle, 14 ms a frame for a lab's area at 1920x1080 in llvmpipe.
@@ -182,27 +184,30 @@ class StudyApp:
                 self.error_text = dpg.add_text("", color=ERROR_COLOUR, wrap=options.size[0] - 140)
                 self.dismiss = dpg.add_button(label="dismiss", show=False, callback=on("dismiss the error",
                                                                                       lambda _: ERRORS.clear()))
+                dpg.add_combo(list(LANGUAGES.values()), default_value=LANGUAGES[language()], width=int(110 * options.font_scale),
+                              callback=on("language", self._choose_language))
             with dpg.group(horizontal=True) as self.row:
                 self.areas = {}
                 if "render" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False, no_scrollbar=True) as area:
                         dpg.add_text(tr("Rendering lab: stencil shadow volumes"))
                     self.areas["render"] = area
-                    lab = RenderLab(technique=options.technique, overlays=set(options.overlays))
+                    lab = labs["render"] if labs else RenderLab(technique=options.technique, overlays=set(options.overlays))
                     self.render_panel = RenderPanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
                                                     LiveScale(self._render_scale()), self.ctx)
                 if "localize" in options.labs:
                     with dpg.child_window(width=panel[0], height=panel[1], border=False) as area:
                         dpg.add_text(tr("Localisation lab: FAB-MAP and FAB-MAP*"))
                     self.areas["localize"] = area
-                    lab = LocalizeLab()
-                    lab.playing = options.play
-                    if options.play_rate is not None:
-                        lab.play_rate = options.play_rate
+                    lab = labs["localize"] if labs else LocalizeLab()
+                    if not labs:
+                        lab.playing = options.play
+                        if options.play_rate is not None:
+                            lab.play_rate = options.play_rate
                     self.localize_panel = LocalizePanel(lab, area, registry, (panel[0], panel[1] - 24), options.font_scale,
                                                         self.ctx)
-                    self.localize_panel.show_tab(options.localize_tab)
-                    if not options.lesson:  # a lesson names its own dataset
+                    self.localize_panel.show_tab(tab or options.localize_tab)
+                    if not labs and not options.lesson:  # a lesson names its own dataset
                         lab.load(options.data)
         dpg.set_primary_window("main", True)
         # The viewport's clear is the main window's background: a drawn one is a blended
@@ -210,9 +215,36 @@ class StudyApp:
         # (After set_primary_window, which resets the window's flags.)
         dpg.set_viewport_clear_color(WINDOW_BACKGROUND)
         dpg.configure_item("main", no_background=True)
-        if options.lesson:
+        if options.lesson and not labs:
             self.open_lesson(load_lesson(options.lesson))
         dpg.set_viewport_resize_callback(on("window resize", lambda _: setattr(self, "_resize_pending", True)))
+
+    # -- language ------------------------------------------------------------------------
+    def _choose_language(self, name) -> None:
+        codes = {shown: code for code, shown in LANGUAGES.items()}
+        if name not in codes:
+            raise ValueError(f"unknown language {name!r}")
+        self._language_pending = codes[name]
+
+    def switch_language(self, code: str) -> None:
+        """Show every text in the language ``code``: the window's widgets are made again, from the labs as they are."""
+        labs = {name: panel.lab for name, panel in (("render", self.render_panel), ("localize", self.localize_panel))
+                if panel is not None}
+        tab = self.localize_panel.current_tab() if self.localize_panel else None
+        set_language(code)
+        # Everything the panels made: windows, their textures, themes and handlers (the fonts stay).
+        kinds = ("mvWindowAppItem", "mvTheme", "mvHandlerRegistry")
+        for item in dpg.get_all_items():
+            if dpg.does_item_exist(item) and dpg.get_item_info(item)["type"].split("::")[-1] in kinds:
+                dpg.delete_item(item)
+        dpg.delete_item(self._registry)
+        self._build(labs, tab)
+        for panel in (self.render_panel, self.localize_panel):
+            if panel is not None:
+                panel.show_lab_state()
+        if self.lesson:
+            dpg.set_value(self.lesson_text, f"{self.lesson.title}: {self.lesson.look_at}")
+        self._on_resize()  # the panels at the window's size now, not the size it opened with
 
     # -- lessons ---------------------------------------------------------------------------
     def open_lesson(self, lesson: Lesson) -> None:
@@ -242,6 +274,9 @@ class StudyApp:
     # -- one frame -------------------------------------------------------------------------
     def frame(self) -> None:
         """Advance the labs, show them, draw the window; nothing a panel raises ends the app."""
+        if self._language_pending:  # rebuilt between frames, not inside Dear PyGui's callback
+            code, self._language_pending = self._language_pending, None
+            run_guarded("language", self.switch_language, code)
         if self._resize_pending:  # resize between frames, not inside Dear PyGui's callback
             self._resize_pending = False
             run_guarded("window resize", self._on_resize)

@@ -97,6 +97,8 @@ def main(dataset: str, report_path: str) -> int:
                 report["problems"].append(f"item {item} ({dpg.get_item_configuration(item).get('label')}): "
                                           "its callback was not made by widgets.on")
                 continue
+            if control == "language":
+                continue  # it rebuilds every widget of the window: test_language.py switches it
             kind = dpg.get_item_info(item)["type"].split("::")[-1]
             for attempt, value in enumerate(values_to_try(item)):
                 before = picture(app)

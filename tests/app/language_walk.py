@@ -8,11 +8,10 @@ states and an error line; then the window switched live to the other language an
 """
 from __future__ import annotations
 
-import json
 import sys
 
 import dearpygui.dearpygui as dpg
-from widget_walk import frames, wait_ready
+from widget_walk import frames, wait_ready, write_report
 
 from visilab.app import gui, i18n
 from visilab.app.widgets import ERRORS, fire
@@ -101,8 +100,7 @@ def main(dataset: str, report_path: str) -> int:
     finally:
         app.close()
         dpg.destroy_context()
-    with open(report_path, "w", encoding="utf-8") as handle:
-        json.dump(report, handle, indent=2, ensure_ascii=False)
+    write_report(report_path, report)
     return 0
 
 

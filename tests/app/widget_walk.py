@@ -139,9 +139,13 @@ def main(dataset: str, report_path: str) -> int:
     finally:
         app.close()
         dpg.destroy_context()
-    with open(report_path, "w", encoding="utf-8") as handle:
-        json.dump(report, handle, indent=2, default=str)
+    write_report(report_path, report)
     return 0
+
+
+def write_report(path: str, report: dict) -> None:
+    with open(path, "w", encoding="utf-8") as handle:
+        json.dump(report, handle, indent=2, default=str, ensure_ascii=False)
 
 
 

@@ -100,6 +100,8 @@ def main(dataset: str, report_path: str) -> int:
                 report["problems"].append(f"item {item} ({dpg.get_item_configuration(item).get('label')}): "
                                           "its callback was not made by widgets.on")
                 continue
+            if control == "language":
+                continue  # it rebuilds every widget of the window: test_language.py switches it
             kind = dpg.get_item_info(item)["type"].split("::")[-1]
             for attempt, value in enumerate(values_to_try(item)):
                 before = picture(app)
@@ -140,9 +142,13 @@ def main(dataset: str, report_path: str) -> int:
     finally:
         app.close()
         dpg.destroy_context()
-    with open(report_path, "w", encoding="utf-8") as handle:
-        json.dump(report, handle, indent=2, default=str)
+    write_report(report_path, report)
     return 0
+
+
+def write_report(path: str, report: dict) -> None:
+    with open(path, "w", encoding="utf-8") as handle:
+        json.dump(report, handle, indent=2, default=str, ensure_ascii=False)
 
 
 

@@ -107,3 +107,15 @@ def test_every_translation_keeps_the_placeholders_of_its_msgid():
     """tr("saved {path}").format(path=...) must work in Vietnamese too: same fields, no stray brace."""
     entries = polib.pofile(str(i18n.catalog_path("vi")))
     assert [e.msgid for e in entries if fields(e.msgid) != fields(e.msgstr)] == []
+
+
+def test_every_shipped_lesson_and_lecture_text_has_a_vietnamese_entry():
+    """The banner shows a lesson's title and what to look at through tr: the catalog must have them."""
+    from visilab.app.lessons import shipped_lectures, shipped_lessons
+
+    texts = [lesson for lecture in shipped_lectures() for lesson in lecture.lessons] + shipped_lessons()
+    msgids = {t for lesson in texts for t in (lesson.title, lesson.look_at)} | {lec.title for lec in shipped_lectures()}
+    catalog = i18n.catalog("vi")
+    assert sorted(m for m in msgids if m not in catalog) == []
+    steps = [lesson.look_at for lecture in shipped_lectures() for lesson in lecture.lessons]
+    assert all(len(catalog[m]) <= 200 for m in steps)  # two lines of the banner at 1280 px, font scale 1.5

@@ -59,7 +59,7 @@ class QueryAnswer:
     query_image: Path
     place_image: Path
     best_name: str
-    probability: float  # the paper's posterior of the best place (what theta_FABMAP judges here)
+    probability: float  # the best place's p by the model's posterior choice (the paper's by default)
     p_here: float  # the posterior mass within the tolerance of the best place
     new_place_probability: float
     top: tuple[Candidate, ...]  # best first

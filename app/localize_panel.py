@@ -510,11 +510,9 @@ class LocalizePanel:
             dpg.configure_item(self.reliability_bars[posterior], weight=0.09 / len(evaluations),
                                label=f"{POSTERIOR_LABELS[posterior]} (ECE {evaluation.ece:.3f})")
         localizer = self.lab.view.results.localizer
-        tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
-                     else f"+-{localizer.tolerance_frames} frames")
         warning = f"\n{localizer.calibration_warning_}" if localizer.calibration_warning_ else ""
         dpg.set_value(self.ece_text, f"{METHOD_LABELS[self.lab.method]}: expected calibration error (0 is honest), "
-                                     f"p(here) within {tolerance}{warning}")
+                                     f"p(here) within {localizer.tolerance_text()}{warning}")
         rows = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"]]
         dpg.set_value(self.reliability_counts, "answers a bin of the paper's p: " + ", ".join(
             f"{r['lo']:.1f}-{r['hi']:.1f}: {r['count']}" for r in rows))

@@ -516,6 +516,10 @@ class FabMapLocalizer:
         return fit_map_calibration(examples, fm._log_place_prior, fm._log_new_prior,
                                    has_poses=self.place_positions_ is not None)
 
+    def tolerance_text(self) -> str:
+        """The tolerance as the command line and the lab show it: metres, or route frames."""
+        return f"{self.tolerance:g} m" if self.place_positions_ is not None else f"+-{self.tolerance_frames} frames"
+
     def near_places(self, place: int) -> np.ndarray:
         """The places within the tolerance of ``place`` (N,) bool: what ``p_here`` sums."""
         return near_places(place, self.place_frames_, self.place_positions_, self.tolerance, self.tolerance_frames)

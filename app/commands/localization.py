@@ -250,9 +250,7 @@ def run_train(args) -> int:
 
 def calibration_summary(localizer) -> str:
     """The tolerance and the fitted temperatures, as train and evaluate print them."""
-    tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
-                 else f"+-{localizer.tolerance_frames} frames")
-    return (f"tolerance {tolerance}; calibrated: T {localizer.calibration_.temperature:.3g}, "
+    return (f"tolerance {localizer.tolerance_text()}; calibrated: T {localizer.calibration_.temperature:.3g}, "
             f"here: T {localizer.here_calibration_.temperature:.3g}")
 
 

@@ -111,11 +111,16 @@ def temporary_prefix(name: str) -> str:
 
 def remove_stale_temporaries(target) -> list[str]:
     """Remove the temporaries of ``target`` that no live writer holds; return their paths."""
+    folder, name = os.path.split(os.fspath(target))
+    return _remove_unlocked(os.path.join(glob.escape(folder), glob.escape(temporary_prefix(name)) + "*.tmp"), os.unlink)
+
+
+def _remove_unlocked(pattern: str, remove) -> list[str]:
+    """``remove`` every path matching ``pattern`` that no live process holds ``flock``-ed; return them."""
     if fcntl is None:
         return []
-    folder, name = os.path.split(os.fspath(target))
     removed = []
-    for leftover in glob.glob(os.path.join(glob.escape(folder), glob.escape(temporary_prefix(name)) + "*.tmp")):
+    for leftover in glob.glob(pattern):
         try:
             descriptor = os.open(leftover, os.O_RDONLY)
         except OSError:  # gone already, or not ours to read
@@ -126,7 +131,7 @@ def remove_stale_temporaries(target) -> list[str]:
             continue
         else:
             with contextlib.suppress(FileNotFoundError):
-                os.unlink(leftover)
+                remove(leftover)
                 removed.append(leftover)
         finally:
             os.close(descriptor)
@@ -165,24 +170,7 @@ def building_folder(out):
 
 def remove_stale_folders(parent, prefix: str) -> list[str]:
     """Remove the folders ``parent/PREFIX*`` that no live builder holds locked; return their paths."""
-    if fcntl is None:
-        return []
-    removed = []
-    for leftover in glob.glob(os.path.join(glob.escape(os.fspath(parent)), glob.escape(prefix) + "*")):
-        try:
-            descriptor = os.open(leftover, os.O_RDONLY | os.O_DIRECTORY)
-        except OSError:  # gone already, not a folder, or not ours
-            continue
-        try:
-            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:  # a live builder holds it
-            continue
-        else:
-            shutil.rmtree(leftover, ignore_errors=True)
-            removed.append(leftover)
-        finally:
-            os.close(descriptor)
-    return removed
+    return _remove_unlocked(os.path.join(glob.escape(os.fspath(parent)), glob.escape(prefix) + "*"), shutil.rmtree)
 
 
 def _naming(shown: str, exc: OSError) -> OSError:

@@ -75,20 +75,22 @@ def nonnegative_float(text: str) -> float:
 
 def bounded_int(low: int, high: int):
     """A whole number in ``low..high``; the message names the limits."""
-    def parse(text: str) -> int:
-        value = whole_number(text)
-        if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"must be in {low}..{high}, got {value}")
-        return value
-    return parse
+    return _bounded(whole_number, low, high)
 
 
 def bounded_float(low: float, high: float):
-    """A number in ``low..high``; the message names the limits."""
-    def parse(text: str) -> float:
-        value = finite_float(text)
+    """A finite number in ``low..high``; the message names the limits."""
+    return _bounded(finite_float, low, high)
+
+
+def _bounded(read, low, high):
+    def shown(value) -> str:
+        return f"{value:g}" if isinstance(value, float) else str(value)
+
+    def parse(text: str):
+        value = read(text)
         if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"must be in {low:g}..{high:g}, got {value:g}")
+            raise argparse.ArgumentTypeError(f"must be in {shown(low)}..{shown(high)}, got {shown(value)}")
         return value
     return parse
 

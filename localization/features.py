@@ -10,6 +10,8 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from .limits import MAX_FEATURES, MAX_SIDE
+
 __all__ = ["FEATURE_KINDS", "DEFAULT_MAX_FEATURES", "FeatureExtractor", "available_features"]
 
 FEATURE_KINDS = ("sift", "orb", "surf")
@@ -67,8 +69,9 @@ class FeatureExtractor:
                 "SURF is not available in this OpenCV build (it needs opencv-contrib built with the "
                 "non-free algorithms); use --features sift (128-d, like SURF) or orb"
             )
-        if int(self.max_features) <= 0 or int(self.max_side) <= 0:
-            raise ValueError("max_features and max_side must be positive")
+        if not (0 < int(self.max_features) <= MAX_FEATURES and 0 < int(self.max_side) <= MAX_SIDE):
+            raise ValueError(f"max_features must be in 1..{MAX_FEATURES} and max_side in 1..{MAX_SIDE}, "
+                             f"got {self.max_features} and {self.max_side}")
 
     @property
     def dimension(self) -> int:

@@ -10,10 +10,10 @@ import os
 import sys
 import warnings
 
+from ...localization.limits import MAX_FEATURES, MAX_SIDE
 from .arguments import bounded_int, check_outputs, finite_float, positive_int, seed, writable_file
 
 DEFAULT_TOLERANCE = 0.4
-MAX_FEATURES = 100_000  # keypoints an image: OpenCV takes an int32, and no image has more worth keeping
 
 
 def _gist_threshold(text: str):
@@ -75,8 +75,8 @@ def register(subparsers) -> None:
     train.add_argument("--features", choices=("sift", "orb", "surf"), default="sift", help="local features (default sift)")
     train.add_argument("--max-features", type=bounded_int(1, MAX_FEATURES), default=600, metavar="N",
                        help=f"keypoints per image at most, the strongest (1..{MAX_FEATURES}, default 600)")
-    train.add_argument("--max-side", type=bounded_int(1, 16384), default=640, metavar="PX",
-                       help="shrink images to this longer side before feature detection (1..16384, default 640)")
+    train.add_argument("--max-side", type=bounded_int(1, MAX_SIDE), default=640, metavar="PX",
+                       help=f"shrink images to this longer side before feature detection (1..{MAX_SIDE}, default 640)")
     train.add_argument("--new-place", choices=("mean-field", "sampling"), default="mean-field",
                        help="how p(Z | new place) is estimated (default mean-field)")
     train.add_argument("--calibration", choices=("map", "none"), default="map",

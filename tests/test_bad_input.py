@@ -507,6 +507,8 @@ ROWS = [
         "place frame indices must be whole numbers >= 0", setup=_model_with(place_frames=np.arange(8) - 3)),
     Row("model-fraction-seed", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "parameter seed = 0.5 is not a whole number", setup=_model_with(params={"seed": 0.5})),
+    Row("model-max-features-huge", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "max_features must be in 1..100000", setup=_model_with(params={"max_features": 2**40})),
     Row("model-method-mismatch", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "a FAB-MAP* model with theta_GIST None", setup=_model_with(params={"method": "fabmap-star"})),
     Row("cache-frames-header-corrupt", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", *QUERY], 0,

@@ -116,8 +116,10 @@ def load_model(path) -> FabMapLocalizer:
         n = places.shape[0]
         if len(names) != n or frames.shape != (n,):
             raise ValueError(f"{n} places but {len(names)} names and {frames.shape} frame indices")
-        if positions.shape not in ((0, 3), (n, 3)) or not np.isfinite(positions).all():
+        if positions.shape not in ((0, 3), (n, 3)):
             raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
+        if positions.dtype.kind not in "iuf" or not np.isfinite(positions).all():
+            raise ValueError("place positions must be finite numbers")
         n_frames = int(arrays["n_training_frames"])
         if frames.dtype.kind not in "iu" or (n > 1 and not np.all(np.diff(frames) > 0)) or (n and frames.min() < 0):
             raise ValueError("place frame indices must be whole numbers >= 0, increasing")

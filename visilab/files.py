@@ -150,7 +150,7 @@ def building_folder(out):
     into place is the caller's last step inside the block.
     """
     parent, prefix = os.path.dirname(os.path.abspath(out)), temporary_prefix(os.path.basename(os.path.abspath(out)))
-    remove_stale_folders(parent, prefix + "partial-")
+    _remove_unlocked(os.path.join(glob.escape(parent), glob.escape(prefix + "partial-") + "*"), shutil.rmtree)
     try:
         folder = tempfile.mkdtemp(prefix=prefix + "partial-", dir=parent)
     except OSError as exc:
@@ -166,11 +166,6 @@ def building_folder(out):
         raise
     finally:
         os.close(descriptor)
-
-
-def remove_stale_folders(parent, prefix: str) -> list[str]:
-    """Remove the folders ``parent/PREFIX*`` that no live builder holds locked; return their paths."""
-    return _remove_unlocked(os.path.join(glob.escape(os.fspath(parent)), glob.escape(prefix) + "*"), shutil.rmtree)
 
 
 def _naming(shown: str, exc: OSError) -> OSError:

@@ -525,6 +525,8 @@ ROWS = [
         "--edges: must be in 1..200"),
     Row("synth-aisles-huge", ["dataset", "synth", "--out", "{tmp}/d", "--frames", "2", "--size", "32x24",
                               "--set", "library.aisles=1000000000"], 2, "aisles must be at most 12"),
+    Row("camera-1e308", [*RENDER, "--camera", "1e308,1,1", "--out", "{tmp}/o.png"], 2,
+        "--camera: coordinates must be within +-10000 m"),
     Row("gui-font-scale-huge", ["gui", "--font-scale", "1e308"], 2, "--font-scale: must be in 0.5..4"),
     Row("train-max-features-huge", ["train", "{map}", "--out", "{tmp}/m.npz", "--max-features", "2147483648"], 2,
         "--max-features: must be in 1..100000"),

@@ -17,14 +17,21 @@ def size(text: str) -> tuple[int, int]:
     return width, height
 
 
+# Metres from the room's centre: the room is 10 m across; at 1e308 the matrices overflow and
+# the frame is black, with only numpy's "invalid value" warning.
+MAX_COORDINATE = 1e4
+
+
 def vector3(text: str) -> tuple[float, float, float]:
-    """``X,Y,Z`` of three finite numbers."""
+    """``X,Y,Z`` of three finite numbers, each within ``MAX_COORDINATE``."""
     try:
         values = tuple(float(p) for p in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected three numbers like 1,2.5,-3, got {text!r}") from None
     if len(values) != 3 or not all(abs(v) < float("inf") for v in values):
         raise argparse.ArgumentTypeError(f"expected three finite numbers like 1,2.5,-3, got {text!r}")
+    if not all(abs(v) <= MAX_COORDINATE for v in values):
+        raise argparse.ArgumentTypeError(f"coordinates must be within +-{MAX_COORDINATE:g} m, got {text!r}")
     return values
 
 

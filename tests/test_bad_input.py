@@ -282,7 +282,7 @@ def _npy(array=None, header=None, data=b"") -> bytes:
     """An .npy member: ``array``'s bytes, or a ``header`` dict with ``data`` after it."""
     buffer = io.BytesIO()
     if array is not None:
-        np.lib.format.write_array(buffer, array, allow_pickle=False)
+        np.lib.format.write_array(buffer, array, allow_pickle=True)  # a pickle, to see it is never read
     else:
         np.lib.format.write_array_header_1_0(buffer, header)
         buffer.write(data)
@@ -495,7 +495,7 @@ ROWS = [
     Row("model-member-inflates", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "over the limit of 4,194,304", setup=_inflating_vocabulary),
     Row("model-unknown-member-ignored", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 0,
-        "", setup=_zipped_model(extra=b"not an array"), changes=("r.csv",)),
+        "", setup=_zipped_model(extra=_npy(np.array([{}], dtype=object))), changes=("r.csv",)),
     Row("model-huge-shape", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "places claims shape (1099511627776, 5)", setup=_zipped_model(places=_npy(header={
             "descr": "|u1", "fortran_order": False, "shape": (1 << 40, 5)}, data=b"\0" * 40))),

@@ -127,8 +127,8 @@ def load_model(path) -> FabMapLocalizer:
             raise ValueError(f"{n_frames} map frames for {n} places")
         if params["method"] == "fabmap" and n != n_frames:
             raise ValueError(f"a FAB-MAP model of {n} places from {n_frames} map frames: FAB-MAP keeps every frame")
-        if any(not _is_file_name(name) for name in names):
-            bad = next(name for name in names if not _is_file_name(name))
+        bad = next((name for name in names if not _is_file_name(name)), None)
+        if bad is not None:
             raise ValueError(f"place name {bad!r} is not a file name in the map folder")
         frame_names = [str(f) for f in arrays["frame_names"]] if "frame_names" in arrays else None
         if frame_names is not None and (len(frame_names) != n_frames or not set(names) <= set(frame_names)):
@@ -168,7 +168,7 @@ def load_model(path) -> FabMapLocalizer:
 
 def _is_file_name(name: str) -> bool:
     """A plain file name: place names are read as files of the map folder, never as paths."""
-    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and not name.startswith("~")
+    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0")
 
 
 # Each parameter's type: a file may not smuggle a float seed, a string word count or a NaN.

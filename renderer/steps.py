@@ -71,8 +71,8 @@ def step_images(step: PassStep) -> dict[str, np.ndarray]:
     return images
 
 
-def steps_files(folder, steps: list[PassStep]) -> tuple[dict, dict]:
-    """The ``{path: bytes}`` of every step's pictures and of the manifest in ``folder``, and the manifest."""
+def steps_files(folder, steps: list[PassStep]) -> dict:
+    """The ``{path: bytes}`` of every step's pictures and of the manifest, in ``folder``."""
     folder = Path(folder)
     manifest, files = {"passes": []}, {}
     for index, step in enumerate(steps, 1):
@@ -83,4 +83,4 @@ def steps_files(folder, steps: list[PassStep]) -> tuple[dict, dict]:
             files[folder / names[-1]] = encode_image(folder / names[-1], image)
         manifest["passes"].append({"name": step.state.name, "images": names})
     files[folder / MANIFEST] = (json.dumps(manifest, indent=2) + "\n").encode()
-    return files, manifest
+    return files

@@ -63,4 +63,4 @@ def render_with_passes(args, renderer, state, camera, options):
     from ...renderer.steps import render_steps, steps_files
 
     frame, steps = render_steps(renderer, state, camera, options)
-    return frame, steps_files(args.passes, steps)[0]
+    return frame, steps_files(args.passes, steps)

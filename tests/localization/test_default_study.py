@@ -86,5 +86,5 @@ def test_a_corrupt_study_file_is_refused_with_its_name(tiny_default):
     _, folder = study_module.ensure_default_study()
     (folder / study_module.RESULTS_FILE).write_bytes(b"not an archive")
     dataset = cache_module.default_dataset_path()
-    with pytest.raises(ValueError, match="results.npz: not a visilab study"):
+    with pytest.raises(ValueError, match="results.npz: not a readable visilab study"):
         study_module.load_study(folder, dataset)

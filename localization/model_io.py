@@ -128,8 +128,10 @@ def load_model(path) -> FabMapLocalizer:
         n = places.shape[0]
         if len(names) != n or frames.shape != (n,):
             raise ValueError(f"{n} places but {len(names)} names and {frames.shape} frame indices")
-        if positions.shape not in ((0, 3), (n, 3)) or not np.isfinite(positions).all():
+        if positions.shape not in ((0, 3), (n, 3)):
             raise ValueError(f"place positions have shape {positions.shape}, expected ({n}, 3) or (0, 3)")
+        if positions.dtype.kind not in "iuf" or not np.isfinite(positions).all():
+            raise ValueError("place positions must be finite numbers")
         n_frames = int(arrays["n_training_frames"])
         if frames.dtype.kind not in "iu" or (n > 1 and not np.all(np.diff(frames) > 0)) or (n and frames.min() < 0):
             raise ValueError("place frame indices must be whole numbers >= 0, increasing")
@@ -137,8 +139,8 @@ def load_model(path) -> FabMapLocalizer:
             raise ValueError(f"{n_frames} map frames for {n} places")
         if params["method"] == "fabmap" and n != n_frames:
             raise ValueError(f"a FAB-MAP model of {n} places from {n_frames} map frames: FAB-MAP keeps every frame")
-        if any(not _is_file_name(name) for name in names):
-            bad = next(name for name in names if not _is_file_name(name))
+        bad = next((name for name in names if not _is_file_name(name)), None)
+        if bad is not None:
             raise ValueError(f"place name {bad!r} is not a file name in the map folder")
         frame_names = [str(f) for f in arrays["frame_names"]] if "frame_names" in arrays else None
         if frame_names is not None and (len(frame_names) != n_frames or not set(names) <= set(frame_names)):
@@ -188,7 +190,7 @@ def load_model(path) -> FabMapLocalizer:
 
 def _is_file_name(name: str) -> bool:
     """A plain file name: place names are read as files of the map folder, never as paths."""
-    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0") and not name.startswith("~")
+    return name not in ("", ".", "..") and not any(c in name for c in "/\\\0")
 
 
 # Each parameter's type: a file may not smuggle a float seed, a string word count or a NaN.

@@ -282,7 +282,7 @@ def _npy(array=None, header=None, data=b"") -> bytes:
     """An .npy member: ``array``'s bytes, or a ``header`` dict with ``data`` after it."""
     buffer = io.BytesIO()
     if array is not None:
-        np.lib.format.write_array(buffer, array, allow_pickle=False)
+        np.lib.format.write_array(buffer, array, allow_pickle=True)  # a pickle, to see it is never read
     else:
         np.lib.format.write_array_header_1_0(buffer, header)
         buffer.write(data)
@@ -539,7 +539,7 @@ ROWS = [
     Row("model-member-inflates", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "over the limit of 4,194,304", setup=_inflating_vocabulary),
     Row("model-unknown-member-ignored", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 0,
-        "", setup=_zipped_model(extra=b"not an array"), changes=("r.csv",)),
+        "", setup=_zipped_model(extra=_npy(np.array([{}], dtype=object))), changes=("r.csv",)),
     Row("model-huge-shape", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "places claims shape (1099511627776, 5)", setup=_zipped_model(places=_npy(header={
             "descr": "|u1", "fortran_order": False, "shape": (1 << 40, 5)}, data=b"\0" * 40))),
@@ -551,6 +551,8 @@ ROWS = [
         "place frame indices must be whole numbers >= 0", setup=_model_with(place_frames=np.arange(8) - 3)),
     Row("model-fraction-seed", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "parameter seed = 0.5 is not a whole number", setup=_model_with(params={"seed": 0.5})),
+    Row("model-max-features-huge", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
+        "max_features must be in 1..100000", setup=_model_with(params={"max_features": 2**40})),
     Row("model-method-mismatch", ["localize", "{tmp}/m.npz", "{map}", "--out", "{tmp}/r.csv", "--no-progress"], 2,
         "a FAB-MAP* model with theta_GIST None", setup=_model_with(params={"method": "fabmap-star"})),
     Row("cache-frames-header-corrupt", ["train", "{tmp}/map", "--out", "{tmp}/m.npz", *QUERY], 0,
@@ -567,6 +569,8 @@ ROWS = [
         "--edges: must be in 1..200"),
     Row("synth-aisles-huge", ["dataset", "synth", "--out", "{tmp}/d", "--frames", "2", "--size", "32x24",
                               "--set", "library.aisles=1000000000"], 2, "aisles must be at most 12"),
+    Row("camera-1e308", [*RENDER, "--camera", "1e308,1,1", "--out", "{tmp}/o.png"], 2,
+        "--camera: coordinates must be within +-10000 m"),
     Row("gui-font-scale-huge", ["gui", "--font-scale", "1e308"], 2, "--font-scale: must be in 0.5..4"),
     Row("train-max-features-huge", ["train", "{map}", "--out", "{tmp}/m.npz", "--max-features", "2147483648"], 2,
         "--max-features: must be in 1..100000"),

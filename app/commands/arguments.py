@@ -17,14 +17,21 @@ def size(text: str) -> tuple[int, int]:
     return width, height
 
 
+# Metres from the room's centre: the room is 10 m across; at 1e308 the matrices overflow and
+# the frame is black, with only numpy's "invalid value" warning.
+MAX_COORDINATE = 1e4
+
+
 def vector3(text: str) -> tuple[float, float, float]:
-    """``X,Y,Z`` of three finite numbers."""
+    """``X,Y,Z`` of three finite numbers, each within ``MAX_COORDINATE``."""
     try:
         values = tuple(float(p) for p in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected three numbers like 1,2.5,-3, got {text!r}") from None
     if len(values) != 3 or not all(abs(v) < float("inf") for v in values):
         raise argparse.ArgumentTypeError(f"expected three finite numbers like 1,2.5,-3, got {text!r}")
+    if not all(abs(v) <= MAX_COORDINATE for v in values):
+        raise argparse.ArgumentTypeError(f"coordinates must be within +-{MAX_COORDINATE:g} m, got {text!r}")
     return values
 
 
@@ -75,20 +82,22 @@ def nonnegative_float(text: str) -> float:
 
 def bounded_int(low: int, high: int):
     """A whole number in ``low..high``; the message names the limits."""
-    def parse(text: str) -> int:
-        value = whole_number(text)
-        if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"must be in {low}..{high}, got {value}")
-        return value
-    return parse
+    return _bounded(whole_number, low, high)
 
 
 def bounded_float(low: float, high: float):
-    """A number in ``low..high``; the message names the limits."""
-    def parse(text: str) -> float:
-        value = finite_float(text)
+    """A finite number in ``low..high``; the message names the limits."""
+    return _bounded(finite_float, low, high)
+
+
+def _bounded(read, low, high):
+    def shown(value) -> str:
+        return f"{value:g}" if isinstance(value, float) else str(value)
+
+    def parse(text: str):
+        value = read(text)
         if not low <= value <= high:
-            raise argparse.ArgumentTypeError(f"must be in {low:g}..{high:g}, got {value:g}")
+            raise argparse.ArgumentTypeError(f"must be in {shown(low)}..{shown(high)}, got {shown(value)}")
         return value
     return parse
 

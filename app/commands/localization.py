@@ -12,10 +12,10 @@ import warnings
 
 from ...localization import choices
 from ...localization.choices import CalibrationMode, FeatureKind, GistReference, LikelihoodPath, Method, NewPlace, Posterior
+from ...localization.limits import MAX_FEATURES, MAX_SIDE
 from .arguments import bounded_int, check_outputs, finite_float, positive_int, seed, writable_file
 
 DEFAULT_TOLERANCE = choices.DEFAULT_TOLERANCE
-MAX_FEATURES = 100_000  # keypoints an image: OpenCV takes an int32, and no image has more worth keeping
 
 
 def _gist_threshold(text: str):
@@ -78,8 +78,8 @@ def register(subparsers) -> None:
                        help="local features (default sift)")
     train.add_argument("--max-features", type=bounded_int(1, MAX_FEATURES), default=600, metavar="N",
                        help=f"keypoints per image at most, the strongest (1..{MAX_FEATURES}, default 600)")
-    train.add_argument("--max-side", type=bounded_int(1, 16384), default=640, metavar="PX",
-                       help="shrink images to this longer side before feature detection (1..16384, default 640)")
+    train.add_argument("--max-side", type=bounded_int(1, MAX_SIDE), default=640, metavar="PX",
+                       help=f"shrink images to this longer side before feature detection (1..{MAX_SIDE}, default 640)")
     train.add_argument("--new-place", choices=tuple(NewPlace), default=choices.DEFAULT_NEW_PLACE,
                        help="how p(Z | new place) is estimated (default mean-field)")
     train.add_argument("--calibration", choices=tuple(CalibrationMode), default=choices.DEFAULT_CALIBRATION,

@@ -12,7 +12,7 @@ from importlib.metadata import version
 
 import dearpygui.dearpygui as dpg
 
-from .. import assets
+from ..assets import path as asset_path
 
 # Dear PyGui 2 (Dear ImGui 1.92) makes the glyphs of any range on demand; 1.x builds only the ranges named.
 NAMED_RANGES = int(version("dearpygui").split(".")[0]) < 2
@@ -36,7 +36,7 @@ def pixel_size(font_scale: float) -> int:
 
 
 def font_path(face: str) -> str:
-    return str(assets.path(face))
+    return str(asset_path(face))
 
 
 def load_fonts(font_scale: float = 1.0) -> Fonts:

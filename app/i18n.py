@@ -14,7 +14,7 @@ from functools import cache
 
 import polib
 
-from .. import assets
+from ..assets import path as asset_path
 
 LANGUAGES = {"en": "English", "vi": "Tiếng Việt"}  # code -> its name in itself, for the switch
 DOMAIN = "visilab"
@@ -62,7 +62,7 @@ def set_language(code: str) -> None:
 
 
 def catalog_path(code: str):
-    return assets.path(f"locale/{code}/LC_MESSAGES/{DOMAIN}.po")
+    return asset_path(f"locale/{code}/LC_MESSAGES/{DOMAIN}.po")
 
 
 @cache

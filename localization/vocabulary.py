@@ -118,10 +118,10 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
         batch_size=4096, init_size=min(len(x), 2 * n_words + 1024), random_state=int(rng.integers(2**31 - 1)),
         max_no_improvement=5, reassignment_ratio=0.01, compute_labels=False,
     )
-    # One OpenMP thread: on a shared 2-core machine its threads spin waiting for each other
-    # (the built-in library's 100,000 descriptors, 3,000 words: 126 CPU s on two threads,
-    # 17 on one, the same centres). The limit is the calling thread's own.
-    with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="openmp"):
+    # BLAS and OpenMP on one thread: on a shared 2-core machine their threads spin waiting for
+    # each other (the built-in library's 100,000 descriptors, 3,000 words: 126 CPU s on two
+    # threads, 123 with OpenMP alone on one, 17 with both on one; the same centres).
+    with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter("ignore")  # e.g. convergence chatter; the result is checked below
         kmeans.fit(x)
     return Vocabulary(kmeans.cluster_centers_)

@@ -137,6 +137,7 @@ class StudyApp:
         self._resize_pending = False
         self._layout_key = None
         self.frames_drawn = 0
+        self.settled_at = self.frames_before_settled = None  # when the localisation lab's data came in, frames drawn by then
         self._build()
 
     def _panel_size(self, size) -> tuple[int, int]:
@@ -302,6 +303,7 @@ class StudyApp:
                 time.sleep(WAITING_FRAME_S)  # leave a core to the training (a screenshot waits for it)
             if settled and not counted:
                 fps_started = time.perf_counter()  # the frame rate of the settled window, not of the wait
+                self.settled_at, self.frames_before_settled = time.time(), self.frames_drawn
             counted += settled
             if frames is not None and counted >= frames:
                 break
@@ -316,6 +318,7 @@ class StudyApp:
         capture_window(path)
         # first_frame_at is wall-clock time, for a launcher timing the whole start-up
         state = {"first_frame_s": self.first_frame_s, "first_frame_at": self.first_frame_at, "fps": self.fps,
+                 "settled_at": self.settled_at, "frames_before_settled": self.frames_before_settled,
                  "labs": self.state(), "error": None if ERRORS.latest() is None else ERRORS.latest().message}
         write_bytes(Path(path).with_suffix(".json"), json.dumps(state, indent=2).encode())
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 
 from . import arguments
+from .bench_first_start import FIRST_START_TARGET_S, time_first_start
 from .bench_localize import register_bench as register_localize_bench
 from .bench_scale import register_bench as register_scale_bench
 
@@ -19,7 +20,8 @@ def register(commands) -> None:
     render.add_argument("--size", type=arguments.size, default=(800, 600), metavar="WxH")
     render.set_defaults(run=run_render)
     gui = benches.add_parser("gui", help="frames per second of the whole study app (both labs live: the tori turning, "
-                                         "the query run playing), and time to its first frame")
+                                         "the query run playing), time to its first frame, and its first start "
+                                         "with an empty cache")
     gui.add_argument("--json", type=arguments.writable_file, metavar="PATH", help="also write the results as JSON")
     gui.add_argument("--frames", type=arguments.positive_int, default=150, help="frames to run")
     gui.add_argument("--size", type=arguments.size, default=(1280, 800), metavar="WxH")
@@ -69,6 +71,13 @@ def run_gui(args) -> int:
         xvfb_display(screen="2000x1200x24")
     results = {"frames": args.frames, "scenarios": [], "targets": {}}
     with display as name:
+        first = time_first_start(name, tuple(args.size))
+        results["first_start"] = first
+        results["targets"]["first start, empty cache"] = _target(first["first_start_s"], FIRST_START_TARGET_S, at_least=False)
+        print(f"first start with an empty cache at {args.size[0]}x{args.size[1]} (the built-in library rendered, both "
+              f"methods trained): {first['first_start_s']:.1f} s (target <= {FIRST_START_TARGET_S:g}), "
+              f"{first['cpu_s']:.1f} CPU s, peak memory {first['peak_memory_gb']:.2f} GB, "
+              f"{first['fps_while_loading']:.1f} frames/s meanwhile", flush=True)
         for title, size, extra in GUI_SCENARIOS:
             size = size or tuple(args.size)
             measured = _time_gui(name, size, args.frames, extra)

@@ -31,8 +31,10 @@ def time_first_start(display: str, size) -> dict:
             last = stderr.strip().splitlines()[-1] if stderr.strip() else process.returncode
             raise OSError(f"the app failed on its first start: {last}")
         state = json.loads(shot.with_suffix(".json").read_text())
-    if not state["labs"]["localize"]["ready"]:
-        raise OSError(f"the localisation lab was not ready at the end of its first start: {state['labs']['localize']['error']}")
+    localize = state["labs"]["localize"]
+    if not localize["ready"]:
+        why = localize["error"] or f"still loading {state['settled_at'] - launched:.0f} s after launch, when the app stopped waiting"
+        raise OSError(f"the localisation lab was not ready on the first start: {why}")
     loading = state["settled_at"] - state["first_frame_at"]
     return {"first_start_s": state["settled_at"] - launched, "cpu_s": usage.ru_utime + usage.ru_stime,
             "peak_memory_gb": usage.ru_maxrss * 1024 / 1e9,  # Linux reports kilobytes

@@ -135,9 +135,9 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         return MethodResults(localizer, np.array(posteriors, np.float64))
 
     progress(stage, 0, total)
-    # The methods side by side, each on one core: their k-means (on one thread, see
-    # learn_vocabulary), tree and calibration are single-threaded stretches, so one after
-    # the other would leave the second core idle.
+    # The methods side by side, each on one core: their k-means, tree and calibration are
+    # single-threaded stretches (visilab.localization.threads), so one after the other
+    # would leave the second core idle.
     with ThreadPoolExecutor(max_workers=len(localizers)) as pool:
         trained = {method: pool.submit(train, localizer) for method, localizer in localizers.items()}
         results |= {method: future.result() for method, future in trained.items()}

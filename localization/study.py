@@ -10,11 +10,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-import threading
 import warnings
 import zipfile
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -117,30 +115,16 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
         query_frames = _extract(queries.paths, extractor, False, "query features", progress)
     results = dict(previous.methods) if previous is not None else {}
-    labels = " and ".join(pipeline.METHOD_LABELS[m] for m in localizers)
-    stage = f"training {labels}: vocabulary, Chow-Liu tree, places, queries"
-    localised = [0]
-    total = len(query_frames.names) * len(localizers)
-    lock = threading.Lock()
-
-    def train(localizer: FabMapLocalizer) -> MethodResults:
+    for method, localizer in localizers.items():
+        label = pipeline.METHOD_LABELS[method]
+        progress(f"training {label}: vocabulary, Chow-Liu tree, places", 0, 1)
         localizer.fit(map_traversal, frames=map_frames)
         posteriors = []
         for start in range(0, len(query_frames.names), CHUNK):
+            progress(f"{label}: localising the queries", start, len(query_frames.names))
             answers, _ = localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))
             posteriors.extend(r.posterior for r in answers)
-            with lock:
-                localised[0] += len(answers)
-                progress(stage, localised[0], total)
-        return MethodResults(localizer, np.array(posteriors, np.float64))
-
-    progress(stage, 0, total)
-    # The methods side by side, each on one core: their k-means, tree and calibration are
-    # single-threaded stretches (visilab.localization.threads), so one after the other
-    # would leave the second core idle.
-    with ThreadPoolExecutor(max_workers=len(localizers)) as pool:
-        trained = {method: pool.submit(train, localizer) for method, localizer in localizers.items()}
-        results |= {method: future.result() for method, future in trained.items()}
+        results[method] = MethodResults(localizer, np.array(posteriors, np.float64))
     progress("done", 1, 1)
     return Study(map_traversal, queries, map_frames.gist, {m: results[m] for m in METHODS}, (map_frames, query_frames))
 

@@ -26,7 +26,7 @@ def test_default_study_is_built_once_then_loaded(tiny_default, monkeypatch):
     stages = []
     study, folder = study_module.ensure_default_study(lambda stage, done, total: stages.append(stage))
     assert {"rendering the built-in library", "map features and GIST"} <= set(stages)
-    assert any(stage.startswith("training FAB-MAP and FAB-MAP*") for stage in stages)
+    assert any(stage.startswith("training FAB-MAP*") for stage in stages)
     assert (folder / "fabmap.npz").exists() and (folder / "fabmap-star.npz").exists()
     monkeypatch.setattr(study_module, "build_study", lambda *a, **k: pytest.fail("rebuilt a complete cache"))
     again, _ = study_module.ensure_default_study()

@@ -50,10 +50,3 @@ def test_a_new_theta_gist_retrains_fabmap_star_alone(folder):
     assert any("FAB-MAP*" in s for s in stages) and not any(s.startswith("training FAB-MAP:") for s in stages)
     kept_before = len(first.methods["fabmap-star"].localizer.place_names_)
     assert len(second.methods["fabmap-star"].localizer.place_names_) < kept_before
-
-
-def test_methods_trained_side_by_side_answer_as_each_trained_alone(folder):
-    both = build_study(folder)
-    for method in both.methods:
-        alone = build_study(folder, methods=(method,), previous=both)  # the same frames, this method alone
-        np.testing.assert_array_equal(both.methods[method].posteriors, alone.methods[method].posteriors)

@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import threading
 import warnings
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -128,31 +126,16 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
         query_frames = _extract(queries.paths, extractor, False, "query features", progress)
     results = dict(previous.methods) if previous is not None else {}
-    labels = " and ".join(pipeline.METHOD_LABELS[m] for m in localizers)
-    stage = f"training {labels}: vocabulary, Chow-Liu tree, places, queries"
-    localised = [0]
-    total = len(query_frames.names) * len(localizers)
-    lock = threading.Lock()
-
-    def train(localizer: FabMapLocalizer) -> MethodResults:
+    for method, localizer in localizers.items():
+        label = pipeline.METHOD_LABELS[method]
+        progress(f"training {label}: vocabulary, Chow-Liu tree, places", 0, 1)
         localizer.fit(map_traversal, frames=map_frames)
         answers = []
         for start in range(0, len(query_frames.names), CHUNK):
-            batch, _ = localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))
-            answers += batch
-            with lock:
-                localised[0] += len(batch)
-                progress(stage, localised[0], total)
-        return MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
-                             np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
-
-    progress(stage, 0, total)
-    # The methods side by side, each on one core: their k-means (on one thread, see
-    # learn_vocabulary), tree and calibration are single-threaded stretches, so one after
-    # the other would leave the second core idle.
-    with ThreadPoolExecutor(max_workers=len(localizers)) as pool:
-        trained = {method: pool.submit(train, localizer) for method, localizer in localizers.items()}
-        results |= {method: future.result() for method, future in trained.items()}
+            progress(f"{label}: localising the queries", start, len(query_frames.names))
+            answers += localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))[0]
+        results[method] = MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
+                                        np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
     progress("done", 1, 1)
     return Study(map_traversal, queries, map_frames.gist, {m: results[m] for m in METHODS}, (map_frames, query_frames))
 

@@ -162,7 +162,8 @@ def load_study(folder, dataset) -> Study:
     folder, path = Path(folder), Path(folder) / RESULTS_FILE
     map_traversal, queries = dataset_traversals(dataset)
     try:
-        fields = read_npz(path, ("version", "map_gist", "queries"), [f"posteriors_{m}" for m in METHODS],
+        fields = read_npz(path, ("version", "map_gist", "queries"),
+                          [f"{kind}_{m}" for m in METHODS for kind in ("posteriors", "calibrated", "here")],
                           what="visilab study")
     except OSError as exc:  # missing: the entry is rebuilt as for a corrupt one
         raise ValueError(str(exc)) from None

@@ -58,7 +58,8 @@ def _entries(item, lab, fonts) -> list[dict]:
     label = config.get("label") or ""
     value = dpg.get_value(item) if kind not in ("button", "image", "tab", "tree node", "header") else None
     base = {"label": label.split("##")[0], "kind": kind, "value": _plain(value), "rect": [x, y, w, h], "lab": lab,
-            "visible": shown, "enabled": bool(config.get("enabled", True))}
+            "visible": shown, "enabled": bool(config.get("enabled", True)),
+            "shown": bool(config.get("show", True))}
     if kind in ("slider", "combo", "input") and config.get("width", 0) > 0:
         base["frame"] = [x, y, int(config["width"]), h]  # the control itself, left of its label
         if kind == "slider":

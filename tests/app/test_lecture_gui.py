@@ -78,8 +78,8 @@ def lesson_path(description: dict, tab: str | None) -> list[dict]:
     path = []
     for widget in description["widgets"]:
         within = widget["within"]
-        if widget["kind"] in ("combo item", "image") or "more" in within:
-            continue
+        if widget["kind"] in ("combo item", "image") or "more" in within or not widget.get("shown", True):
+            continue  # a combo's list, the pictures, the settings off the path, a hidden button (dismiss)
         if widget["lab"] == "localize" and within and within[0] != tab:
             continue
         if widget["lab"] == "render" and within and within[0] != "controls":

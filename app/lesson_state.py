@@ -9,16 +9,16 @@ from __future__ import annotations
 from .lessons import Lesson
 from .localize_lab import LocalizeLab
 from .render_lab import RenderLab
-from .settings import RENDER_SETTINGS, State, defaults, read_state
+from .settings import RENDER_SETTINGS, State, defaults, read_state, setting
 
 
 def apply_render(lab: RenderLab, state: State, fly_seconds: float = 0.0) -> None:
     """Put the rendering lab in ``state``; ``fly_seconds`` > 0 moves the camera there smoothly."""
-    for setting in RENDER_SETTINGS:
-        if setting.key == "camera" and fly_seconds > 0:
+    for item in RENDER_SETTINGS:
+        if item.key == "camera" and fly_seconds > 0:
             lab.fly_to(state.camera, fly_seconds)
         else:
-            setting.set(lab, state[setting.key])
+            item.set(lab, state[item.key])
 
 
 def render_state(lab: RenderLab) -> State:
@@ -27,7 +27,8 @@ def render_state(lab: RenderLab) -> State:
 
 def apply_localize(lab: LocalizeLab, state: State) -> None:
     """Load the lesson's dataset (if another) and choose its method, thresholds and query once it is in."""
-    lab.method, lab.theta_fabmap, lab.tab = state.method, state.theta_fabmap, state.tab
+    for key in ("method", "theta_fabmap", "tab", "evaluation_tab"):  # the rest waits for the study (apply_pending_view)
+        setting("localize", key).set(lab, state[key])
     lab.pending_view = state
     wanted = None if state.dataset is None else str(state.dataset)
     loaded = None if lab.source is None else str(lab.source)

@@ -13,7 +13,7 @@ from real_app import App
 from visilab.app.lessons import Lesson, load_lecture, load_lesson, save_lesson, shipped_lecture_names
 from visilab.app.settings import SETTINGS, defaults, json_value
 
-RENDER_PATH_KINDS = ("button", "checkbox", "radio", "radio choice", "slider", "combo")
+TAB_LABELS = {"step": "step through", "evaluation": "evaluation"}  # the localisation tabs, as shown in English
 
 
 @pytest.fixture(scope="module")
@@ -80,12 +80,23 @@ def lesson_path(description: dict, tab: str | None) -> list[dict]:
         within = widget["within"]
         if widget["kind"] in ("combo item", "image") or "more" in within or not widget.get("shown", True):
             continue  # a combo's list, the pictures, the settings off the path, a hidden button (dismiss)
-        if widget["lab"] == "localize" and within and within[0] != tab:
-            continue
+        inner = description["labs"].get("localize", {}).get("evaluation_tab")
+        if widget["lab"] == "localize" and within and (within[0] != TAB_LABELS[tab] or within[1:2] not in ([], [inner])):
+            continue  # in a tab not shown (the evaluation tab's own tabs: table or reliability)
         if widget["lab"] == "render" and within and within[0] != "controls":
             continue
         path.append(widget)
     return path
+
+
+def off_screen(description: dict, tab: str) -> list[str]:
+    """The lesson-path controls that are not wholly inside the window."""
+    window, found = description["window"], []
+    for widget in lesson_path(description, tab):
+        x, y, w, h = widget["rect"]
+        if not (widget["visible"] and x >= 0 and y >= 0 and x + w <= window["width"] and y + h <= window["height"]):
+            found.append(f"{widget['kind']} {widget['label']!r} of {widget['lab']}: {widget['rect']}")
+    return found
 
 
 @pytest.mark.parametrize("size, labs, scale", [
@@ -100,16 +111,14 @@ def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lectur
         for tab in ("step", "evaluation"):
             if tab == "evaluation" and labs != "render":
                 app.key("e")
-            description = app.wait_for(lambda d, t=tab: ready(d) and d["labs"].get("localize", {"tab": t})["tab"] == t,
-                                       f"the {tab} tab", timeout=600)
-            window = description["window"]
-            path = lesson_path(description, tab)
-            assert len(path) >= (10 if labs else 25)
-            for widget in path:
-                x, y, w, h = widget["rect"]
-                inside = x >= 0 and y >= 0 and x + w <= window["width"] and y + h <= window["height"]
-                assert widget["visible"] and inside, f"{widget['kind']} {widget['label']!r} of {widget['lab']} is off " \
-                                                     f"screen at {size}, font scale {scale}: {widget['rect']}"
+            app.wait_for(lambda d, t=tab: ready(d) and d["labs"].get("localize", {"tab": t})["tab"] == t,
+                         f"the {tab} tab", timeout=600)
+            try:  # the tab's widgets are laid out a frame or two after it is shown
+                description = app.wait_for(lambda d, t=tab: not off_screen(d, t), "every control on screen", timeout=30)
+            except AssertionError:
+                description = app.read()
+            assert len(lesson_path(description, tab)) >= (10 if labs else 25)
+            assert off_screen(description, tab) == [], f"off screen at {size}, font scale {scale}"
     finally:
         app.close()
 

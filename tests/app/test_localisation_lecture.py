@@ -76,12 +76,13 @@ def test_at_the_robots_stop_fabmap_splits_p_and_fabmap_star_does_not(lab):
     assert star.verdict == "TP" and star.probability > fabmap.probability
 
 
-def test_the_papers_table_2_shape_on_the_papers_posterior(lab):
+def test_the_papers_table_2_shape_on_the_papers_posterior_from_theta_0_6(lab):
     at_step(lab, "the-papers-table-2")
-    better = 0
-    for _, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
-        better += star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9
-    assert better >= 7, lab.table()
+    for theta, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
+        if theta >= 0.6 - 1e-9:  # FAB-MAP* finds more at equal or better precision
+            assert star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9, lab.table()
+        else:  # below, the two are close
+            assert abs(star_recall - fabmap_recall) <= 0.06 and abs(star_precision - fabmap_precision) <= 0.03, lab.table()
 
 
 def test_p_here_is_not_split_by_the_stops_copies(lab):

@@ -22,10 +22,14 @@ LECTURE_KEYS = (
 )
 # Actions that are not settings.
 ACTION_KEYS = (("N", N_("step one frame")), ("P", N_("save picture")), ("R", N_("record / stop")))
-SPECIAL = {"PageDown": "mvKey_Next", "PageUp": "mvKey_Prior", "Right": "mvKey_Right", "Left": "mvKey_Left",
+SPECIAL = {"Right": "mvKey_Right", "Left": "mvKey_Left",
            "Home": "mvKey_Home", "End": "mvKey_End", "Up": "mvKey_Up", "Down": "mvKey_Down", "Space": "mvKey_Spacebar",
-           "F1": "mvKey_F1", ".": "mvKey_Period", ",": "mvKey_Comma", ";": "mvKey_Colon", "[": "mvKey_Open_Brace",
-           "]": "mvKey_Close_Brace", "+": "mvKey_Plus", "-": "mvKey_Minus", "/": "mvKey_Slash"}
+           "F1": "mvKey_F1", ".": "mvKey_Period", ",": "mvKey_Comma", "[": "mvKey_Open_Brace",
+           "]": "mvKey_Close_Brace", "-": "mvKey_Minus", "/": "mvKey_Slash"}
+# Dear PyGui 2.3's mvKey_Next, mvKey_Prior, mvKey_Colon and mvKey_Plus hold GLFW's codes (267, 266,
+# 59, 61), but its key handlers report Dear ImGui's: these are ImGuiKey_PageDown, PageUp, Semicolon
+# and Equal (the + key), as the real-key test presses them.
+IMGUI_KEYS = {518: "PageDown", 517: "PageUp", 601: ";", 602: "+"}
 ALIASES = {"mvKey_Add": "+", "mvKey_Subtract": "-"}  # the keypad's
 
 
@@ -33,7 +37,7 @@ def _codes() -> dict[int, str]:
     codes = {getattr(dpg, f"mvKey_{c}"): c for c in "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"}
     codes |= {getattr(dpg, constant): name for name, constant in SPECIAL.items()}
     codes |= {getattr(dpg, constant): name for constant, name in ALIASES.items()}
-    return codes
+    return codes | IMGUI_KEYS
 
 
 CODES = _codes()

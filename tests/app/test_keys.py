@@ -20,7 +20,7 @@ def test_no_key_has_two_meanings_and_each_is_one_dear_pygui_reports():
     keys = every_key()
     assert [key for key, count in Counter(keys).items() if count > 1] == []
     assert set(keys) - {"?"} <= set(CODES.values())
-    assert key_name(dpg.mvKey_Next) == "PageDown" and key_name(dpg.mvKey_Prior) == "PageUp"
+    assert key_name(518) == "PageDown" and key_name(517) == "PageUp"  # Dear ImGui's codes, which the handler reports
     assert key_name(dpg.mvKey_Slash, shift=True) == "?" and key_name(dpg.mvKey_Period) == "."
 
 

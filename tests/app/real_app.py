@@ -122,7 +122,7 @@ def changed(before: np.ndarray, after: np.ndarray) -> bool:
     return np.mean(np.abs(before - after).max(axis=2) > 30) > 0.001
 
 
-def _eventually(condition, timeout: float = 20.0) -> bool:
+def eventually(condition, timeout: float = 20.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if condition():

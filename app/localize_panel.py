@@ -25,7 +25,7 @@ from .localize_lab import MAX_PLAY_RATE, VERDICTS, LocalizeLab, stage_text
 from .shared_texture import SharedTexture
 from .widgets import help_text, on, rgba_float, with_help
 
-POSTERIOR_LABELS = {Posterior.PAPER: N_("the paper's p"), Posterior.CALIBRATED: N_("calibrated"), Posterior.HERE: "p(here)"}
+POSTERIOR_LABELS = {Posterior.PAPER: N_("the paper's p"), Posterior.CALIBRATED: N_("calibrated"), Posterior.HERE: N_("p(here)")}
 TEXTURE_WIDTH = 320  # the images' textures; shown at whatever size the panel has room for
 # The match plot's series, by their msgids: (marker, size, fill, outline)
 MATCH_STYLES = {

@@ -21,7 +21,7 @@ def change(setting: Setting, lab, value) -> None:
 
 def _shown(setting: Setting) -> dict:
     """Each choice's label in the language shown."""
-    return {value: tr(label) for value, label in setting.labels.items()}
+    return {value: tr(label) if setting.words else label for value, label in setting.labels.items()}
 
 
 def shown_value(setting: Setting, value):

@@ -70,6 +70,7 @@ class Setting:
     to_widget, from_widget : the control's value from the setting's, and back (given the current value)
     applies : whether the lab's other settings let it change anything (greyed out if not)
     keys : the keyboard keys that change it, with what each does (named in its hover help)
+    words : whether the choices' labels are words (translated) or numbers and names (shown as they are)
     """
 
     key: str
@@ -86,6 +87,7 @@ class Setting:
     to_widget: Callable[[object], object] | None = None
     from_widget: Callable[[object, object], object] | None = None
     applies: Callable[[object], bool] = lambda lab: True
+    words: bool = True  # the choices' labels are words to translate (not numbers or file names)
     keys: tuple[tuple[str, str], ...] = ()
 
     def widget_value(self, value):
@@ -311,14 +313,14 @@ RENDER_SETTINGS: tuple[Setting, ...] = (
             keys=tuple((OVERLAY_KEYS[o], OVERLAY_ON_OFF[o], _toggle(o)) for o in Overlay)),
     Setting("shadowmap_size", N_("texels"), "map_size", "combo", _OPTIONS.shadowmap_size,
             lambda v: whole(cube_faces.MIN_SIZE, cube_faces.MAX_SIZE)(v), **_attribute("shadowmap_size", int),
-            choices=SHADOWMAP_SIZES, labels={s: str(s) for s in SHADOWMAP_SIZES}, applies=_shadow_map),
+            choices=SHADOWMAP_SIZES, labels={s: str(s) for s in SHADOWMAP_SIZES}, applies=_shadow_map, words=False),
     Setting("bias", N_("bias"), "bias", "slider", _OPTIONS.bias, number(0.0, 1.0), **_attribute("bias", float), limits=(0.0, 0.2),
             applies=_shadow_map, keys=(("[", N_("bias down"), lambda v: max(0.0, round(v - 0.005, 4))),
                                        ("]", N_("bias up"), lambda v: min(1.0, round(v + 0.005, 4))))),
     Setting("slope_bias", N_("slope"), "slope_bias", "slider", _OPTIONS.slope_bias, number(0.0, 10.0), **_attribute("slope_bias", float),
             limits=(0.0, 4.0), applies=_shadow_map),
     Setting("pcf", N_("PCF"), "pcf", "combo", _OPTIONS.pcf, one_of(PCF_KERNELS), **_attribute("pcf", int), choices=PCF_KERNELS,
-            labels={k: str(k) for k in PCF_KERNELS}, applies=_shadow_map),
+            labels={k: str(k) for k in PCF_KERNELS}, applies=_shadow_map, words=False),
     Setting("map_room", N_("the room in the map"), "map_room", "checkbox", _OPTIONS.map_room, flag, **_attribute("map_room"),
             applies=_shadow_map),
     Setting("pass_view", N_("stop after pass"), "pass_view", "checkbox", False, flag, **_attribute("pass_view"),
@@ -342,7 +344,7 @@ RENDER_SETTINGS: tuple[Setting, ...] = (
             limits=(3, 96), keys=(("+", N_("finer tori"), lambda v: min(96, v + 4)), ("-", N_("coarser tori"), lambda v: max(4, v - 4)))),
     Setting("mesh", N_("mesh"), "mesh", "combo", "tori", mesh, **_method("mesh", str), choices=MESH_NAMES,
             labels={m: m for m in MESH_NAMES}, to_widget=lambda v: v if v in MESH_NAMES else Path(v).name,
-            from_widget=lambda label, current: current if label == Path(current).name else label),
+            from_widget=lambda label, current: current if label == Path(current).name else label, words=False),
     Setting("camera", N_("Camera"), "camera", "presets", {"preset": "overview"}, camera,
             get=_render_camera, set=lambda lab, v: lab.set_camera(v), choices=PRESETS,
             labels={"overview": N_("overview"), "inside": N_("eye inside")},

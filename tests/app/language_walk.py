@@ -41,8 +41,11 @@ def window_texts(app) -> list[str]:
 
 def switch_language(app, code: str) -> None:
     """Choose ``code``'s language in the banner's list, as a user does."""
-    (choice,) = [item for item in dpg.get_item_children(app.banner, 1)
-                 if dpg.get_item_info(item)["type"].endswith("mvCombo")]
+    def under(item):
+        for child in dpg.get_item_children(item, 1) or []:
+            yield child
+            yield from under(child)
+    (choice,) = [item for item in under(app.banner) if dpg.get_item_info(item)["type"].endswith("mvCombo")]
     fire(choice, i18n.LANGUAGES[code])
     frames(app)
 

@@ -34,15 +34,18 @@ class Orbit:
     distance: float
     yaw: float  # radians about +y
     pitch: float  # radians above the horizon
+    exact: Camera | None = None  # the camera it was made from, shown until a drag or the wheel moves it
 
     @classmethod
     def from_camera(cls, camera: Camera) -> Orbit:
         offset = np.asarray(camera.eye, float) - np.asarray(camera.target, float)
         distance = float(np.linalg.norm(offset))
         return cls(np.asarray(camera.target, float), distance, float(np.arctan2(offset[0], offset[2])),
-                   float(np.arcsin(np.clip(offset[1] / distance, -1, 1))))
+                   float(np.arcsin(np.clip(offset[1] / distance, -1, 1))), camera)
 
     def camera(self) -> Camera:
+        if self.exact is not None:  # a lesson's camera to the last digit, not through the angles' rounding
+            return self.exact
         direction = np.array([np.cos(self.pitch) * np.sin(self.yaw), np.sin(self.pitch),
                               np.cos(self.pitch) * np.cos(self.yaw)])
         return Camera(eye=tuple(self.target + self.distance * direction), target=tuple(self.target))
@@ -175,11 +178,13 @@ class RenderLab:
     def drag(self, dx_pixels: float, dy_pixels: float) -> None:
         """Orbit the camera: a full drag across the image turns it half a circle."""
         orbit = self._free_orbit()
+        orbit.exact = None
         orbit.yaw -= np.pi * dx_pixels / self.size[0]
         orbit.pitch = float(np.clip(orbit.pitch + np.pi / 2 * dy_pixels / self.size[1], -1.45, 1.45))
 
     def zoom(self, steps: float) -> None:
         orbit = self._free_orbit()
+        orbit.exact = None
         orbit.distance = float(np.clip(orbit.distance * 0.9 ** steps, 0.5, 30.0))
 
     def _free_orbit(self) -> Orbit:

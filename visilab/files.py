@@ -249,7 +249,8 @@ def read_limited(path, limit: int, what: str = "a file") -> bytes:
         if info.st_size > limit:
             raise ValueError(f"{shown}: {info.st_size:,} bytes, over the limit of {limit:,} for {what}")
         with open(shown, "rb") as handle:
-            data = handle.read(limit + 1)
+            # read(n) allocates n bytes first: ask for the file's own size (one more shows growth)
+            data = handle.read(min(limit, info.st_size) + 1)
     except OSError as exc:
         raise OSError(f"{shown}: cannot read: {exc.strerror or exc}") from None
     if len(data) > limit:  # it grew while read

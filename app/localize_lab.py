@@ -45,7 +45,7 @@ VERDICTS = {  # msgids: translated where shown
 # listed here as msgids so that the window shows them translated.
 STAGES = (N_("rendering the built-in library"), N_("checking the folder against the cache"),
           N_("map features and GIST"), N_("query features"), N_("done"),
-          N_("training FAB-MAP: vocabulary, Chow-Liu tree, places"),
+          N_("training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places"),
           N_("training FAB-MAP*: vocabulary, Chow-Liu tree, places"),
           N_("FAB-MAP: localising the queries"), N_("FAB-MAP*: localising the queries"))
 
@@ -194,19 +194,18 @@ class LocalizeLab:
             work(pump)
 
     def _render_default_library(self, pump) -> None:
-        from ..localization.study import ensure_default_study
-        from ..localization.synthetic.cache import ensure_default_dataset
+        from ..localization.study import ensure_default_study, render_default_library
 
-        def progress(done, total):
-            self._report("rendering the built-in library", done, total)
+        def progress(stage, done, total):
+            self._report(stage, done, total)
             if done % 4 == 0:  # a frame of the window every few library frames: it stays alive
                 pump()
         try:
-            ensure_default_dataset(progress)
+            _, frames = render_default_library(progress)
         except Exception as exc:  # shown in the window; the app goes on
             self.error = tr("could not render the built-in library: {message}").format(message=exc)
             return
-        self._start_worker(lambda: ensure_default_study(self._report)[0], None)
+        self._start_worker(lambda: ensure_default_study(self._report, frames=frames)[0], None)
 
     def _start_worker(self, job, source: Path | None) -> None:
         """Run ``job`` (a study of ``source``) in the background; the study shown changes only if it succeeds."""

@@ -28,15 +28,15 @@ cell from the top-left of the image.
 """
 from __future__ import annotations
 
-import contextlib
 import functools
 import math
-import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import cv2
 import numpy as np
 import scipy.fft
+
+from .threads import one_thread
 
 IMAGE_SIZE = 256
 N_SCALES = 4
@@ -217,46 +217,6 @@ def _area_weights(src: int, dst: int):
     return scipy.sparse.csr_matrix((np.array(vals, np.float32), (rows, cols)), shape=(dst, src))
 
 
-_blas_lock = threading.Lock()
-_blas_users = 0
-
-
-@functools.lru_cache(maxsize=1)
-def _blas_controller():
-    try:
-        from threadpoolctl import ThreadpoolController
-    except ImportError:  # pragma: no cover - threadpoolctl comes with scikit-learn
-        return None
-    return ThreadpoolController()
-
-
-@contextlib.contextmanager
-def _single_threaded_blas():
-    """BLAS on one thread while any caller is inside (the first in limits, the last out restores).
-
-    The prefilter's products are small: on a shared 2-core machine OpenBLAS's threads
-    cost more than they give, and they keep spinning after the call, slowing the FFT
-    workers that follow (measured: prefilter 4-6 ms and Gabor stage 7-15 ms an image
-    with them, 1.7-2.3 and 4.4-5.5 ms without).
-    """
-    global _blas_users
-    controller = _blas_controller()
-    if controller is None:
-        yield
-        return
-    with _blas_lock:
-        if _blas_users == 0:
-            _single_threaded_blas.limiter = controller.limit(limits=1, user_api="blas")
-        _blas_users += 1
-    try:
-        yield
-    finally:
-        with _blas_lock:
-            _blas_users -= 1
-            if _blas_users == 0:
-                _single_threaded_blas.limiter.restore_original_limits()
-
-
 def _prefilter(batch: np.ndarray) -> np.ndarray:
     """Whitening and local contrast normalisation of (B, 256, 256) images, float32.
 
@@ -266,7 +226,7 @@ def _prefilter(batch: np.ndarray) -> np.ndarray:
     w = 5
     img = np.log1p(batch.astype(np.float32))
     img = np.pad(img, ((0, 0), (w, w), (w, w)), mode="symmetric")  # 266 x 266
-    with _single_threaded_blas():
+    with one_thread():  # small products: BLAS's threads would cost more than they give
         out = img - _lowpass(img)
         local = _lowpass(out**2)
     out = out / (0.2 + np.sqrt(np.abs(local)))

@@ -12,6 +12,7 @@ import hashlib
 import json
 import warnings
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,9 +25,11 @@ from . import pipeline
 from .choices import Posterior
 from .dataset import Traversal, load_traversal
 from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows, summarize, unknown_map_images
+from .frame_stream import FrameStream
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
 from .synthetic.cache import CacheWarning, default_dataset_key, ensure_cached, ensure_default_dataset, invalidate
+from .threads import one_thread
 
 # (map frames, query frames) as read and described: kept in memory so a retrain skips the images
 FrameSets = tuple[Frames, Frames]
@@ -108,34 +111,43 @@ def dataset_traversals(folder) -> tuple[Traversal, Traversal]:
 
 
 def build_study(folder, progress: Progress | None = None, training: dict = DEFAULT_TRAINING,
-                methods=METHODS, previous: Study | None = None) -> Study:
+                methods=METHODS, previous: Study | None = None, frames: FrameSets | None = None) -> Study:
     """Train ``methods`` on ``folder/map`` and localise every frame of ``folder/query``.
 
-    The images are read and described once; the methods share the descriptors. With
-    ``previous`` (a study of the same folder), its frames are reused when it has them
-    and the methods not in ``methods`` are kept as they were: a new theta_GIST retrains
-    FAB-MAP* alone.
+    The images are read and described once (or not at all: ``frames``, or the frames of
+    ``previous``, a study of the same folder); the methods share the descriptors and are
+    trained side by side. With ``previous``, the methods not in ``methods`` are kept as
+    they were: a new theta_GIST retrains FAB-MAP* alone.
     """
     progress = progress or (lambda stage, done, total: None)
     map_traversal, queries = dataset_traversals(folder)
     localizers = {method: FabMapLocalizer(method=method, **training) for method in methods}
-    if previous is not None and previous.frames is not None:
-        map_frames, query_frames = previous.frames
+    if frames is None and previous is not None:
+        frames = previous.frames
+    if frames is not None:
+        map_frames, query_frames = frames
     else:
         extractor = next(iter(localizers.values())).extractor
         map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
         query_frames = _extract(queries.paths, extractor, False, "query features", progress)
-    results = dict(previous.methods) if previous is not None else {}
-    for method, localizer in localizers.items():
-        label = pipeline.METHOD_LABELS[method]
-        progress(f"training {label}: vocabulary, Chow-Liu tree, places", 0, 1)
-        localizer.fit(map_traversal, frames=map_frames)
+    labels = " and ".join(pipeline.METHOD_LABELS[m] for m in localizers)
+    progress(f"training {labels}: vocabulary, Chow-Liu tree, places", 0, 1)
+
+    def train_and_localize(method: str) -> MethodResults:
+        localizer = localizers[method].fit(map_traversal, frames=map_frames)
         answers = []
         for start in range(0, len(query_frames.names), CHUNK):
-            progress(f"{label}: localising the queries", start, len(query_frames.names))
+            progress(f"{pipeline.METHOD_LABELS[method]}: localising the queries", start, len(query_frames.names))
             answers += localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))[0]
-        results[method] = MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
-                                        np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
+        return MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
+                             np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
+
+    # The methods side by side, BLAS and OpenMP on one thread each: one method's k-means is
+    # mostly one thread's work, so two of them fill two cores.
+    results = dict(previous.methods) if previous is not None else {}
+    with one_thread(), ThreadPoolExecutor(len(localizers), thread_name_prefix="train") as pool:
+        for method, done in [(m, pool.submit(train_and_localize, m)) for m in localizers]:
+            results[method] = done.result()
     progress("done", 1, 1)
     return Study(map_traversal, queries, map_frames.gist, {m: results[m] for m in METHODS}, (map_frames, query_frames))
 
@@ -204,14 +216,31 @@ def _models_key(training: dict) -> dict:
             "auto_words": [pipeline.DEFAULT_WORDS, pipeline.DESCRIPTORS_PER_WORD]}
 
 
-def ensure_default_study(progress: Progress | None = None) -> tuple[Study, Path]:
+def render_default_library(progress: Progress | None = None) -> tuple[Path, FrameSets | None]:
+    """The built-in library, rendered into the cache unless it is there (GL work: on the
+    thread that owns the context). Returns its folder and, when it was rendered now, its
+    frames described as they were rendered (``ensure_default_study(frames=...)`` takes them)."""
+    progress = progress or (lambda stage, done, total: None)
+    with FrameStream(FabMapLocalizer(**DEFAULT_TRAINING).extractor, {"map": True, "query": False}) as stream:
+        dataset = ensure_default_dataset(lambda done, total: progress("rendering the built-in library", done, total),
+                                         on_frame=stream.add)
+        if not stream.count:
+            return dataset, None
+        frames = stream.frames()
+    return dataset, (frames["map"], frames["query"])
+
+
+def ensure_default_study(progress: Progress | None = None, frames: FrameSets | None = None) -> tuple[Study, Path]:
     """The built-in study: the synthetic library rendered and both models trained once,
     into the user's cache; later calls load them. Returns the study and its folder
-    (which holds ``fabmap.npz`` and ``fabmap-star.npz``)."""
+    (which holds ``fabmap.npz`` and ``fabmap-star.npz``). ``frames``: the library's, from
+    :func:`render_default_library`."""
     progress = progress or (lambda stage, done, total: None)
-    dataset = ensure_default_dataset(lambda done, total: progress("rendering the built-in library", done, total))
+    dataset, rendered = render_default_library(progress)
+    frames = frames or rendered
+
     def cached() -> Path:
-        return ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress), into),
+        return ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress, frames=frames), into),
                              default_study_key())
 
     folder = cached()

@@ -5,6 +5,8 @@ import warnings
 
 import numpy as np
 
+from .threads import one_thread
+
 __all__ = ["Vocabulary", "learn_vocabulary", "presence_matrix"]
 
 PRESENCE_GROUP = 65536  # descriptors quantised together by presence_matrix
@@ -94,7 +96,6 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
     vocabulary : Vocabulary
     """
     from sklearn.cluster import MiniBatchKMeans
-    from threadpoolctl import threadpool_limits
 
     parts = [np.asarray(descriptors)] if isinstance(descriptors, np.ndarray) else [np.asarray(d) for d in descriptors]
     if any(part.ndim != 2 for part in parts):
@@ -118,10 +119,7 @@ def learn_vocabulary(descriptors: np.ndarray, n_words: int, seed: int = 0,
         batch_size=4096, init_size=min(len(x), 2 * n_words + 1024), random_state=int(rng.integers(2**31 - 1)),
         max_no_improvement=5, reassignment_ratio=0.01, compute_labels=False,
     )
-    # BLAS and OpenMP on one thread: on a shared 2-core machine their threads spin waiting for
-    # each other (the built-in library's 100,000 descriptors, 3,000 words: 126 CPU s on two
-    # threads, 123 with OpenMP alone on one, 17 with both on one; the same centres).
-    with warnings.catch_warnings(), threadpool_limits(limits=1):
+    with warnings.catch_warnings(), one_thread():  # 126 CPU s on two threads, 17 on one
         warnings.simplefilter("ignore")  # e.g. convergence chatter; the result is checked below
         kmeans.fit(x)
     return Vocabulary(kmeans.cluster_centers_)

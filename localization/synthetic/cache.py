@@ -30,7 +30,7 @@ from pathlib import Path
 from visilab.files import write_text
 
 from .config import GENERATOR_VERSION, SynthConfig
-from .traversal import Progress, write_dataset_into
+from .traversal import OnFrame, Progress, write_dataset_into
 
 CACHE_ENV = "VISILAB_CACHE_DIR"
 MARKER = ".complete.json"
@@ -140,15 +140,17 @@ def default_dataset_path() -> Path:
     return cache_root() / DEFAULT_DATASET
 
 
-def ensure_default_dataset(progress: Progress | None = None, config: SynthConfig | None = None) -> Path:
+def ensure_default_dataset(progress: Progress | None = None, config: SynthConfig | None = None,
+                           on_frame: OnFrame | None = None) -> Path:
     """The built-in synthetic library (``map/``, ``query/``, ``metadata.json``), rendered
     into the cache the first time and loaded from it afterwards.
 
-    ``progress(done, total)`` is called only while rendering. ``config`` defaults to
-    :data:`DEFAULT_CONFIG`; another config replaces the cached dataset.
+    ``progress(done, total)`` and ``on_frame`` (see :func:`write_dataset_into`) are called
+    only while rendering. ``config`` defaults to :data:`DEFAULT_CONFIG`; another config
+    replaces the cached dataset.
     """
     config = DEFAULT_CONFIG if config is None else config
-    return ensure_cached(DEFAULT_DATASET, lambda folder: write_dataset_into(folder, config, progress),
+    return ensure_cached(DEFAULT_DATASET, lambda folder: write_dataset_into(folder, config, progress, on_frame),
                          default_dataset_key(config))
 
 

@@ -32,6 +32,7 @@ from .route import POSE_DECIMALS, route_length
 from .scene import Scene, build_scenes
 
 Progress = Callable[[int, int], None]  # (frames done, frames in total)
+OnFrame = Callable[[str, str, np.ndarray], None]  # (traversal, file name, the BGR image its PNG holds)
 FORMAT = "visilab-traversal"
 DATASET_FORMAT = "visilab-synthetic-dataset"
 FORMAT_VERSION = 1
@@ -81,9 +82,11 @@ def check_output(out, overwrite: bool = False, hint: str = "remove it, or overwr
     return out
 
 
-def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = None) -> None:
+def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = None,
+                       on_frame: OnFrame | None = None) -> None:
     """Render both traversals into the existing, empty ``folder`` (not atomic as a whole:
-    :func:`write_dataset` and the cache wrap it). The top-level metadata comes last."""
+    :func:`write_dataset` and the cache wrap it). The top-level metadata comes last.
+    ``on_frame`` sees every frame as it is written (to describe it without reading it back)."""
     folder = Path(folder)
     total = config.frames * len(TRAVERSALS)
     if progress is not None:
@@ -95,7 +98,7 @@ def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = 
             if progress is not None:
                 progress(offset + k, total)
 
-        write_traversal(folder / name, scenes[name], config, step)
+        write_traversal(folder / name, scenes[name], config, step, on_frame)
         done += config.frames
     meta = {
         "format": DATASET_FORMAT,
@@ -112,17 +115,20 @@ def write_dataset_into(folder, config: SynthConfig, progress: Progress | None = 
     write_text(folder / "metadata.json", json.dumps(meta, indent=2) + "\n")
 
 
-def write_traversal(folder, scene: Scene, config: SynthConfig, progress: Progress | None = None) -> None:
+def write_traversal(folder, scene: Scene, config: SynthConfig, progress: Progress | None = None,
+                    on_frame: OnFrame | None = None) -> None:
     """Render ``scene``'s poses into ``folder`` (created): images, ``poses.csv``, ``metadata.json``."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     with LibraryRenderer(scene, config.size) as renderer:
         for i, pose in enumerate(scene.poses):
-            image = renderer.render(pose)
-            ok, png = cv2.imencode(".png", np.ascontiguousarray(image[:, :, ::-1]), PNG_OPTIONS)
+            bgr = np.ascontiguousarray(renderer.render(pose)[:, :, ::-1])
+            ok, png = cv2.imencode(".png", bgr, PNG_OPTIONS)
             if not ok:
                 raise OSError(f"could not encode frame {i} as PNG")
             write_bytes(folder / image_name(i), png.tobytes())
+            if on_frame is not None:
+                on_frame(scene.traversal, image_name(i), bgr)
             if progress is not None:
                 progress(i + 1, len(scene.poses))
     write_text(folder / "poses.csv", poses_csv(scene.poses))

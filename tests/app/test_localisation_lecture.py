@@ -14,11 +14,10 @@ LECTURE = load_lecture("appearance-based-localisation")
 
 @pytest.fixture(scope="module")
 def lab(gl_context):
-    from visilab.localization.synthetic.cache import ensure_default_dataset
-
-    ensure_default_dataset(lambda done, total: None)  # the GL part, on this thread
     lab = LocalizeLab()
     lab.load(None)
+    lab.wait()  # a worker that finds no library leaves its rendering to the GL thread, as in the app
+    lab.run_main_thread_work(lambda: None)
     lab.wait()
     assert lab.ready, lab.error
     return lab

@@ -25,13 +25,29 @@ def tiny_default(tmp_path, monkeypatch, gl_context):
 def test_default_study_is_built_once_then_loaded(tiny_default, monkeypatch):
     stages = []
     study, folder = study_module.ensure_default_study(lambda stage, done, total: stages.append(stage))
-    assert {"rendering the built-in library", "map features and GIST"} <= set(stages)
-    assert any(stage.startswith("training FAB-MAP*") for stage in stages)
+    assert "rendering the built-in library" in stages and "map features and GIST" not in stages
+    assert "training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places" in stages
     assert (folder / "fabmap.npz").exists() and (folder / "fabmap-star.npz").exists()
     monkeypatch.setattr(study_module, "build_study", lambda *a, **k: pytest.fail("rebuilt a complete cache"))
     again, _ = study_module.ensure_default_study()
     assert again.queries.names == study.queries.names
     assert (again.methods["fabmap"].posteriors == study.methods["fabmap"].posteriors).all()
+
+
+def test_the_first_start_describes_the_frames_as_they_are_rendered(tiny_default):
+    # Nothing is read back from the files just written, and nothing changes for it: the
+    # frames and the answers are those of the library's PNG files.
+    dataset, frames = study_module.render_default_library()
+    assert study_module.render_default_library()[1] is None  # there already: nothing rendered
+    from_files = study_module.build_study(dataset)
+    for streamed, read in zip(frames, from_files.frames, strict=True):
+        assert streamed.names == read.names
+        assert all((a == b).all() for a, b in zip(streamed.descriptors, read.descriptors, strict=True))
+    assert (frames[0].gist == from_files.map_gist).all()
+    streamed = study_module.build_study(dataset, frames=frames)
+    for method, results in streamed.methods.items():
+        assert (results.posteriors == from_files.methods[method].posteriors).all()
+        assert (results.here == from_files.methods[method].here).all()
 
 
 def test_an_interrupted_build_is_never_loaded_and_is_rebuilt(tiny_default, monkeypatch):

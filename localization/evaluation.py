@@ -142,6 +142,19 @@ def pr_table(probabilities, correct, in_map=None, thresholds=DEFAULT_THRESHOLDS)
     return rows
 
 
+def table2_shape(fabmap: list[dict], star: list[dict]) -> int:
+    """At how many rows of two :func:`pr_table` tables (FAB-MAP's, FAB-MAP*'s) FAB-MAP* has the
+    higher recall at equal or better precision: the paper's Table 2 shows it at all 9 of
+    experiment E2's thresholds and at 6 of E1's (below 0.4, FAB-MAP's precision is higher)."""
+    count = 0
+    for f, s in zip(fabmap, star, strict=True):
+        if s["recall"] is None or s["precision"] is None:
+            continue
+        if s["recall"] > (f["recall"] or 0) and (f["precision"] is None or s["precision"] >= f["precision"]):
+            count += 1
+    return count
+
+
 def pr_curve(probabilities, correct, in_map=None):
     """Recall and precision at every distinct threshold, highest first.
 

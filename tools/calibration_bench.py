@@ -26,7 +26,7 @@ from visilab.localization.bench import _gardens_point_folders
 from visilab.localization.calibration import Calibration, log_posterior
 from visilab.localization.choices import METHODS, Method, Posterior
 from visilab.localization.dataset import load_traversal
-from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, expected_calibration_error, summarize
+from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, expected_calibration_error, summarize, table2_shape
 from visilab.localization.pipeline import FabMapLocalizer, frames_of
 from visilab.localization.study import dataset_traversals
 from visilab.localization.vocabulary import presence_matrix
@@ -58,17 +58,6 @@ def _rtabmap(tmp: Path):
     rows = [(q, m) for q, m in pairs if int(q[:-4]) > 40 and int(m[:-4]) <= 40]
     (query_dir / "matches.csv").write_text("query_image,map_image\n" + "".join(f"{q},{m}\n" for q, m in rows))
     return load_traversal(map_dir), load_traversal(query_dir), {}
-
-
-def table2_shape(fabmap: list[dict], star: list[dict]) -> int:
-    """At how many thresholds FAB-MAP* has the higher recall at equal or better precision."""
-    count = 0
-    for f, s in zip(fabmap, star):
-        if s["recall"] is None or s["precision"] is None:
-            continue
-        if s["recall"] > (f["recall"] or 0) and (f["precision"] is None or s["precision"] >= f["precision"]):
-            count += 1
-    return count
 
 
 ORACLE_TEMPERATURES = np.exp(np.linspace(0.0, np.log(1000.0), 31))

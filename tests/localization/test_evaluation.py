@@ -9,7 +9,14 @@ import pytest
 
 from visilab.localization import pr_table, summarize
 from visilab.localization.dataset import Traversal
-from visilab.localization.evaluation import correctness, expected_calibration_error, format_rows, reliability, unknown_map_images
+from visilab.localization.evaluation import (
+    correctness,
+    expected_calibration_error,
+    format_rows,
+    reliability,
+    table2_shape,
+    unknown_map_images,
+)
 from visilab.localization.pipeline import Localization
 
 PROB = np.array([0.95, 0.85, 0.6, 0.45, 0.3, 0.05])
@@ -124,3 +131,22 @@ def test_summary_reports_calibration():
 def test_reliability_refuses_a_probability_outside_0_1():
     with pytest.raises(ValueError, match=r"\[0, 1\]"):
         reliability([1.2], [True])
+
+
+# The paper's Table 2 (recall %, precision %), theta 0.9 down to 0.1: FAB-MAP, FAB-MAP*.
+PAPER_E1 = ([(1.79, 100), (5.52, 97.56), (9.10, 95.65), (12.69, 93.88), (17.93, 92.86), (26.07, 93.56), (37.24, 93.10),
+             (51.72, 89.29), (69.93, 86.51)],
+            [(9.94, 100), (21.55, 100), (31.49, 96.61), (43.65, 96.94), (49.17, 96.84), (60.22, 96.08), (76.01, 87.41),
+             (82.68, 84.76), (88.45, 83.04)])
+PAPER_E2 = ([(4.13, 98.24), (6.90, 97.41), (8.31, 96.85), (10.46, 95.11), (12.42, 94.07), (20.81, 90.34), (37.25, 88.22),
+             (42.55, 86.96), (56.97, 85.71)],
+            [(8.29, 100), (15.47, 100), (24.86, 100), (33.15, 98.24), (40.88, 98.37), (53.59, 95.98), (74.03, 94.03),
+             (81.22, 93.04), (89.50, 92.98)])
+
+
+@pytest.mark.parametrize(("experiment", "shape"), [(PAPER_E1, 6), (PAPER_E2, 9)])
+def test_table2_shape_of_the_papers_own_table(experiment, shape):
+    # Higher recall at equal or better precision: all of E2; E1 only from theta 0.4 up.
+    fabmap, star = ([{"recall": r, "precision": p} for r, p in rows] for rows in experiment)
+    assert table2_shape(fabmap, star) == shape
+    assert table2_shape(star, fabmap) == 0

@@ -29,11 +29,13 @@ from visilab.localization.study import dataset_traversals
 def plot(path: Path, results: list[Path]) -> None:
     from visilab.localization.figures import new_figure, save_figure
 
-    fig = new_figure(4.2 * len(results), 4.0)
+    columns = min(2, len(results))
+    grid_rows = -(-len(results) // columns)
+    fig = new_figure(4.6 * columns, 3.9 * grid_rows)
     colours = {Method.FABMAP: "tab:blue", Method.FABMAP_STAR: "tab:red"}
     for i, result in enumerate(results):
         report = json.loads(result.read_text())
-        ax = fig.add_subplot(1, len(results), i + 1)
+        ax = fig.add_subplot(grid_rows, columns, i + 1)
         for run in report["runs"]:
             for method in METHODS:
                 rows = [r for r in run[method]["table"] if r["recall"] is not None and r["precision"] is not None]

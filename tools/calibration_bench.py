@@ -7,7 +7,9 @@ synth``), ``gardens-point`` (day_left -> day_right, +-3 frames), ``gardens-point
 (the same with poses 1 m apart, evaluated at 3 m) or ``rtabmap`` (frames 1-40 -> 41-84).
 Each dataset's numbers go to ``RESULTS/<name>.json`` as soon as they are measured, so a
 long run can be read while it goes on; a dataset whose file exists is skipped.
-``--table`` prints the Markdown table of docs/calibration.md from those files instead.
+``--table`` prints the Markdown table of docs/calibration.md from those files instead;
+``--plot FIGURE.png DATASET...`` draws those datasets' reliability diagrams (a row each: the
+paper's, the calibrated and ``here``, both methods in each).
 """
 from __future__ import annotations
 
@@ -157,12 +159,35 @@ def table(results: Path) -> str:
     return "\n".join(lines)
 
 
+def plot(results: Path, names: list[str], path: Path) -> None:
+    from types import SimpleNamespace
+
+    from visilab.localization.figures import new_figure, save_figure
+    from visilab.localization.methods import METHOD_LABELS
+    from visilab.localization.reliability_plot import draw_reliability
+
+    fig = new_figure(4.6 * len(Posterior), 4.2 * len(names))
+    for row, name in enumerate(names):
+        report = json.loads((results / f"{name}.json").read_text())
+        for col, posterior in enumerate(Posterior):
+            evaluations = {METHOD_LABELS[m]: SimpleNamespace(ece=r[posterior]["ece"], calibration={"bins": r[posterior]["bins"]})
+                           for m, r in report["methods"].items()}
+            draw_reliability(fig.add_subplot(len(names), len(Posterior), row * len(Posterior) + col + 1), evaluations,
+                             f"{name}: p_{posterior}")
+    fig.tight_layout()
+    save_figure(fig, path)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("datasets", nargs="*", metavar="DATASET")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR")
     parser.add_argument("--table", action="store_true", help="print the table of what DIR holds")
+    parser.add_argument("--plot", type=Path, metavar="FIGURE.png", help="draw the reliability diagrams of DATASET...")
     args = parser.parse_args(argv)
+    if args.plot:
+        plot(args.out, [Path(d).name for d in args.datasets], args.plot)
+        return 0
     if args.table:
         print(table(args.out))
         return 0

@@ -47,7 +47,7 @@ STAGES = (N_("rendering the built-in library"), N_("checking the folder against 
           N_("map features and GIST"), N_("query features"), N_("done"),
           N_("training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places"),
           N_("training FAB-MAP*: vocabulary, Chow-Liu tree, places"),
-          N_("FAB-MAP: localising the queries"), N_("FAB-MAP*: localising the queries"))
+          N_("FAB-MAP and FAB-MAP*: localising the queries"), N_("FAB-MAP*: localising the queries"))
 
 
 def stage_text(stage: str) -> str:

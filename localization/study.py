@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import threading
 import warnings
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -133,12 +134,16 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
     labels = " and ".join(pipeline.METHOD_LABELS[m] for m in localizers)
     progress(f"training {labels}: vocabulary, Chow-Liu tree, places", 0, 1)
 
+    localised, lock, total = [0], threading.Lock(), len(query_frames.names) * len(localizers)
+
     def train_and_localize(method: str) -> MethodResults:
         localizer = localizers[method].fit(map_traversal, frames=map_frames)
         answers = []
         for start in range(0, len(query_frames.names), CHUNK):
-            progress(f"{pipeline.METHOD_LABELS[method]}: localising the queries", start, len(query_frames.names))
             answers += localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))[0]
+            with lock:  # one bar for both methods: it never jumps back
+                localised[0] += min(CHUNK, len(query_frames.names) - start)
+                progress(f"{labels}: localising the queries", localised[0], total)
         return MethodResults(localizer, np.array([r.posterior for r in answers], np.float64),
                              np.array([r.p_calibrated for r in answers]), np.array([r.p_here for r in answers]))
 

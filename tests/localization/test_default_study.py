@@ -23,10 +23,15 @@ def tiny_default(tmp_path, monkeypatch, gl_context):
 
 
 def test_default_study_is_built_once_then_loaded(tiny_default, monkeypatch):
-    stages = []
-    study, folder = study_module.ensure_default_study(lambda stage, done, total: stages.append(stage))
+    seen = []
+    study, folder = study_module.ensure_default_study(lambda stage, done, total: seen.append((stage, done, total)))
+    stages = [stage for stage, _, _ in seen]
     assert "rendering the built-in library" in stages and "map features and GIST" not in stages
     assert "training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places" in stages
+    # Both methods localise side by side on one bar that only goes forward, to every query of both.
+    localising = [(done, total) for stage, done, total in seen if stage == "FAB-MAP and FAB-MAP*: localising the queries"]
+    assert [done for done, _ in localising] == sorted(done for done, _ in localising)
+    assert localising[-1] == (60, 60)
     assert (folder / "fabmap.npz").exists() and (folder / "fabmap-star.npz").exists()
     monkeypatch.setattr(study_module, "build_study", lambda *a, **k: pytest.fail("rebuilt a complete cache"))
     again, _ = study_module.ensure_default_study()

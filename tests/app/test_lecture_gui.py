@@ -10,6 +10,7 @@ import pytest
 from PIL import Image
 from real_app import App
 
+from visilab.app.i18n import catalog
 from visilab.app.lessons import Lesson, load_lecture, load_lesson, save_lesson, shipped_lecture_names
 from visilab.app.settings import SETTINGS, defaults, json_value
 
@@ -73,39 +74,44 @@ def test_a_presenters_keys_walk_through_the_lecture_as_each_lesson_says(display,
     assert "error" not in stderr.lower(), stderr
 
 
-def lesson_path(description: dict, tab: str | None) -> list[dict]:
-    """The controls a lecture reaches: all but those under "more", and only the tab shown of each lab."""
+def lesson_path(description: dict, tab: str | None, language: str = "en") -> list[dict]:
+    """The controls a lecture reaches: all but those under "more", and only the tab shown of each lab
+    (the section and tab names as the window shows them in ``language``)."""
+    shown = catalog(language) if language != "en" else {}
+    name = lambda english: shown.get(english, english)  # noqa: E731
+    inner = description["labs"].get("localize", {}).get("evaluation_tab")
     path = []
     for widget in description["widgets"]:
         within = widget["within"]
-        if widget["kind"] in ("combo item", "image") or "more" in within or not widget.get("shown", True):
+        if widget["kind"] in ("combo item", "image") or name("more") in within or not widget.get("shown", True):
             continue  # a combo's list, the pictures, the settings off the path, a hidden button (dismiss)
-        inner = description["labs"].get("localize", {}).get("evaluation_tab")
-        if widget["lab"] == "localize" and within and (within[0] != TAB_LABELS[tab] or within[1:2] not in ([], [inner])):
+        if widget["lab"] == "localize" and within and (within[0] != name(TAB_LABELS[tab])
+                                                       or within[1:2] not in ([], [name(inner)])):
             continue  # in a tab not shown (the evaluation tab's own tabs: table or reliability)
-        if widget["lab"] == "render" and within and within[0] != "controls":
+        if widget["lab"] == "render" and within and within[0] != name("controls"):
             continue
         path.append(widget)
     return path
 
 
-def off_screen(description: dict, tab: str) -> list[str]:
+def off_screen(description: dict, tab: str, language: str = "en") -> list[str]:
     """The lesson-path controls that are not wholly inside the window."""
     window, found = description["window"], []
-    for widget in lesson_path(description, tab):
+    for widget in lesson_path(description, tab, language):
         x, y, w, h = widget["rect"]
         if not (widget["visible"] and x >= 0 and y >= 0 and x + w <= window["width"] and y + h <= window["height"]):
             found.append(f"{widget['kind']} {widget['label']!r} of {widget['lab']}: {widget['rect']}")
     return found
 
 
-@pytest.mark.parametrize("size, labs, scale", [
-    ("1280x800", None, 1.0), ("1280x800", None, 1.5), ("1920x1080", "render", 1.0), ("1920x1080", "render", 1.5),
-    ("1920x1080", "localize", 1.0), ("1920x1080", "localize", 1.5),
+@pytest.mark.parametrize("size, labs, scale, language", [
+    ("1280x800", None, 1.0, "en"), ("1280x800", None, 1.5, "en"), ("1920x1080", "render", 1.0, "en"),
+    ("1920x1080", "render", 1.5, "en"), ("1920x1080", "localize", 1.0, "en"), ("1920x1080", "localize", 1.5, "en"),
+    ("1280x800", None, 1.0, "vi"),  # Vietnamese words are longer: the same layout must hold them
 ])
-def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lecture_data, cache, size, labs, scale):
-    args = ["--size", size, "--font-scale", str(scale), "--data", str(lecture_data)] + (["--lab", labs] if labs else [])
-    app = App(display, tmp_path, *args, cache=cache)
+def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lecture_data, cache, size, labs, scale, language):
+    args = ["--size", size, "--font-scale", str(scale), "--data", str(lecture_data), "--language", language]
+    app = App(display, tmp_path, *args + (["--lab", labs] if labs else []), cache=cache)
     try:
         ready = lambda d: "localize" not in d["labs"] or d["labs"]["localize"]["ready"]  # noqa: E731
         for tab in ("step", "evaluation"):
@@ -114,11 +120,12 @@ def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lectur
             app.wait_for(lambda d, t=tab: ready(d) and d["labs"].get("localize", {"tab": t})["tab"] == t,
                          f"the {tab} tab", timeout=600)
             try:  # the tab's widgets are laid out a frame or two after it is shown
-                description = app.wait_for(lambda d, t=tab: not off_screen(d, t), "every control on screen", timeout=30)
+                description = app.wait_for(lambda d, t=tab: not off_screen(d, t, language), "every control on screen",
+                                           timeout=30)
             except AssertionError:
                 description = app.read()
-            assert len(lesson_path(description, tab)) >= (10 if labs else 25)
-            assert off_screen(description, tab) == [], f"off screen at {size}, font scale {scale}"
+            assert len(lesson_path(description, tab, language)) >= (10 if labs else 25)
+            assert off_screen(description, tab, language) == [], f"off screen at {size}, font scale {scale}, {language}"
     finally:
         app.close()
 

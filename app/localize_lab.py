@@ -188,10 +188,15 @@ class LocalizeLab:
                            self.source)
 
     def run_main_thread_work(self, pump) -> None:
-        """Do pending GL work on this (the GUI's) thread, calling ``pump()`` now and then."""
-        work, self._main_thread_work = self._main_thread_work, None
-        if work is not None:
+        """Do pending GL work on this (the GUI's) thread, calling ``pump()`` now and then. The lab
+        stays ``busy`` meanwhile: the window shows the work's progress, and nothing else starts."""
+        work = self._main_thread_work
+        if work is None:
+            return
+        try:
             work(pump)
+        finally:
+            self._main_thread_work = None
 
     def _render_default_library(self, pump) -> None:
         from ..localization.study import ensure_default_study, render_default_library

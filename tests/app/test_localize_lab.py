@@ -95,6 +95,24 @@ def test_theta_gist_moves_the_kept_frames(lab):
     assert list(lab.kept_frames()) == [0]
 
 
+def test_the_built_in_library_renders_busy_with_its_progress_shown(tmp_path, monkeypatch, gl_context):
+    # The window's bar follows the lab's progress only while the lab is busy: rendering too.
+    from visilab.localization.synthetic import SynthConfig
+    from visilab.localization.synthetic import cache as cache_module
+
+    monkeypatch.setenv("VISILAB_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(cache_module, "DEFAULT_CONFIG", SynthConfig(seed=5, frames=12, size=(160, 120)))
+    lab = LocalizeLab()
+    lab.load(None)
+    lab.wait()  # the worker finds no library and hands its rendering to the GL thread
+    seen = []
+    lab.run_main_thread_work(lambda: seen.append((lab.busy, lab.progress.stage, lab.progress.fraction)))
+    assert seen and all(busy and stage == "rendering the built-in library" for busy, stage, _ in seen)
+    assert [fraction for _, _, fraction in seen] == sorted(fraction for _, _, fraction in seen)
+    lab.wait(600)
+    assert lab.ready, lab.error
+
+
 def test_a_folder_without_images_is_an_error_message_not_a_crash(tmp_path):
     (tmp_path / "map").mkdir()
     (tmp_path / "query").mkdir()

@@ -29,7 +29,7 @@ from .evaluation import DEFAULT_THRESHOLDS, Evaluation, correctness, format_rows
 from .frame_stream import FrameStream
 from .model_io import FORMAT_VERSION, load_model, save_model
 from .pipeline import METHODS, FabMapLocalizer, Frames, Localization, extract_frames
-from .synthetic.cache import CacheWarning, default_dataset_key, ensure_cached, ensure_default_dataset, invalidate
+from .synthetic.cache import CacheWarning, default_dataset_key, default_dataset_path, ensure_cached, ensure_default_dataset, invalidate
 from .threads import one_thread
 
 # (map frames, query frames) as read and described: kept in memory so a retrain skips the images
@@ -241,8 +241,10 @@ def ensure_default_study(progress: Progress | None = None, frames: FrameSets | N
     (which holds ``fabmap.npz`` and ``fabmap-star.npz``). ``frames``: the library's, from
     :func:`render_default_library`."""
     progress = progress or (lambda stage, done, total: None)
-    dataset, rendered = render_default_library(progress)
-    frames = frames or rendered
+    if frames is None:
+        dataset, frames = render_default_library(progress)
+    else:  # rendered just now, on the GL thread
+        dataset = default_dataset_path()
 
     def cached() -> Path:
         return ensure_cached(DEFAULT_STUDY, lambda into: save_study(build_study(dataset, progress, frames=frames), into),

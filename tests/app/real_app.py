@@ -58,7 +58,7 @@ class App:
         # Hover first (a list item takes a click only once the pointer is over it for a frame), click,
         # then move off to a corner so no hover help lies over the pictures compared.
         corner = (window["x"] + window["width"] - 3, window["y"] + window["height"] - 3)
-        self.xdotool("mousemove", "--sync", *screen)
+        self.move_to(*screen)
         time.sleep(0.25)
         self.xdotool("click", "1")
         time.sleep(0.15)
@@ -76,9 +76,17 @@ class App:
     def key(self, name: str) -> None:
         """Press key ``name`` (an X keysym: Next, Prior, Right, b, period, F1) with the pointer over the window."""
         window = self.read()["window"]
-        self.xdotool("mousemove", "--sync", window["x"] + window["width"] // 2, window["y"] + 8)
+        self.move_to(window["x"] + window["width"] // 2, window["y"] + 8)
         self.xdotool("key", name)
         time.sleep(0.2)
+
+    def move_to(self, x: int, y: int) -> None:
+        """Move the pointer to (x, y) and wait till it is there. ``mousemove --sync`` to where the
+        pointer already is waits for a move that never comes (15 s a key press, half the suite once)."""
+        where = subprocess.run(["xdotool", "getmouselocation", "--shell"], env=dict(os.environ, DISPLAY=self.display),
+                               check=True, capture_output=True, text=True).stdout
+        if f"X={x}\nY={y}\n" not in where:
+            self.xdotool("mousemove", "--sync", x, y)
 
     def xdotool(self, *args) -> None:
         subprocess.run(["xdotool", *map(str, args)], env=dict(os.environ, DISPLAY=self.display), check=True)

@@ -14,7 +14,7 @@ from .lighting import DAY, EVENING, Lighting
 from .motion import MotionParams
 from .route import CameraParams
 
-GENERATOR_VERSION = 2  # bump whenever the same config would render different images
+GENERATOR_VERSION = 3  # bump whenever the same config would render different images
 TRAVERSALS = ("map", "query")
 
 

@@ -16,6 +16,7 @@ from ...renderer.context import shared_context
 from .scene import Scene
 
 NEAR, FAR = 0.05, 60.0
+LAYER_COLUMN = 5  # of a vertex: position (3), uv (2), layer, colour (3)
 ANISOTROPY = 8.0
 
 
@@ -64,16 +65,20 @@ class LibraryRenderer:
         ctx = self.ctx
         self.program = ctx.program(vertex_shader=read_text("shaders/library.vert.glsl"),
                                    fragment_shader=read_text("shaders/library.frag.glsl"))
-        self.vbo = ctx.buffer(np.ascontiguousarray(scene.vertices, dtype="f4").tobytes())
+        vertices, self._sharp_from = _stretched_last(scene)
+        self.vbo = ctx.buffer(vertices.tobytes())
         self.vao = ctx.vertex_array(self.program, [(self.vbo, "3f 2f 1f 3f", "in_position", "in_uv", "in_layer",
                                                     "in_colour")])
         layers = np.ascontiguousarray(scene.layers[:, ::-1])  # GL wants the bottom row first
         n, h, w, _ = layers.shape
         self.textures = ctx.texture_array((w, h, n), 3, layers.tobytes())
         self.textures.build_mipmaps()
-        self.textures.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
-        self.textures.anisotropy = max(1.0, min(ANISOTROPY, ctx.max_anisotropy))  # 1 = off where unsupported
-        self.textures.repeat_x = self.textures.repeat_y = True
+        # Anisotropic filtering for the stretched layers alone (signs stay legible): under
+        # llvmpipe it made the whole render 5x as long when every fragment had it, even in a
+        # branch (both sides run), so the stretched layers are a second draw with their sampler.
+        sharp = max(1.0, min(ANISOTROPY, ctx.max_anisotropy))  # 1 = off where unsupported
+        self.samplers = [ctx.sampler(texture=self.textures, filter=(moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR),
+                                     anisotropy=anisotropy) for anisotropy in (1.0, sharp)]
         self.program["u_textures"] = 0
         self._attachments = (ctx.renderbuffer(self.size, 4), ctx.depth_renderbuffer(self.size))
         self.fbo = ctx.framebuffer(color_attachments=[self._attachments[0]], depth_attachment=self._attachments[1])
@@ -87,15 +92,18 @@ class LibraryRenderer:
         with self.scope:
             self.ctx.front_face = "ccw"
             self.ctx.cull_face = "back"
-            self.textures.use(0)
             self.fbo.clear(0.0, 0.0, 0.0, 1.0, depth=1.0)
-            self.vao.render(moderngl.TRIANGLES)
+            ranges = ((0, self._sharp_from), (self._sharp_from, self.vao.vertices - self._sharp_from))
+            for sampler, (first, count) in zip(self.samplers, ranges, strict=True):
+                if count:
+                    sampler.use(0)
+                    self.vao.render(moderngl.TRIANGLES, vertices=count, first=first)
             data = self.fbo.read(components=3, alignment=1)
         w, h = self.size
         return np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1].copy()
 
     def release(self) -> None:
-        for obj in (self.scope, self.vao, self.vbo, self.textures, self.program, self.fbo, *self._attachments):
+        for obj in (*self.samplers, self.scope, self.vao, self.vbo, self.textures, self.program, self.fbo, *self._attachments):
             obj.release()
 
     def __enter__(self):
@@ -103,3 +111,13 @@ class LibraryRenderer:
 
     def __exit__(self, *exc):
         self.release()
+
+
+def _stretched_last(scene: Scene) -> tuple[np.ndarray, int]:
+    """The scene's vertices with the triangles of stretched layers moved last (order kept
+    otherwise), and the index of the first such vertex."""
+    triangles = np.asarray(scene.vertices, np.float32).reshape(-1, 3, scene.vertices.shape[1])
+    layer = triangles[:, 0, LAYER_COLUMN].astype(int)
+    stretched = (layer >= 0) & scene.stretched[np.maximum(layer, 0)]
+    order = np.argsort(stretched, kind="stable")
+    return np.ascontiguousarray(triangles[order].reshape(-1, scene.vertices.shape[1])), 3 * int((~stretched).sum())

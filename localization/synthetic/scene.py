@@ -19,6 +19,7 @@ class Scene:
 
     vertices : ndarray of shape (V, 9) float32: position (3), uv (2), layer (1), colour (3)
     layers : ndarray of shape (L, H, W, 3) uint8, top row first
+    stretched : ndarray of shape (L,) bool: layers drawn with anisotropic filtering
     poses : ndarray of shape (N, 4): x, y, z (metres), heading (degrees)
     motion : ndarray of shape (N,) int8: what the robot does at each frame (``motion.KINDS``)
     """
@@ -27,6 +28,7 @@ class Scene:
     layout: Layout
     vertices: np.ndarray
     layers: np.ndarray
+    stretched: np.ndarray
     poses: np.ndarray
     motion: np.ndarray
     hfov_deg: float
@@ -38,7 +40,7 @@ def build_scenes(config: SynthConfig, traversals=("map", "query")) -> dict[str, 
     """The scenes of the given traversals, sharing one library and its textures."""
     streams = config.streams()
     base = build_layout(config.library, streams["layout"])
-    layers, index = texture_layers(texture_set(base, streams["textures"]))
+    layers, index, stretched = texture_layers(texture_set(base, streams["textures"]))
     moved_layout, moved = move_props(base, config.query.moved_objects, streams["moves"])
     scenes = {}
     for name in traversals:
@@ -54,7 +56,7 @@ def build_scenes(config: SynthConfig, traversals=("map", "query")) -> dict[str, 
                                                 heading_period_m=q.heading_period_m, phase=q.phase)
         poses, motion = traversal_poses(base, config.frames, config.camera, config.motion,
                                         streams[f"{name}_motion"], **offsets)
-        scenes[name] = Scene(name, layout, vertices, layers, poses, motion, config.camera.hfov_deg, off,
+        scenes[name] = Scene(name, layout, vertices, layers, stretched, poses, motion, config.camera.hfov_deg, off,
                              moved if name == "query" else [])
     return scenes
 

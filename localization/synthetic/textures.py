@@ -12,6 +12,7 @@ import numpy as np
 from .layout import LOWSHELF_TEXTURES, Layout
 
 LAYER_SIZE = (256, 512)  # width, height of every texture layer
+STRETCHED = 2.5  # signs, boards, end caps, the exit: text a camera can read, squeezed 2.5x or more
 
 # Book-cloth colours: deep reds, blues, greens, browns, black, cream, a few brights.
 BOOK_COLOURS = np.array([
@@ -323,16 +324,20 @@ def texture_set(layout: Layout, rng: np.random.Generator) -> dict[str, np.ndarra
     return out
 
 
-def texture_layers(textures: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, int]]:
-    """Stack the textures into one (layers, H, W, 3) array at :data:`LAYER_SIZE`, and
-    map each name to its layer index."""
+def texture_layers(textures: dict[str, np.ndarray]) -> tuple[np.ndarray, dict[str, int], np.ndarray]:
+    """Stack the textures into one (layers, H, W, 3) array at :data:`LAYER_SIZE`, map each
+    name to its layer index, and say which layers that stretch squeezes by
+    :data:`STRETCHED` or more along one axis (their panels need anisotropic filtering to stay sharp)."""
     w, h = LAYER_SIZE
     names = list(textures)
     stack = np.empty((len(names), h, w, 3), np.uint8)
+    stretched = np.zeros(len(names), bool)
     for i, name in enumerate(names):
         img = textures[name]
         stack[i] = img if img.shape[:2] == (h, w) else cv2.resize(img, (w, h), interpolation=cv2.INTER_AREA)
-    return stack, {name: i for i, name in enumerate(names)}
+        squeeze = (img.shape[1] / w) / (img.shape[0] / h)
+        stretched[i] = max(squeeze, 1 / squeeze) >= STRETCHED
+    return stack, {name: i for i, name in enumerate(names)}, stretched
 
 
 def _centred_text(img, text, baseline, scale, thickness, colour=(245, 245, 245)):

@@ -122,6 +122,32 @@ def test_rendered_frame_is_a_library_not_a_blank(ctx):
     assert len(np.unique(image.reshape(-1, 3), axis=0)) > 1000
 
 
+def test_signs_and_end_caps_are_filtered_anisotropically_and_nothing_else(ctx, monkeypatch):
+    """Their textures are squeezed into the common layer, so only anisotropic filtering keeps
+    their text legible; the rest is drawn trilinearly (5x cheaper under llvmpipe)."""
+    from visilab.localization.synthetic import DEFAULT_CONFIG, render
+    from visilab.localization.synthetic.textures import texture_layers
+
+    layers = {"sign-0": np.zeros((200, 500, 3), np.uint8), "exit": np.zeros((100, 250, 3), np.uint8),
+              "bay-0": np.zeros((512, 256, 3), np.uint8), "floor": np.zeros((256, 256, 3), np.uint8)}
+    _, index, stretched = texture_layers(layers)
+    assert {name for name, i in index.items() if stretched[i]} == {"sign-0", "exit"}
+
+    scene = build_scene(DEFAULT_CONFIG, "map")
+    pose = scene.poses[10]  # the sign "AISLE 1" ahead, face on
+    with LibraryRenderer(scene, DEFAULT_CONFIG.size) as renderer:
+        sharp = renderer.render(pose).astype(int)
+    monkeypatch.setattr(render, "ANISOTROPY", 1.0)
+    with LibraryRenderer(scene, DEFAULT_CONFIG.size) as renderer:
+        plain = renderer.render(pose).astype(int)
+    changed = np.abs(sharp - plain).max(axis=2) > 0
+    assert 0.002 < changed.mean() < 0.05  # the sign's pixels, not the shelves and floor
+    ys, xs = np.nonzero(changed)
+    box = (slice(ys.min(), ys.max() + 1), slice(xs.min(), xs.max() + 1))
+    detail = [cv2.Laplacian(image[box].mean(axis=2), cv2.CV_64F).var() for image in (sharp, plain)]
+    assert detail[0] > 1.5 * detail[1]  # its text stays sharp
+
+
 def test_an_interrupted_write_leaves_no_dataset(tmp_path, ctx):
     def stop(done, total):
         if done == 4:

@@ -9,6 +9,7 @@ thread, so the window stays responsive.
 from __future__ import annotations
 
 import threading
+import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -27,6 +28,7 @@ if TYPE_CHECKING:
 
 PLAY_RATE = 4.0  # queries a second: slow enough to read each answer in front of a class
 MAX_PLAY_RATE = 30.0
+PUMP_EVERY_S = 0.1  # while the built-in library renders on the window's thread: the window at about 8 frames/s
 
 
 @dataclass
@@ -201,10 +203,13 @@ class LocalizeLab:
     def _render_default_library(self, pump) -> None:
         from ..localization.study import ensure_default_study, render_default_library
 
+        pumped = [time.perf_counter()]
+
         def progress(stage, done, total):
             self._report(stage, done, total)
-            if done % 4 == 0:  # a frame of the window every few library frames: it stays alive
+            if time.perf_counter() - pumped[0] >= PUMP_EVERY_S:  # a frame of the window now and then: it stays alive
                 pump()
+                pumped[0] = time.perf_counter()
         try:
             _, frames = render_default_library(progress)
         except Exception as exc:  # shown in the window; the app goes on

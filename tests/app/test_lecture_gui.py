@@ -19,7 +19,7 @@ TAB_LABELS = {"step": "step through", "evaluation": "evaluation"}  # the localis
 
 @pytest.fixture(scope="module")
 def lecture_data(small_library):
-    return small_library(5, 100)  # 100 queries: the localisation lecture's query 85 is one of them
+    return small_library(5, 100)  # 100 queries: a lecture's later query shows as the last, 99
 
 
 @pytest.fixture(scope="module")

@@ -2,6 +2,8 @@
 (rendered and trained once, as the study app's first start does)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -75,13 +77,11 @@ def test_at_the_robots_stop_fabmap_splits_p_and_fabmap_star_does_not(lab):
     assert star.verdict == "TP" and star.probability > fabmap.probability
 
 
-def test_the_papers_table_2_shape_on_the_papers_posterior_from_theta_0_6(lab):
+def test_the_papers_table_2_shape_on_the_papers_posterior_at_every_theta(lab):
     at_step(lab, "the-papers-table-2")
-    for theta, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
-        if theta >= 0.6 - 1e-9:  # FAB-MAP* finds more at equal or better precision
-            assert star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9, lab.table()
-        else:  # below, the two are close
-            assert abs(star_recall - fabmap_recall) <= 0.06 and abs(star_precision - fabmap_precision) <= 0.03, lab.table()
+    for _, (fabmap_recall, fabmap_precision), (star_recall, star_precision) in lab.table():
+        # FAB-MAP* finds more at equal or better precision
+        assert star_recall > fabmap_recall and star_precision >= fabmap_precision - 1e-9, lab.table()
 
 
 def test_p_here_is_not_split_by_the_stops_copies(lab):
@@ -99,3 +99,19 @@ def test_the_reliability_diagrams_show_the_papers_p_over_confident_and_p_here_ne
     assert evaluations[Posterior.HERE].ece < evaluations[Posterior.PAPER].ece
     confident = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"] and r["lo"] >= 0.5]
     assert any(r["accuracy"] < r["confidence"] for r in confident)  # a bar below the diagonal
+
+
+def test_the_fabmap_lesson_says_what_the_built_in_study_answers(lab):
+    """``fabmap-vs-fabmap-star``: at its query the robot stood still; FAB-MAP splits p between
+    that stop's identical map frames, below the lesson's theta, and FAB-MAP* answers right, accepted."""
+    from visilab.app.lessons import load_lesson
+
+    lesson = load_lesson("fabmap-vs-fabmap-star")
+    apply_localize(lab, lesson.localize)
+    fabmap = lab.current()
+    copies = [c for c in fabmap.top if c.correct and abs(c.probability - fabmap.probability) < 0.01]
+    assert lab.method == "fabmap" and len(copies) >= 5 and fabmap.probability < lab.theta_fabmap == 0.4
+    assert f"p {fabmap.probability:.2f} each" in lesson.look_at
+    apply_localize(lab, lesson.localize.replace(method="fabmap-star"))
+    star = lab.current()
+    assert star.verdict == "TP" and f"frame {int(Path(star.best_name).stem)}, p {star.probability:.2f}" in lesson.look_at

@@ -78,14 +78,17 @@ def _progress(iterable, desc: str, total: int | None, enabled: bool, unit: str =
 
 
 @contextlib.contextmanager
-def _stage(desc: str, enabled: bool):
-    """A one-step progress bar for a stage that has no finer progress to show."""
+def _stage(desc: str, enabled: bool, on_done=None):
+    """A one-step progress bar for a stage that has no finer progress to show; ``on_done(desc)``
+    is called once it has ended well."""
     bar = _progress(None, desc, 1, enabled, unit="stage")
     try:
         yield
         bar.update(1)
     finally:
         bar.close()
+    if on_done is not None:
+        on_done(desc)
 
 
 GIST_CHUNK = 16  # images a batched GIST computation takes
@@ -396,7 +399,8 @@ class FabMapLocalizer:
         self._fabmap = None
 
     # -- fitting --------------------------------------------------------------
-    def fit(self, traversal, *, progress: bool = False, skip_bad: bool = False, frames: Frames | None = None):
+    def fit(self, traversal, *, progress: bool = False, skip_bad: bool = False, frames: Frames | None = None,
+            on_stage=None):
         """Learn the vocabulary, the tree and the places from a map traversal.
 
         Parameters
@@ -405,6 +409,9 @@ class FabMapLocalizer:
         frames : Frames, optional
             Already extracted frames of the traversal (as from :func:`extract_frames`
             with GIST for FAB-MAP*); then nothing is read from disk.
+        on_stage : callable, optional
+            ``on_stage(name)`` after each of the :attr:`fit_stages` stages once the frames
+            are described (a window's progress bar).
 
         Returns
         -------
@@ -439,11 +446,11 @@ class FabMapLocalizer:
         if not descriptors:
             raise ValueError("no local features found in the map images (blank images?)")
         n_words = self.n_words or auto_words(sum(len(d) for d in descriptors))
-        with _stage(f"vocabulary ({n_words} words)", progress):
+        with _stage(f"vocabulary ({n_words} words)", progress, on_stage):
             self.vocabulary_ = learn_vocabulary(descriptors, n_words, seed=self.seed)
-        with _stage("word presence", progress):
+        with _stage("word presence", progress, on_stage):
             observations = presence_matrix(self.vocabulary_, selected.descriptors)
-        with _stage("Chow-Liu tree", progress):
+        with _stage("Chow-Liu tree", progress, on_stage):
             self.tree_ = learn_chow_liu(observations, self.alpha)
         self.places_ = observations
         self.place_names_ = list(selected.names)
@@ -458,10 +465,16 @@ class FabMapLocalizer:
         self.set_calibration(CalibrationFit())
         self._build()
         if self.calibration == choices.CalibrationMode.MAP:
-            with _stage("calibration", progress):
+            with _stage("calibration", progress, on_stage):
                 self.set_calibration(self._fit_calibration())
             self._build()
         return self
+
+    @property
+    def fit_stages(self) -> int:
+        """How many times :meth:`fit` calls ``on_stage``: vocabulary, word presence, the tree, and
+        the calibration where it is fitted on the map."""
+        return 4 if self.calibration == choices.CalibrationMode.MAP else 3
 
     def set_calibration(self, fit: CalibrationFit) -> None:
         """Take the calibrated and ``here`` temperatures of ``fit`` (call ``_build`` after)."""

@@ -132,12 +132,18 @@ def build_study(folder, progress: Progress | None = None, training: dict = DEFAU
         map_frames = _extract(map_traversal.paths, extractor, True, "map features and GIST", progress)
         query_frames = _extract(queries.paths, extractor, False, "query features", progress)
     labels = " and ".join(pipeline.METHOD_LABELS[m] for m in localizers)
-    progress(f"training {labels}: vocabulary, Chow-Liu tree, places", 0, 1)
-
+    training_stage = f"training {labels}: vocabulary, Chow-Liu tree, places"
+    trained, stages = [0], sum(localizer.fit_stages for localizer in localizers.values())
     localised, lock, total = [0], threading.Lock(), len(query_frames.names) * len(localizers)
+    progress(training_stage, 0, stages)
+
+    def stage_done(_name: str) -> None:
+        with lock:  # both methods' stages on one bar
+            trained[0] += 1
+            progress(training_stage, trained[0], stages)
 
     def train_and_localize(method: str) -> MethodResults:
-        localizer = localizers[method].fit(map_traversal, frames=map_frames)
+        localizer = localizers[method].fit(map_traversal, frames=map_frames, on_stage=stage_done)
         answers = []
         for start in range(0, len(query_frames.names), CHUNK):
             answers += localizer.localize_batch([], frames=_frames_slice(query_frames, start, start + CHUNK))[0]

@@ -27,7 +27,10 @@ def test_default_study_is_built_once_then_loaded(tiny_default, monkeypatch):
     study, folder = study_module.ensure_default_study(lambda stage, done, total: seen.append((stage, done, total)))
     stages = [stage for stage, _, _ in seen]
     assert "rendering the built-in library" in stages and "map features and GIST" not in stages
-    assert "training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places" in stages
+    # Training moves its bar too: both methods' stages (vocabulary, presence, tree, calibration).
+    training = [(done, total) for stage, done, total in seen
+                if stage == "training FAB-MAP and FAB-MAP*: vocabulary, Chow-Liu tree, places"]
+    assert [done for done, _ in training] == list(range(9)) and {total for _, total in training} == {8}
     # Both methods localise side by side on one bar that only goes forward, to every query of both.
     localising = [(done, total) for stage, done, total in seen if stage == "FAB-MAP and FAB-MAP*: localising the queries"]
     assert [done for done, _ in localising] == sorted(done for done, _ in localising)

@@ -29,8 +29,12 @@ import numpy as np
 from scipy.special import logsumexp
 
 MIN_EXAMPLES = 10  # held-out places with a right answer among the rest, needed to fit anything
+# ...and needed to trust a fit: a map of 40 places (RTAB-Map) fitted temperatures that made its queries
+# worse (ECE 0.05 -> 0.22 at 500 words, 0.13 -> 0.50 at 300) and that failed 5-fold cross-validation on
+# its own held-out places; 200 (Gardens Point) fitted ones that helped (0.68 -> 0.16). Ten a bin of the ECE.
+MIN_TRUSTED = 100
 
-__all__ = ["MIN_EXAMPLES", "Calibration", "CalibrationFit", "HeldOut", "held_out_examples", "near_places",
+__all__ = ["MIN_EXAMPLES", "MIN_TRUSTED", "Calibration", "CalibrationFit", "HeldOut", "held_out_examples", "near_places",
            "fit_calibration", "fit_map_calibration", "log_posterior"]
 
 
@@ -266,19 +270,20 @@ def fit_map_calibration(examples: HeldOut, log_place_prior: float, log_new_prior
     """Fit ``calibrated`` and ``here`` on held-out map places (``examples`` with ``here``),
     each falling back to the paper's posterior when its fit cannot be trusted:
 
-    - fewer than MIN_EXAMPLES held-out places have a right answer (both);
     - the right answers look no likelier than any place (file order is not capture
       order, or the poses belong to other images) (both);
+    - fewer than MIN_TRUSTED held-out places have a right answer (both);
     - the temperature ends at its bound (the one fitted);
     - the fit raises the held-out ECE above the paper's (the one fitted): calibration never
       makes the map's own problems less honest.
     """
     with_answer = int(np.count_nonzero(examples.correct.any(axis=1)))
-    if with_answer < MIN_EXAMPLES:
-        why = (f"only {with_answer} of {len(examples.correct)} held-out map places have another place within "
-               f"the tolerance (at least {MIN_EXAMPLES} needed)")
-        return CalibrationFit(calibrated_fallback=why, here_fallback=why)
-    why = _order_problem(examples, has_poses)
+    why = None
+    if with_answer >= MIN_EXAMPLES:  # enough to tell whether the file order is the capture order
+        why = _order_problem(examples, has_poses)
+    if why is None and with_answer < MIN_TRUSTED:
+        why = (f"{with_answer} of {len(examples.correct)} held-out map places have another place within the "
+               f"tolerance: too few to trust a fit (at least {MIN_TRUSTED} needed)")
     if why:
         return CalibrationFit(calibrated_fallback=why, here_fallback=why)
     paper = Calibration()

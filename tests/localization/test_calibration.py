@@ -111,6 +111,23 @@ def test_a_trusted_fit_calibrates_both_posteriors():
     assert fit.here.temperature > 1  # the paper's posterior is over-confident for here too
 
 
+def test_a_map_too_small_to_trust_keeps_the_papers_posterior():
+    # 40 held-out places (the RTAB-Map samples' map) fitted temperatures that made the queries
+    # worse: below MIN_TRUSTED the fit falls back, though it would have found the temperature.
+    from visilab.localization.calibration import MIN_TRUSTED
+
+    few = sampled_problems(12.0, -2.0, n_problems=MIN_TRUSTED)
+    with_answer = int(few.correct.any(axis=1).sum())
+    assert 10 < with_answer < MIN_TRUSTED  # enough to fit anything (and to check the file order), too few to trust
+    fit = fit_map_calibration(with_best_as_here(few), LOG_PLACE, LOG_NEW, has_poses=True)
+    assert fit.calibrated == fit.here == Calibration()
+    assert fit.warning() == (f"calibration falls back to the paper's posterior: {with_answer} of {MIN_TRUSTED} "
+                             "held-out map places have another place within the tolerance: too few to trust a fit "
+                             f"(at least {MIN_TRUSTED} needed)")
+    enough = sampled_problems(12.0, -2.0, n_problems=3 * MIN_TRUSTED)
+    assert fit_map_calibration(with_best_as_here(enough), LOG_PLACE, LOG_NEW, has_poses=True).calibrated.temperature > 1
+
+
 def test_file_order_that_is_not_capture_order_falls_back_and_says_why():
     problems = sampled_problems(12.0, -2.0)
     shuffled = np.random.default_rng(2).permutation(problems.correct)  # right answers that look like any place

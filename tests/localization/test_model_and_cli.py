@@ -278,8 +278,8 @@ def test_the_tolerance_is_the_model_s_and_a_fit_that_cannot_be_trusted_says_why(
     out, err = capsys.readouterr()
     assert "tolerance 0.4 m" in out
     assert err.strip().splitlines() == ["visilab train: warning: calibration falls back to the paper's posterior: "
-                                        "only 0 of 8 held-out map places have another place within the tolerance "
-                                        "(at least 10 needed)"]
+                                        "0 of 8 held-out map places have another place within the tolerance: "
+                                        "too few to trust a fit (at least 100 needed)"]
     loaded = load_model(model)
     assert loaded.calibration_ == loaded.here_calibration_ == Calibration()
     assert main(["train", str(map_dir), "--out", str(model), "--method", "fabmap", "--words", "40",

@@ -17,6 +17,7 @@ from visilab.files import write_image
 from ..localization.choices import Posterior
 from ..localization.dataset import read_image
 from ..localization.methods import METHOD_LABELS, METHODS
+from .calibration_text import translated_warning
 from .capture import Recorder, picture_path
 from .fonts import bind_mono
 from .help_text import LOCALIZE_HELP
@@ -535,7 +536,7 @@ class LocalizePanel:
         localizer = self.lab.view.results.localizer
         tolerance = (f"{localizer.tolerance:g} m" if localizer.place_positions_ is not None
                      else tr("+-{frames} frames").format(frames=localizer.tolerance_frames))
-        warning = f"\n{localizer.calibration_warning_}" if localizer.calibration_warning_ else ""
+        warning = f"\n{translated_warning(localizer.calibration_warning_)}" if localizer.calibration_warning_ else ""
         dpg.set_value(self.ece_text, tr("{method}: expected calibration error (0 is honest), p(here) within {tolerance}")
                       .format(method=METHOD_LABELS[self.lab.method], tolerance=tolerance) + warning)
         rows = [r for r in evaluations[Posterior.PAPER].calibration["bins"] if r["count"]]

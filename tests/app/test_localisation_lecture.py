@@ -115,3 +115,20 @@ def test_the_fabmap_lesson_says_what_the_built_in_study_answers(lab):
     apply_localize(lab, lesson.localize.replace(method="fabmap-star"))
     star = lab.current()
     assert star.verdict == "TP" and f"frame {int(Path(star.best_name).stem)}, p {star.probability:.2f}" in lesson.look_at
+
+
+def test_the_built_in_models_fall_back_lines_are_shown_in_vietnamese(lab):
+    """Both fits of the built-in library fall back (the held-out ECE would rise): the reliability
+    tab says so, in the class's language."""
+    from visilab.app import i18n
+    from visilab.app.calibration_text import translated_warning
+
+    before = i18n._state["language"]
+    i18n.set_language("vi")
+    try:
+        for method in ("fabmap", "fabmap-star"):
+            warning = at_step(lab, "reliability", method=method).view.results.localizer.calibration_warning_
+            assert "would raise the held-out ECE" in warning
+            assert "ECE trên phần để riêng" in translated_warning(warning) and "held-out" not in translated_warning(warning)
+    finally:
+        i18n._state["language"] = before

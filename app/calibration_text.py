@@ -1,0 +1,56 @@
+"""The calibration's fall-back line in the window's language.
+
+A model keeps the line in English (``calibration_warning_``, as ``visilab train`` prints it,
+made in ``localization/calibration.py``); the window reads it back against these templates
+and shows it translated. A line no template matches is shown as it is.
+"""
+from __future__ import annotations
+
+import re
+
+from .i18n import N_, tr
+
+LINES = (N_("calibration falls back to the paper's posterior: {why}"), N_("{name} is the paper's: {why}"))
+REASONS = (
+    N_("{with_answer} of {problems} held-out map places have another place within the tolerance: too few to "
+       "trust a fit (at least {needed} needed)"),
+    N_("neighbouring map frames look no more alike than any others (held-out top-1 {top1}, chance {chance}): "
+       "{hint}"),
+    N_("the fitted temperature {temperature} is at its bound ({low} to {high})"),
+    N_("it would raise the held-out ECE of p_here from {before} to {after}"),
+    N_("it would raise the held-out ECE from {before} to {after}"),
+)
+HINTS = (N_("do the poses belong to these images?"), N_("are the file names in capture order?"))
+
+
+def translated_warning(text: str) -> str:
+    """``text``, a model's calibration warning, in the window's language."""
+    return "; ".join(_line(part) for part in text.split("; "))
+
+
+def _line(text: str) -> str:
+    fields = _match(LINES, text)
+    if fields is None:
+        return text
+    template, values = fields
+    reason = _match(REASONS, values["why"])
+    if reason is not None:
+        why_template, why_values = reason
+        if "hint" in why_values:
+            why_values["hint"] = tr(why_values["hint"]) if why_values["hint"] in HINTS else why_values["hint"]
+        values["why"] = tr(why_template).format(**why_values)
+    return tr(template).format(**values)
+
+
+def _match(templates, text: str):
+    """The first template ``text`` was made from, and its fields' text."""
+    for template in templates:
+        found = re.fullmatch(_pattern(template), text)
+        if found:
+            return template, found.groupdict()
+    return None
+
+
+def _pattern(template: str) -> str:
+    parts = re.split(r"\{(\w+)\}", template)  # literal, field, literal, field, ..., literal
+    return "".join(re.escape(part) if i % 2 == 0 else f"(?P<{part}>.+?)" for i, part in enumerate(parts))

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+from visilab.app import localize_lab
 from visilab.app.localize_lab import LocalizeLab
 
 
@@ -102,6 +103,7 @@ def test_the_built_in_library_renders_busy_with_its_progress_shown(tmp_path, mon
 
     monkeypatch.setenv("VISILAB_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setattr(cache_module, "DEFAULT_CONFIG", SynthConfig(seed=5, frames=12, size=(160, 120)))
+    monkeypatch.setattr(localize_lab, "PUMP_EVERY_S", 0.0)  # a window frame after every library frame, however fast
     lab = LocalizeLab()
     lab.load(None)
     lab.wait()  # the worker finds no library and hands its rendering to the GL thread

@@ -295,10 +295,11 @@ class LocalizePanel:
         rest = height - header - int(60 * self._scale)
         # The middle row the most: the reliability diagram shares it with two lines of text above
         # and the counts below, and at 1280x800 it was left 60 px of plot.
+        middle = int(rest * 0.45)
         dpg.configure_item(self.gist_plot, width=width - 20, height=int(rest * 0.22))
-        dpg.configure_item(self.pr_plot, width=half, height=int(rest * 0.45))
+        dpg.configure_item(self.pr_plot, width=half, height=middle)
         dpg.configure_item(self.table, width=half)
-        dpg.configure_item(self.reliability_plot, width=half, height=int(rest * 0.45) - int(60 * self._scale))
+        dpg.configure_item(self.reliability_plot, width=half, height=middle - int(60 * self._scale))
         dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.33) - int(20 * self._scale))
         route = self.lab.route() if self.lab.ready else {}
         if route:

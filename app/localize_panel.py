@@ -243,7 +243,7 @@ class LocalizePanel:
                             dpg.add_table_column(label=tr("{method}\nrecall / precision").format(method=METHOD_LABELS[method]))
                 with_help(table_tab, "table", LOCALIZE_HELP)
                 with dpg.tab(label=tr("reliability")) as reliability_tab:
-                    self.ece_text = dpg.add_text("")
+                    self.ece_text = dpg.add_text("", wrap=width // 2)  # the fall-back line is long
                     with dpg.plot(no_menus=True, no_mouse_pos=True) as self.reliability_plot:
                         dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
                         x_axis = dpg.add_plot_axis(dpg.mvXAxis, label=tr("p of the best place (bin)"))
@@ -300,6 +300,8 @@ class LocalizePanel:
         dpg.configure_item(self.pr_plot, width=half, height=middle)
         dpg.configure_item(self.table, width=half)
         dpg.configure_item(self.reliability_plot, width=half, height=middle - int(60 * self._scale))
+        for text in (self.ece_text, self.reliability_counts):
+            dpg.configure_item(text, wrap=half)
         dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.33) - int(20 * self._scale))
         route = self.lab.route() if self.lab.ready else {}
         if route:

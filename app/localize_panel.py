@@ -209,7 +209,6 @@ class LocalizePanel:
                       "retrain", LOCALIZE_HELP)
             with_help(dpg.add_button(label=tr("Chow-Liu tree"), callback=on("Chow-Liu tree", lambda _: self.show_tree())),
                       "tree", LOCALIZE_HELP)
-            self.kept = dpg.add_text("")
         with dpg.group() as gist:
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.gist_plot:
                 dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)
@@ -223,7 +222,9 @@ class LocalizePanel:
         with dpg.group(horizontal=True):
             with dpg.group() as pr:
                 with dpg.plot(no_menus=True, no_mouse_pos=True) as self.pr_plot:
-                    dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
+                    # Inside, below the curves (precision is rarely under 0.6): a row under the plot
+                    # was cut at half a 1280 px window.
+                    dpg.add_plot_legend(location=dpg.mvPlot_Location_SouthEast)
                     pr_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("recall"))
                     dpg.set_axis_limits(pr_x, 0, 1.02)
                     with dpg.plot_axis(dpg.mvYAxis, label=tr("precision")) as self.pr_y:
@@ -235,12 +236,15 @@ class LocalizePanel:
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.tab_bar(callback=on("evaluation tab", self._on_evaluation_tab)) as self.evaluation_tab_bar:
                 with dpg.tab(label=tr("table")) as table_tab:
-                    dpg.add_text(tr("the paper's Table 2, on the paper's posterior p"))
+                    # "recall / precision" in the caption, not in each column: half a 1280 px window
+                    # has no room for it twice in the monospaced font.
+                    self.table_caption = dpg.add_text(tr("the paper's Table 2 (recall / precision), on the paper's "
+                                                         "posterior p"), wrap=width // 2)
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
                         bind_mono(self.table)
                         dpg.add_table_column(label="theta", init_width_or_weight=0.6)
                         for method in METHODS:
-                            dpg.add_table_column(label=tr("{method}\nrecall / precision").format(method=METHOD_LABELS[method]))
+                            dpg.add_table_column(label=METHOD_LABELS[method])
                 with_help(table_tab, "table", LOCALIZE_HELP)
                 with dpg.tab(label=tr("reliability")) as reliability_tab:
                     self.ece_text = dpg.add_text("", wrap=width // 2)  # the fall-back line is long
@@ -263,7 +267,7 @@ class LocalizePanel:
             with dpg.plot(no_menus=True, no_mouse_pos=True) as self.match_plot:
                 dpg.add_plot_legend(location=dpg.mvPlot_Location_East, outside=True)  # off the bands
                 self.match_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("query frame"))
-                with dpg.plot_axis(dpg.mvYAxis, label=tr("map frame chosen")) as self.match_y:
+                with dpg.plot_axis(dpg.mvYAxis, label=tr("map frame")) as self.match_y:  # short: the plot is low
                     self.match_series = {label: _styled_scatter(tr(label), *style) for label, style in MATCH_STYLES.items()}
                 self.match_cursor = dpg.add_drag_line(vertical=True, default_value=0.0, color=(255, 255, 255, 120),
                                                       no_inputs=True)
@@ -300,7 +304,7 @@ class LocalizePanel:
         dpg.configure_item(self.pr_plot, width=half, height=middle)
         dpg.configure_item(self.table, width=half)
         dpg.configure_item(self.reliability_plot, width=half, height=middle - int(60 * self._scale))
-        for text in (self.ece_text, self.reliability_counts):
+        for text in (self.ece_text, self.reliability_counts, self.table_caption):
             dpg.configure_item(text, wrap=half)
         dpg.configure_item(self.match_plot, width=width - 20, height=int(rest * 0.33) - int(20 * self._scale))
         route = self.lab.route() if self.lab.ready else {}
@@ -523,7 +527,8 @@ class LocalizePanel:
         dpg.set_value(self.gist_kept, [frames[is_kept].tolist(), lab.gist_distances[is_kept].tolist()])
         dpg.set_value(self.gist_dropped, [frames[~is_kept].tolist(), lab.gist_distances[~is_kept].tolist()])
         dpg.set_value(self.gist_threshold, [[0, len(frames) + 1], [lab.theta_gist, lab.theta_gist]])
-        dpg.set_value(self.kept, tr("FAB-MAP* keeps {kept} of {total} map frames").format(kept=len(kept), total=len(lab.study.map)))
+        # The count in the legend: as a line beside the buttons it ran past the panel's edge at 1280 px.
+        dpg.configure_item(self.gist_kept, label=tr("kept: {kept} of {total}").format(kept=len(kept), total=len(lab.study.map)))
 
     def _show_reliability(self) -> None:
         """The chosen method's reliability diagrams, the paper's, the calibrated and p(here) side by side

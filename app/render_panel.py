@@ -416,7 +416,7 @@ class RenderPanel:
                 for column, cell in enumerate(row):
                     text = dpg.add_text(cell, wrap=0)
                     with dpg.tooltip(text, delay=TOOLTIP_DELAY["seconds"]):
-                        dpg.add_text(state.purpose if column == 0 else tr(PASS_COLUMN_HELP[column]) + ":\n" + cell,
+                        dpg.add_text(tr(state.purpose) if column == 0 else tr(PASS_COLUMN_HELP[column]) + ":\n" + cell,
                                      wrap=480)
         self._passes_shown = rows
 

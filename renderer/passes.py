@@ -249,6 +249,20 @@ def _frame_passes(technique: Technique, methods_used: frozenset, overlays: froze
     return tuple(passes)
 
 
+# (map_room, front_faces_only) -> a face pass's purpose: whole sentences, one a case, so that the
+# window can translate each (the face's name is in the pass's own name).
+FACE_PURPOSES = {
+    (False, False): "from the light through this cube face: keep the depth of the nearest caster in the face's tile "
+                    "(both sides: an open caster's back faces occlude too)",
+    (False, True): "from the light through this cube face: keep the depth of the nearest caster in the face's tile "
+                   "(front faces: the nearest surface of a closed caster is one)",
+    (True, False): "from the light through this cube face: keep the depth of the nearest surface in the face's tile "
+                   "(both sides: an open caster's back faces occlude too)",
+    (True, True): "from the light through this cube face: keep the depth of the nearest surface in the face's tile "
+                  "(front faces: the nearest surface of a closed caster is one)",
+}
+
+
 def shadow_map_passes(map_room: bool = False, front_faces_only: bool = False) -> list[Pass]:
     """Shadow mapping for a point light: six depth-only views from the light, then the eye's.
 
@@ -265,11 +279,7 @@ def shadow_map_passes(map_room: bool = False, front_faces_only: bool = False) ->
     alpha; that is read back as the frame's shadow mask (the map's verdict, not the
     stencil's, which this technique leaves at 0).
     """
-    faces = [Pass(f"shadow map {name}", Draws.SHADOW_MAP_FACE,
-                  f"from the light looking along {name}: keep the depth of the nearest "
-                  f"{'surface' if map_room else 'caster'} in that face's tile"
-                  + (" (front faces: the nearest surface of a closed caster is one)" if front_faces_only
-                     else " (both sides: an open caster's back faces occlude too)"),
+    faces = [Pass(f"shadow map {name}", Draws.SHADOW_MAP_FACE, FACE_PURPOSES[map_room, front_faces_only],
                   target=Target.SHADOW_MAP, color_write=False, cull=Cull.BACK if front_faces_only else Cull.NONE,
                   shading=Shading.DEPTH, face=k)
              for k, name in enumerate(CUBE_FACES)]

@@ -119,3 +119,18 @@ def test_every_shipped_lesson_and_lecture_text_has_a_vietnamese_entry():
     assert sorted(m for m in msgids if m not in catalog) == []
     steps = [lesson.look_at for lecture in shipped_lectures() for lesson in lecture.lessons]
     assert all(len(catalog[m]) <= 200 for m in steps)  # two lines of the banner at 1280 px, font scale 1.5
+
+
+def test_every_pass_purpose_the_passes_table_shows_has_a_vietnamese_entry():
+    """Hovering a pass's name shows its purpose through tr: every pass of every frame's recipe needs one."""
+    import itertools
+
+    from visilab.renderer.options import COUNTING_METHODS, OVERLAYS, Technique
+    from visilab.renderer.passes import frame_passes
+
+    purposes = {p.purpose
+                for technique, clamp, room, front in itertools.product(Technique, *[(False, True)] * 3)
+                for p in frame_passes(technique, set(COUNTING_METHODS), frozenset(OVERLAYS), clamp, room, front)}
+    assert len(purposes) == 13  # 9 passes, and the shadow-map faces' 4 cases
+    catalog = i18n.catalog("vi")
+    assert sorted(p for p in purposes if p not in catalog) == []

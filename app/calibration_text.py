@@ -1,26 +1,15 @@
 """The calibration's fall-back line in the window's language.
 
-A model keeps the line in English (``calibration_warning_``, as ``visilab train`` prints it,
-made in ``localization/calibration.py``); the window reads it back against these templates
-and shows it translated. A line no template matches is shown as it is.
+A model keeps the line in English (``calibration_warning_``, as ``visilab train`` prints it),
+made from the templates of ``localization/fallback_lines.py``; the window reads it back
+against the same templates and shows it translated. A line no template matches is shown as it is.
 """
 from __future__ import annotations
 
 import re
 
-from .i18n import N_, tr
-
-LINES = (N_("calibration falls back to the paper's posterior: {why}"), N_("{name} is the paper's: {why}"))
-REASONS = (
-    N_("{with_answer} of {problems} held-out map places have another place within the tolerance: too few to "
-       "trust a fit (at least {needed} needed)"),
-    N_("neighbouring map frames look no more alike than any others (held-out top-1 {top1}, chance {chance}): "
-       "{hint}"),
-    N_("the fitted temperature {temperature} is at its bound ({low} to {high})"),
-    N_("it would raise the held-out ECE of p_here from {before} to {after}"),
-    N_("it would raise the held-out ECE from {before} to {after}"),
-)
-HINTS = (N_("do the poses belong to these images?"), N_("are the file names in capture order?"))
+from ..localization.fallback_lines import HINTS, LINES, REASONS
+from .i18n import tr
 
 
 def translated_warning(text: str) -> str:

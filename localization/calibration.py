@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import logsumexp
 
+from . import fallback_lines as lines
+
 MIN_EXAMPLES = 10  # held-out places with a right answer among the rest, needed to fit anything
 # ...and needed to trust a fit: a map of 40 places (RTAB-Map) fitted temperatures that made its queries
 # worse (ECE 0.05 -> 0.22 at 500 words, 0.13 -> 0.50 at 300) and that failed 5-fold cross-validation on
@@ -189,8 +191,8 @@ class CalibrationFit:
     def warning(self) -> str | None:
         """One line naming why a posterior is the paper's, or None when both were fitted."""
         if self.calibrated_fallback and self.calibrated_fallback == self.here_fallback:
-            return f"calibration falls back to the paper's posterior: {self.calibrated_fallback}"
-        parts = [f"{name} is the paper's: {why}" for name, why in
+            return lines.BOTH.format(why=self.calibrated_fallback)
+        parts = [lines.ONE.format(name=name, why=why) for name, why in
                  (("p_calibrated", self.calibrated_fallback), ("p_here", self.here_fallback)) if why]
         return "; ".join(parts) or None
 
@@ -213,17 +215,16 @@ def _order_problem(examples: HeldOut, has_poses: bool) -> str | None:
     chance = float(np.mean(correct.sum(axis=1) / np.maximum(candidates, 1)))
     if top1 > chance + ORDER_LIFT * (1 - chance):
         return None
-    hint = "do the poses belong to these images?" if has_poses else "are the file names in capture order?"
-    return (f"neighbouring map frames look no more alike than any others (held-out top-1 {top1:.2f}, "
-            f"chance {chance:.2f}): {hint}")
+    return lines.NOT_IN_ORDER.format(top1=f"{top1:.2f}", chance=f"{chance:.2f}",
+                                     hint=lines.POSES_HINT if has_poses else lines.ORDER_HINT)
 
 
 def _bound_problem(calibration: Calibration) -> str | None:
     log_t = np.log(calibration.temperature)
     if LOG_T_RANGE[0] + 1e-3 < log_t < LOG_T_RANGE[1] - 1e-3:
         return None
-    return (f"the fitted temperature {calibration.temperature:.3g} is at its bound "
-            f"({np.exp(LOG_T_RANGE[0]):.3g} to {np.exp(LOG_T_RANGE[1]):.3g})")
+    return lines.AT_BOUND.format(temperature=f"{calibration.temperature:.3g}", low=f"{np.exp(LOG_T_RANGE[0]):.3g}",
+                                 high=f"{np.exp(LOG_T_RANGE[1]):.3g}")
 
 
 def _held_out_ece(probability, right) -> float:
@@ -282,8 +283,7 @@ def fit_map_calibration(examples: HeldOut, log_place_prior: float, log_new_prior
     if with_answer >= MIN_EXAMPLES:  # enough to tell whether the file order is the capture order
         why = _order_problem(examples, has_poses)
     if why is None and with_answer < MIN_TRUSTED:
-        why = (f"{with_answer} of {len(examples.correct)} held-out map places have another place within the "
-               f"tolerance: too few to trust a fit (at least {MIN_TRUSTED} needed)")
+        why = lines.TOO_FEW.format(with_answer=with_answer, problems=len(examples.correct), needed=MIN_TRUSTED)
     if why:
         return CalibrationFit(calibrated_fallback=why, here_fallback=why)
     paper = Calibration()
@@ -295,7 +295,7 @@ def fit_map_calibration(examples: HeldOut, log_place_prior: float, log_new_prior
         before = _held_out_ece(_best_probability(examples, log_place_prior, log_new_prior, paper), right)
         after = _held_out_ece(_best_probability(examples, log_place_prior, log_new_prior, calibrated), right)
         if after > before:
-            calibrated_why = f"it would raise the held-out ECE from {before:.3f} to {after:.3f}"
+            calibrated_why = lines.RAISES_ECE.format(before=f"{before:.3f}", after=f"{after:.3f}")
 
     here = fit_here(examples, log_place_prior, log_new_prior, calibrated if calibrated_why is None else paper)
     here_why = _bound_problem(here)
@@ -305,6 +305,6 @@ def fit_map_calibration(examples: HeldOut, log_place_prior: float, log_new_prior
 
         before, after = here_ece(paper), here_ece(here)
         if after > before:
-            here_why = f"it would raise the held-out ECE of p_here from {before:.3f} to {after:.3f}"
+            here_why = lines.RAISES_HERE_ECE.format(before=f"{before:.3f}", after=f"{after:.3f}")
     return CalibrationFit(paper if calibrated_why else calibrated, paper if here_why else here,
                           calibrated_why, here_why)

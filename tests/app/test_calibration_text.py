@@ -71,3 +71,12 @@ def test_a_line_made_elsewhere_is_kept_as_it_is(vietnamese):
 def test_english_shows_the_line_unchanged():
     for english in warnings_the_code_makes():
         assert translated_warning(english) == english
+
+
+def test_every_template_of_the_line_has_a_vietnamese_entry():
+    """The templates live with the calibration code, outside the window's marked source."""
+    from visilab.localization import fallback_lines
+
+    catalog = i18n.catalog("vi")
+    templates = fallback_lines.LINES + fallback_lines.REASONS + fallback_lines.HINTS
+    assert sorted(t for t in templates if t not in catalog) == []

@@ -202,7 +202,7 @@ class LocalizePanel:
 
     def _evaluation_tab(self, width: int) -> None:
         with dpg.group(horizontal=True):
-            self.gist_slider = with_help(dpg.add_slider_float(label="theta_GIST", width=int(170 * self._scale), min_value=0.0,
+            self.gist_slider = with_help(dpg.add_slider_float(label="theta_GIST", width=int(120 * self._scale), min_value=0.0,
                                                               max_value=1.0, callback=on("theta_GIST", self._on_theta_gist)),
                                          "theta_gist", LOCALIZE_HELP)
             with_help(dpg.add_button(label=tr("retrain FAB-MAP*"), callback=on("retrain", lambda _: self.lab.retrain())),
@@ -222,27 +222,26 @@ class LocalizePanel:
         with dpg.group(horizontal=True):
             with dpg.group() as pr:
                 with dpg.plot(no_menus=True, no_mouse_pos=True) as self.pr_plot:
-                    # Inside, below the curves (precision is rarely under 0.6): a row under the plot
-                    # was cut at half a 1280 px window.
-                    dpg.add_plot_legend(location=dpg.mvPlot_Location_SouthEast)
+                    # The methods only: with the dots' entries too the row ran past half a 1280 px window
+                    # (the plot's help says what a dot is).
+                    dpg.add_plot_legend(location=dpg.mvPlot_Location_South, outside=True, horizontal=True)
                     pr_x = dpg.add_plot_axis(dpg.mvXAxis, label=tr("recall"))
                     dpg.set_axis_limits(pr_x, 0, 1.02)
                     with dpg.plot_axis(dpg.mvYAxis, label=tr("precision")) as self.pr_y:
                         self.pr_lines = {m: _styled_series(METHOD_LABELS[m], None, 2, colours.METHODS[m]) for m in METHODS}
-                        at_theta = tr("{method} at theta_FABMAP")
-                        self.pr_points = {m: _styled_series(at_theta.format(method=METHOD_LABELS[m]), dpg.mvPlotMarker_Circle, 6,
-                                                            colours.METHODS[m]) for m in METHODS}
+                        self.pr_points = {m: _styled_series(f"##{m} at theta_FABMAP", dpg.mvPlotMarker_Circle, 6,
+                                                            colours.METHODS[m]) for m in METHODS}  # ##: no legend entry
                     dpg.set_axis_limits(self.pr_y, 0, 1.02)
             with_help(pr, "pr", LOCALIZE_HELP)
             with dpg.tab_bar(callback=on("evaluation tab", self._on_evaluation_tab)) as self.evaluation_tab_bar:
                 with dpg.tab(label=tr("table")) as table_tab:
-                    # "recall / precision" in the caption, not in each column: half a 1280 px window
-                    # has no room for it twice in the monospaced font.
-                    self.table_caption = dpg.add_text(tr("the paper's Table 2 (recall / precision), on the paper's "
+                    # "recall / precision" and "%" in the caption, not in each column and cell: half a
+                    # 1280 px window at font scale 1.5 has no room for them in the monospaced font.
+                    self.table_caption = dpg.add_text(tr("the paper's Table 2 (recall / precision, %), on the paper's "
                                                          "posterior p"), wrap=width // 2)
                     with dpg.table(header_row=True, borders_innerH=True, policy=dpg.mvTable_SizingStretchProp) as self.table:
                         bind_mono(self.table)
-                        dpg.add_table_column(label="theta", init_width_or_weight=0.6)
+                        dpg.add_table_column(label="theta", init_width_or_weight=0.5)
                         for method in METHODS:
                             dpg.add_table_column(label=METHOD_LABELS[method])
                 with_help(table_tab, "table", LOCALIZE_HELP)
@@ -299,8 +298,10 @@ class LocalizePanel:
         rest = height - header - int(60 * self._scale)
         # The middle row the most: the reliability diagram shares it with two lines of text above
         # and the counts below, and at 1280x800 it was left 60 px of plot.
-        middle = int(rest * 0.45)
-        dpg.configure_item(self.gist_plot, width=width - 20, height=int(rest * 0.22))
+        # Never lower than its axes and labels need (a projector's font scale on a small window):
+        # the panel scrolls instead.
+        middle = max(int(rest * 0.45), int(190 * self._scale))
+        dpg.configure_item(self.gist_plot, width=width - 20, height=max(int(rest * 0.22), int(110 * self._scale)))
         dpg.configure_item(self.pr_plot, width=half, height=middle)
         dpg.configure_item(self.table, width=half)
         dpg.configure_item(self.reliability_plot, width=half, height=middle - int(60 * self._scale))
@@ -571,7 +572,7 @@ class LocalizePanel:
             with dpg.table_row(parent=self.table):
                 dpg.add_text(f"{theta:.1f}")
                 for recall, precision in cells:
-                    dpg.add_text("-" if recall is None or precision is None else f"{100 * recall:.1f}% / {100 * precision:.1f}%")
+                    dpg.add_text("-" if recall is None or precision is None else f"{100 * recall:.1f} / {100 * precision:.1f}")
 
 
 def _short_name(name: str) -> str:

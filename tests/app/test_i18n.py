@@ -46,7 +46,7 @@ def test_english_is_the_msgid_and_vietnamese_comes_from_the_catalog(language):
     language("vi")
     assert i18n.tr("evaluation") == "đánh giá"
     assert i18n.tr("recall") == "độ triệu hồi" and i18n.tr("precision") == "độ chính xác"
-    assert i18n.tr("{method} at theta_FABMAP").format(method="FAB-MAP*") == "FAB-MAP* tại theta_FABMAP"
+    assert i18n.tr("kept: {kept} of {total}").format(kept=286, total=500) == "giữ: 286 trên 500"
 
 
 def test_a_text_without_a_translation_is_shown_in_english_and_recorded(language, tmp_path, monkeypatch):

@@ -8,7 +8,10 @@ are described once; each seed learns both methods' vocabularies anew (the only t
 seed changes), and the script prints, per seed, each method's top-1 and the thresholds
 at which FAB-MAP* has the higher recall at equal or better precision (docs/calibration.md).
 ``--plot`` draws the JSON files: one panel a dataset, each seed's nine operating points
-(recall, precision) of both methods.
+(recall, precision) of both methods. ``--summary`` prints the Markdown table of
+docs/calibration.md from the JSON files: per dataset, the shape at each seed and the shape
+of the answers pooled over the seeds (each threshold's true and false positives and
+false negatives summed: the method's expected table, not one vocabulary's draw).
 """
 from __future__ import annotations
 
@@ -33,25 +36,59 @@ def plot(path: Path, results: list[Path]) -> None:
     grid_rows = -(-len(results) // columns)
     fig = new_figure(4.6 * columns, 3.9 * grid_rows)
     colours = {Method.FABMAP: "tab:blue", Method.FABMAP_STAR: "tab:red"}
+    labels = {Method.FABMAP: "FAB-MAP", Method.FABMAP_STAR: "FAB-MAP*"}
+
+    def draw(ax, table, method, **style):
+        rows = [r for r in table if r["recall"] is not None and r["precision"] is not None]
+        ax.plot([r["recall"] for r in rows], [r["precision"] for r in rows], "-o", color=colours[method], **style)
+
     for i, result in enumerate(results):
         report = json.loads(result.read_text())
+        runs = report["runs"]
         ax = fig.add_subplot(grid_rows, columns, i + 1)
-        for run in report["runs"]:
+        for run in runs:
             for method in METHODS:
-                rows = [r for r in run[method]["table"] if r["recall"] is not None and r["precision"] is not None]
-                label = (f"{'FAB-MAP*' if method == Method.FABMAP_STAR else 'FAB-MAP'}"
-                         if run is report["runs"][0] else None)
-                ax.plot([r["recall"] for r in rows], [r["precision"] for r in rows], "-o", ms=2.5, lw=1,
-                        color=colours[method], alpha=0.75, label=label)
-        shapes = ", ".join(str(run["table2_shape"]) for run in report["runs"])
-        ax.set_title(f"{Path(report['dataset']).name}: Table 2 shape {shapes} of 9", fontsize=9)
+                draw(ax, run[method]["table"], method, ms=2, lw=0.8, alpha=0.45)
+        pooled = {m: pooled_table(runs, m) for m in METHODS}
+        for method in METHODS:
+            draw(ax, pooled[method], method, ms=4, lw=2.2, label=f"{labels[method]}, pooled over the seeds")
+        shapes = ", ".join(str(run["table2_shape"]) for run in runs)
+        pooled_shape = table2_shape(pooled[Method.FABMAP], pooled[Method.FABMAP_STAR])
+        ax.set_title(f"{Path(report['dataset']).name}: shape {shapes}; pooled {pooled_shape} of 9", fontsize=9)
         ax.set_xlabel("recall")
         ax.set_ylabel("precision")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="lower left")
-    fig.suptitle("theta_FABMAP 0.1-0.9 on the paper's posterior, one line per vocabulary seed", fontsize=10)
-    fig.tight_layout()
+        ax.legend(fontsize=7, loc="lower left")
+    fig.suptitle("theta_FABMAP 0.1-0.9 on the paper's posterior: thin, one line a vocabulary seed; thick, pooled",
+                 fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.985))
     save_figure(fig, path)
+
+
+def pooled_table(runs: list[dict], method: str) -> list[dict]:
+    """One method's table with each threshold's counts summed over the runs (seeds)."""
+    rows = []
+    for at_theta in zip(*(run[method]["table"] for run in runs), strict=True):
+        tp, fp, fn = (sum(r[k] for r in at_theta) for k in ("tp", "fp", "fn"))
+        rows.append({"threshold": at_theta[0]["threshold"], "tp": tp, "fp": fp, "fn": fn,
+                     "recall": tp / (tp + fn) if tp + fn else None, "precision": tp / (tp + fp) if tp + fp else None})
+    return rows
+
+
+def summary(results: list[Path]) -> str:
+    lines = ["| library run | shape per vocabulary seed | seeds with >= 7 of 9 | pooled over the seeds "
+             "| top-1 FAB-MAP | top-1 FAB-MAP* |", "|---|---|---|---|---|---|"]
+    for result in results:
+        report = json.loads(result.read_text())
+        runs = report["runs"]
+        shapes = [run["table2_shape"] for run in runs]
+        pooled = table2_shape(pooled_table(runs, Method.FABMAP), pooled_table(runs, Method.FABMAP_STAR))
+        top1 = {m: [run[m]["top1"] for run in runs] for m in METHODS}
+        lines.append(f"| {Path(report['dataset']).name} | {', '.join(map(str, shapes))} "
+                     f"| {sum(s >= 7 for s in shapes)} of {len(shapes)} | {pooled} | "
+                     + " | ".join(f"{np.mean(top1[m]):.3f} ({min(top1[m]):.3f}-{max(top1[m]):.3f})" for m in METHODS)
+                     + " |")
+    return "\n".join(lines)
 
 
 def main(argv=None) -> int:
@@ -60,9 +97,13 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", default="0,1,2,3,4", help="vocabulary seeds, comma-separated")
     parser.add_argument("--out", type=Path, metavar="FILE.json")
     parser.add_argument("--plot", type=Path, metavar="FIGURE.png")
+    parser.add_argument("--summary", action="store_true", help="print the table of the JSON files given")
     args = parser.parse_args(argv)
     if args.plot:
         plot(args.plot, args.dataset)
+        return 0
+    if args.summary:
+        print(summary(args.dataset))
         return 0
     if args.out is None or len(args.dataset) != 1:
         parser.error("give one DATASET and --out FILE.json")

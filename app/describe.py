@@ -28,9 +28,13 @@ def describe_window(app) -> dict:
             widgets.extend(entry | {"within": list(within)} for entry in _entries(item, lab, app.fonts))
     for item, within in _items_under(app.banner):  # save lesson, dismiss: of the window, not of a lab
         widgets.extend(entry | {"within": list(within)} for entry in _entries(item, None, app.fonts))
+    # Each lab's panel (a child window has no rect of its own: its place in the main window, which
+    # fills the viewport): what lies past its edge is cut off.
+    areas = {lab: [*(int(v) for v in dpg.get_item_pos(area)), dpg.get_item_width(area), dpg.get_item_height(area)]
+             for lab, area in app.areas.items()}
     return {"window": {"x": int(x), "y": int(y), "width": dpg.get_viewport_client_width(),
                        "height": dpg.get_viewport_client_height()},
-            "widgets": widgets, "labs": app.state(moving=False), "lecture": app.lecture_state()}
+            "areas": areas, "widgets": widgets, "labs": app.state(moving=False), "lecture": app.lecture_state()}
 
 
 def _items_under(item, within: tuple[str, ...] = ()):

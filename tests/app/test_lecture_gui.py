@@ -95,11 +95,14 @@ def lesson_path(description: dict, tab: str | None, language: str = "en") -> lis
 
 
 def off_screen(description: dict, tab: str, language: str = "en") -> list[str]:
-    """The lesson-path controls that are not wholly inside the window."""
+    """The lesson-path controls that are not wholly inside the window, or that run past their
+    lab's panel sideways (cut off there: the panels scroll up and down only)."""
     window, found = description["window"], []
     for widget in lesson_path(description, tab, language):
         x, y, w, h = widget["rect"]
-        if not (widget["visible"] and x >= 0 and y >= 0 and x + w <= window["width"] and y + h <= window["height"]):
+        left, _, width, _ = description["areas"].get(widget["lab"], [0, 0, window["width"], 0])
+        if not (widget["visible"] and x >= 0 and y >= 0 and x + w <= window["width"] and y + h <= window["height"]
+                and left <= x and x + w <= left + width):
             found.append(f"{widget['kind']} {widget['label']!r} of {widget['lab']}: {widget['rect']}")
     return found
 
@@ -107,7 +110,7 @@ def off_screen(description: dict, tab: str, language: str = "en") -> list[str]:
 @pytest.mark.parametrize("size, labs, scale, language", [
     ("1280x800", None, 1.0, "en"), ("1280x800", None, 1.5, "en"), ("1920x1080", "render", 1.0, "en"),
     ("1920x1080", "render", 1.5, "en"), ("1920x1080", "localize", 1.0, "en"), ("1920x1080", "localize", 1.5, "en"),
-    ("1280x800", None, 1.0, "vi"),  # Vietnamese words are longer: the same layout must hold them
+    ("1280x800", None, 1.0, "vi"), ("1280x800", None, 1.5, "vi"),  # Vietnamese words are longer: the same layout
 ])
 def test_every_control_on_a_lectures_path_is_on_screen(display, tmp_path, lecture_data, cache, size, labs, scale, language):
     args = ["--size", size, "--font-scale", str(scale), "--data", str(lecture_data), "--language", language]

@@ -1,8 +1,8 @@
 """The calibration's fall-back line, made by the calibration code, shown in Vietnamese."""
 import re
 
-import numpy as np
 import pytest
+from calibration_helpers import LOG_NEW, LOG_PLACE, sampled_problems, shuffled, with_best_as_here
 
 from visilab.app import i18n
 from visilab.app.calibration_text import translated_warning
@@ -13,10 +13,7 @@ from visilab.localization.calibration import (
     HeldOut,
     _bound_problem,
     fit_map_calibration,
-    log_posterior,
 )
-
-LOG_PLACE, LOG_NEW = np.log(0.9 / 20), np.log(0.1)
 
 
 @pytest.fixture
@@ -27,26 +24,17 @@ def vietnamese():
     i18n._state["language"] = before
 
 
-def problems(count: int, shuffled: bool = False) -> HeldOut:
-    """Held-out problems whose answers follow the posterior at T = 12 (or are shuffled)."""
-    rng = np.random.default_rng(0)
-    log_lik, new_log_lik = rng.normal(0, 30, (count, 20)), rng.normal(0, 30, count)
-    posterior = np.exp(log_posterior(log_lik, new_log_lik, LOG_PLACE, LOG_NEW, Calibration(12.0, -2.0)))
-    answers = np.array([rng.choice(21, p=p / p.sum()) for p in posterior])
-    correct = np.zeros((count, 20), bool)
-    correct[np.flatnonzero(answers < 20), answers[answers < 20]] = True
-    if shuffled:
-        correct = rng.permutation(correct)
-    here = np.zeros_like(correct)
-    here[np.arange(count), np.argmax(log_lik, axis=1)] = True
-    return HeldOut(log_lik, new_log_lik, correct, here)
+def problems(count: int, order_lost: bool = False) -> HeldOut:
+    """Held-out problems whose answers follow the posterior at T = 12 (or belong to other problems)."""
+    made = sampled_problems(12.0, -2.0, n_problems=count)
+    return with_best_as_here(shuffled(made) if order_lost else made)
 
 
 def warnings_the_code_makes() -> list[str]:
     bound = _bound_problem(Calibration(1.0))
     return [fit_map_calibration(problems(MIN_TRUSTED), LOG_PLACE, LOG_NEW, has_poses=True).warning(),
-            fit_map_calibration(problems(3000, shuffled=True), LOG_PLACE, LOG_NEW, has_poses=False).warning(),
-            fit_map_calibration(problems(3000, shuffled=True), LOG_PLACE, LOG_NEW, has_poses=True).warning(),
+            fit_map_calibration(problems(3000, order_lost=True), LOG_PLACE, LOG_NEW, has_poses=False).warning(),
+            fit_map_calibration(problems(3000, order_lost=True), LOG_PLACE, LOG_NEW, has_poses=True).warning(),
             CalibrationFit(calibrated_fallback=bound).warning(),
             CalibrationFit(calibrated_fallback=bound, here_fallback="something new").warning()]
 

@@ -4,25 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from calibration_helpers import LOG_NEW, LOG_PLACE, sampled_problems, shuffled, with_best_as_here
 from scipy.special import softmax
 
 from visilab.localization.calibration import Calibration, HeldOut, fit_calibration, fit_map_calibration, held_out_examples, log_posterior
-
-LOG_PLACE, LOG_NEW = np.log(0.9 / 20), np.log(0.1)
-
-
-def sampled_problems(temperature, offset, n_problems=3000, n_places=20, seed=0) -> HeldOut:
-    """Likelihoods whose posterior at (temperature, offset) is the truth: each answer is
-    drawn from it."""
-    rng = np.random.default_rng(seed)
-    log_lik = rng.normal(0, 30, (n_problems, n_places))
-    new_log_lik = rng.normal(0, 30, n_problems)
-    posterior = np.exp(log_posterior(log_lik, new_log_lik, LOG_PLACE, LOG_NEW, Calibration(temperature, offset)))
-    answers = np.array([rng.choice(n_places + 1, p=p / p.sum()) for p in posterior])
-    correct = np.zeros((n_problems, n_places), dtype=bool)
-    rows = np.flatnonzero(answers < n_places)
-    correct[rows, answers[rows]] = True
-    return HeldOut(log_lik, new_log_lik, correct)
 
 
 def with_outliers(problems: HeldOut, count: int, seed=1) -> HeldOut:
@@ -97,13 +82,6 @@ def test_a_calibration_must_be_positive_and_finite():
         Calibration(1.0, float("nan"))
 
 
-def with_best_as_here(problems: HeldOut) -> HeldOut:
-    """``problems`` whose ``here`` is the best place alone (no neighbours)."""
-    here = np.zeros_like(problems.correct)
-    here[np.arange(len(here)), np.argmax(problems.log_lik, axis=1)] = True
-    return HeldOut(problems.log_lik, problems.new_log_lik, problems.correct, here)
-
-
 def test_a_trusted_fit_calibrates_both_posteriors():
     fit = fit_map_calibration(with_best_as_here(sampled_problems(12.0, -2.0)), LOG_PLACE, LOG_NEW, has_poses=True)
     assert fit.warning() is None
@@ -129,10 +107,8 @@ def test_a_map_too_small_to_trust_keeps_the_papers_posterior():
 
 
 def test_file_order_that_is_not_capture_order_falls_back_and_says_why():
-    problems = sampled_problems(12.0, -2.0)
-    shuffled = np.random.default_rng(2).permutation(problems.correct)  # right answers that look like any place
-    fit = fit_map_calibration(with_best_as_here(HeldOut(problems.log_lik, problems.new_log_lik, shuffled)),
-                              LOG_PLACE, LOG_NEW, has_poses=False)
+    fit = fit_map_calibration(with_best_as_here(shuffled(sampled_problems(12.0, -2.0))), LOG_PLACE, LOG_NEW,
+                              has_poses=False)
     assert fit.calibrated == fit.here == Calibration()
     assert fit.warning().startswith("calibration falls back to the paper's posterior: neighbouring map frames look "
                                     "no more alike than any others")

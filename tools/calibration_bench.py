@@ -65,21 +65,34 @@ def _rtabmap(tmp: Path):
 ORACLE_TEMPERATURES = np.exp(np.linspace(0.0, np.log(1000.0), 31))
 
 
+class QueryEvidence:
+    """What every temperature's ``p_here`` needs of the queries, computed once: each query's
+    log-likelihoods, its new place's and the places near its best (queries with features)."""
+
+    def __init__(self, loc, query_frames):
+        self.fabmap = fm = loc.fabmap_
+        z = presence_matrix(loc.vocabulary_, query_frames.descriptors)
+        self.seen = z.any(axis=1)  # a query without features is a new place whatever the temperature
+        self.log_lik = np.array([fm.log_likelihoods(q) for q in z[self.seen]])
+        self.new = np.array([fm.new_place_log_likelihood(q) for q in z[self.seen]])
+        self.near = np.array([loc.near_places(b) for b in np.argmax(self.log_lik, axis=1)])
+
+    def here(self, calibration: Calibration) -> np.ndarray:
+        """``p_here`` of every query under ``calibration``."""
+        fm = self.fabmap
+        post = np.exp(log_posterior(self.log_lik, self.new, fm._log_place_prior, fm._log_new_prior, calibration))[:, :-1]
+        here = np.zeros(len(self.seen))
+        here[self.seen] = np.clip(np.where(self.near, post, 0).sum(axis=1), 0, 1)
+        return here
+
+
 def here_oracle(loc, query_frames, correct) -> dict:
     """A diagnostic, never used to choose: p_here's ECE at each temperature of a grid, chosen
     on the queries themselves (offset as fitted): the best any temperature can do."""
-    fm = loc.fabmap_
-    z = presence_matrix(loc.vocabulary_, query_frames.descriptors)
-    seen = z.any(axis=1)  # a query without features is a new place whatever the temperature
-    log_lik = np.array([fm.log_likelihoods(q) for q in z[seen]])
-    new = np.array([fm.new_place_log_likelihood(q) for q in z[seen]])
-    near = np.array([loc.near_places(b) for b in np.argmax(log_lik, axis=1)])
+    evidence = QueryEvidence(loc, query_frames)
     curve = []
     for t in ORACLE_TEMPERATURES:
-        cal = Calibration(float(t), loc.here_calibration_.new_place_offset)
-        post = np.exp(log_posterior(log_lik, new, fm._log_place_prior, fm._log_new_prior, cal))[:, :-1]
-        here = np.zeros(len(z))
-        here[seen] = np.clip(np.where(near, post, 0).sum(axis=1), 0, 1)
+        here = evidence.here(Calibration(float(t), loc.here_calibration_.new_place_offset))
         sure = here >= 0.9
         curve.append({"temperature": float(t), "ece": expected_calibration_error(here, correct),
                       "sure": int(sure.sum()), "sure_right": float(correct[sure].mean()) if sure.any() else None})

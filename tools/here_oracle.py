@@ -5,8 +5,8 @@ offset both chosen on the queries themselves (FAB-MAP*; a diagnostic, never used
 
 DATASET is a folder with ``map/`` and ``query/`` (``visilab dataset synth``), judged at 0.4 m.
 ``calibration_bench.py`` sweeps the temperature alone, with the offset the map fitted; this
-sweeps both, so that "no temperature reaches the target" (docs/calibration.md) also holds
-for any offset.
+sweeps both, over the same evidence (``calibration_bench.QueryEvidence``), so that "no
+temperature reaches the target" (docs/calibration.md) also holds for any offset.
 """
 from __future__ import annotations
 
@@ -15,12 +15,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from calibration_bench import QueryEvidence
 
-from visilab.localization.calibration import Calibration, log_posterior
+from visilab.localization.calibration import Calibration
 from visilab.localization.evaluation import correctness, expected_calibration_error
 from visilab.localization.pipeline import FabMapLocalizer, frames_of
 from visilab.localization.study import dataset_traversals
-from visilab.localization.vocabulary import presence_matrix
 
 TEMPERATURES = np.exp(np.linspace(0.0, np.log(1000.0), 41))
 OFFSETS = np.concatenate([-np.logspace(0, 3, 13)[::-1], [0.0], np.logspace(0, 3, 13)])
@@ -35,18 +35,9 @@ def best_here_ece(dataset: Path) -> tuple[float, float, float]:
     loc.fit(map_t, frames=map_frames)
     results, _ = loc.localize_batch(None, frames=query_frames)
     correct, _ = correctness(loc, query_t, results, 0.4)
-    fm = loc.fabmap_
-    z = presence_matrix(loc.vocabulary_, query_frames.descriptors)
-    log_lik = np.array([fm.log_likelihoods(q) for q in z])
-    new = np.array([fm.new_place_log_likelihood(q) for q in z])
-    near = np.array([loc.near_places(b) for b in np.argmax(log_lik, axis=1)])
-    best = (np.inf, 1.0, 0.0)
-    for t in TEMPERATURES:
-        for b in OFFSETS:
-            post = np.exp(log_posterior(log_lik, new, fm._log_place_prior, fm._log_new_prior, Calibration(t, b)))
-            here = np.clip(np.where(near, post[:, :-1], 0).sum(axis=1), 0, 1)
-            best = min(best, (expected_calibration_error(here, correct), float(t), float(b)))
-    return best
+    evidence = QueryEvidence(loc, query_frames)
+    return min((expected_calibration_error(evidence.here(Calibration(t, b)), correct), float(t), float(b))
+               for t in TEMPERATURES for b in OFFSETS)
 
 
 def main(argv=None) -> int:

@@ -17,10 +17,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from table2_vocabulary_seeds import described, paper_evaluation
 
-from visilab.localization.evaluation import DEFAULT_THRESHOLDS, correctness, summarize, table2_shape
-from visilab.localization.pipeline import FabMapLocalizer, frames_of
-from visilab.localization.study import dataset_traversals
+from visilab.localization.evaluation import table2_shape
+from visilab.localization.pipeline import FabMapLocalizer
 from visilab.localization.vocabulary import presence_matrix
 
 
@@ -38,15 +38,7 @@ def main(argv=None) -> int:
     parser.add_argument("dataset", type=Path)
     parser.add_argument("--seeds", default="0", help="vocabulary seeds, comma-separated")
     args = parser.parse_args(argv)
-    map_t, query_t = dataset_traversals(args.dataset)
-    probe = FabMapLocalizer(calibration="none")
-    map_frames = frames_of(map_t.paths, probe.extractor, True)
-    query_frames = frames_of(query_t.paths, probe.extractor, False)
-
-    def evaluate(loc):
-        results, _ = loc.localize_batch(None, frames=query_frames)
-        correct, in_map = correctness(loc, query_t, results, 0.4)
-        return summarize(np.array([r.p_paper for r in results]), correct, in_map, DEFAULT_THRESHOLDS)
+    map_t, query_t, map_frames, query_frames = described(args.dataset)
 
     for seed in (int(s) for s in args.seeds.split(",")):
         fabmap = FabMapLocalizer(method="fabmap", calibration="none", seed=seed).fit(map_t, frames=map_frames)
@@ -63,7 +55,7 @@ def main(argv=None) -> int:
         }
         tables = {}
         for name, loc in variants.items():
-            ev = evaluate(loc)
+            ev = paper_evaluation(loc, query_t, query_frames)
             tables[name] = ev.table
             print(f"{args.dataset.name} seed {seed}: {name}: {len(loc.place_names_)} places, top-1 {ev.top1:.3f}, "
                   f"AUC {ev.auc:.3f}", flush=True)

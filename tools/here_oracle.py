@@ -16,11 +16,11 @@ from pathlib import Path
 
 import numpy as np
 from calibration_bench import QueryEvidence
+from table2_vocabulary_seeds import described
 
 from visilab.localization.calibration import Calibration
 from visilab.localization.evaluation import correctness, expected_calibration_error
-from visilab.localization.pipeline import FabMapLocalizer, frames_of
-from visilab.localization.study import dataset_traversals
+from visilab.localization.pipeline import FabMapLocalizer
 
 TEMPERATURES = np.exp(np.linspace(0.0, np.log(1000.0), 41))
 OFFSETS = np.concatenate([-np.logspace(0, 3, 13)[::-1], [0.0], np.logspace(0, 3, 13)])
@@ -28,11 +28,8 @@ OFFSETS = np.concatenate([-np.logspace(0, 3, 13)[::-1], [0.0], np.logspace(0, 3,
 
 def best_here_ece(dataset: Path) -> tuple[float, float, float]:
     """(ECE, T, b) of the best grid point."""
-    map_t, query_t = dataset_traversals(dataset)
-    loc = FabMapLocalizer(method="fabmap-star", calibration="none")
-    map_frames = frames_of(map_t.paths, loc.extractor, True)
-    query_frames = frames_of(query_t.paths, loc.extractor, False)
-    loc.fit(map_t, frames=map_frames)
+    map_t, query_t, map_frames, query_frames = described(dataset)
+    loc = FabMapLocalizer(method="fabmap-star", calibration="none").fit(map_t, frames=map_frames)
     results, _ = loc.localize_batch(None, frames=query_frames)
     correct, _ = correctness(loc, query_t, results, 0.4)
     evidence = QueryEvidence(loc, query_frames)

@@ -65,6 +65,21 @@ def plot(path: Path, results: list[Path]) -> None:
     save_figure(fig, path)
 
 
+def described(dataset: Path):
+    """The dataset's map and query traversals and their frames, described once (the map's
+    with GIST, for FAB-MAP*)."""
+    map_t, query_t = dataset_traversals(dataset)
+    probe = FabMapLocalizer(calibration="none")
+    return map_t, query_t, frames_of(map_t.paths, probe.extractor, True), frames_of(query_t.paths, probe.extractor, False)
+
+
+def paper_evaluation(loc: FabMapLocalizer, query_t, query_frames):
+    """``loc``'s answers to the queries, judged at 0.4 m on the paper's posterior."""
+    results, _ = loc.localize_batch(None, frames=query_frames)
+    correct, in_map = correctness(loc, query_t, results, 0.4)
+    return summarize(np.array([r.p_paper for r in results]), correct, in_map, DEFAULT_THRESHOLDS)
+
+
 def pooled_table(runs: list[dict], method: str) -> list[dict]:
     """One method's table with each threshold's counts summed over the runs (seeds)."""
     rows = []
@@ -108,18 +123,13 @@ def main(argv=None) -> int:
     if args.out is None or len(args.dataset) != 1:
         parser.error("give one DATASET and --out FILE.json")
     args.dataset = args.dataset[0]
-    map_t, query_t = dataset_traversals(args.dataset)
-    probe = FabMapLocalizer(calibration="none")
-    map_frames = frames_of(map_t.paths, probe.extractor, True)
-    query_frames = frames_of(query_t.paths, probe.extractor, False)
+    map_t, query_t, map_frames, query_frames = described(args.dataset)
     runs = []
     for seed in (int(s) for s in args.seeds.split(",")):
         run, tables = {"seed": seed}, {}
         for method in METHODS:
             loc = FabMapLocalizer(method=method, calibration="none", seed=seed).fit(map_t, frames=map_frames)
-            results, _ = loc.localize_batch(None, frames=query_frames)
-            correct, in_map = correctness(loc, query_t, results, 0.4)
-            ev = summarize(np.array([r.p_paper for r in results]), correct, in_map, DEFAULT_THRESHOLDS)
+            ev = paper_evaluation(loc, query_t, query_frames)
             run[method] = {"places": len(loc.place_names_), "top1": ev.top1, "auc": ev.auc, "table": ev.table}
             tables[method] = ev.table
         run["table2_shape"] = table2_shape(tables[Method.FABMAP], tables[Method.FABMAP_STAR])
